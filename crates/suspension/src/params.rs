@@ -271,6 +271,8 @@ pub struct Study {
     pub frequency_shaped: FrequencyShapedSettings,
     /// Hydraulic actuator constants.
     pub actuator: HydraulicActuator,
+    /// Gains of the passive, skyhook, groundhook, hybrid and semi-active baselines.
+    pub baselines: crate::baseline::BaselineSettings,
 }
 
 impl Study {
@@ -282,6 +284,7 @@ impl Study {
         sub_optimal_spring_stiffness: 17_480.0,
         frequency_shaped: FrequencyShapedSettings::THESIS,
         actuator: HydraulicActuator::THESIS_RIG,
+        baselines: crate::baseline::BaselineSettings::DEFAULT,
     };
 
     /// Validate every section.
@@ -295,6 +298,7 @@ impl Study {
         )?;
         self.frequency_shaped.validate("frequency_shaped")?;
         self.actuator.validate("actuator")?;
+        self.baselines.validate("baseline")?;
         Ok(())
     }
 }

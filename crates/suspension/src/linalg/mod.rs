@@ -2,6 +2,7 @@
 //! positive-semidefiniteness tests, and the Lyapunov solver.
 
 pub mod dense;
+pub mod expm;
 pub mod lyapunov;
 
 use nalgebra::{Complex, DMatrix};

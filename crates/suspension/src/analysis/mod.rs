@@ -1,0 +1,144 @@
+//! Linear analysis of the controllers: closed loops, frequency and time responses,
+//! invariant points, and exact stochastic ride metrics.
+//!
+//! * [`closed_loop`]: every law as `z' = A z + g v`, `u = k z`, with the outputs.
+//! * [`frequency`]: exact frequency responses and the invariant points.
+//! * [`time`]: exact-discretisation time responses and step characteristics.
+//! * [`stochastic`]: RMS metrics on a white road velocity by one Lyapunov solve, with the
+//!   ISO 2631-1 weighting, and the same metrics from simulated signals.
+//! * [`compare`]: one row of metrics per controller on an ISO 8608 road.
+
+pub mod closed_loop;
+// pub mod compare; // DEPENDS-ON-HELPERS
+pub mod frequency;
+// pub mod stochastic; // DEPENDS-ON-HELPERS
+pub mod time;
+
+pub use closed_loop::{Controller, LinearClosedLoop, Output, UnknownController};
+
+use crate::baseline::{linear_baseline_law, LinearBaseline};
+use crate::lqr::{DesignError, DesignReport};
+use crate::params::{ParameterError, Study};
+
+/// Why an analysis could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AnalysisError {
+    /// A parameter is out of range.
+    #[error("invalid parameter: {0}")]
+    Parameter(#[from] ParameterError),
+    /// A frequency grid is invalid.
+    #[error("invalid frequency grid: {0}")]
+    Grid(String),
+    /// The design failed.
+    #[error("{0}")]
+    Design(#[from] DesignError),
+    /// The loop is not asymptotically stable, so it has no stationary response.
+    #[error(
+        "the closed loop is not stable: pole {re:e} {im:+e}j rad/s has Re ≥ 0; \
+         choose gains that stabilise it"
+    )]
+    Unstable {
+        /// Real part (1/s).
+        re: f64,
+        /// Imaginary part (rad/s).
+        im: f64,
+    },
+    /// jω is an eigenvalue of the loop.
+    #[error("the closed loop has a pole on the imaginary axis at {frequency_hz} Hz")]
+    SingularAt {
+        /// Frequency (Hz).
+        frequency_hz: f64,
+    },
+    /// A result or an input is not finite.
+    #[error("{what} is not finite")]
+    NonFinite {
+        /// What.
+        what: String,
+    },
+    /// The initial state has the wrong length.
+    #[error("the initial state has {found} entries; this loop has {expected} states")]
+    InitialState {
+        /// States of the loop.
+        expected: usize,
+        /// Entries given.
+        found: usize,
+    },
+    /// Too many samples requested.
+    #[error(
+        "{samples} samples requested, more than the limit of {limit}; \
+         shorten the duration or lengthen the time step"
+    )]
+    TooManySamples {
+        /// Samples requested.
+        samples: f64,
+        /// The limit.
+        limit: usize,
+    },
+    /// The Lyapunov equation failed.
+    #[error("Lyapunov solve failed: {0}")]
+    Lyapunov(#[from] crate::linalg::lyapunov::LyapunovError),
+    /// The discretisation failed.
+    #[error("{0}")]
+    Discretisation(#[from] crate::linalg::expm::DiscretisationError),
+    // DEPENDS-ON-HELPERS-ERRORS
+    /// The controller is nonlinear and has no linear closed loop.
+    #[error(
+        "the {controller} controller is nonlinear: it has no transfer function; \
+         simulate it (`step`, `compare`) instead"
+    )]
+    Nonlinear {
+        /// Its name.
+        controller: &'static str,
+    },
+}
+
+/// The linear closed loop of `controller` for the study, from its design report.
+///
+/// The LQR laws' force u is the whole force between the masses; on the rig the body
+/// springs supply `ks (x1 − x2)` (the vehicle's spring stiffness), so the actuator force
+/// output is `u − ks (x1 − x2)`. The baselines have the passive spring ks and damper cs of
+/// the study's baseline settings.
+pub fn linear_closed_loop(
+    controller: Controller,
+    study: &Study,
+    report: &DesignReport,
+) -> Result<LinearClosedLoop, AnalysisError> {
+    let vehicle = &study.vehicle;
+    let ks = vehicle.spring_stiffness;
+    let from_gain = |gain: &[f64]| LinearClosedLoop::from_state_feedback(vehicle, gain, ks, 0.0);
+    let baseline = |b: LinearBaseline| {
+        let law = linear_baseline_law(b, vehicle, &study.baselines);
+        LinearClosedLoop::from_state_feedback(
+            vehicle,
+            &law.gain,
+            law.passive_spring_stiffness,
+            law.passive_damping,
+        )
+    };
+    let loop_ = match controller {
+        Controller::Optimal => from_gain(&report.standard.gain)?,
+        Controller::SubOptimal => from_gain(&report.sub_optimal.equivalent_gain)?,
+        Controller::FiveSignal => from_gain(&report.five_signal.optimal.equivalent_gain)?,
+        Controller::FrequencyShaped => {
+            let fs = &report.frequency_shaped.optimal;
+            LinearClosedLoop::from_augmented_feedback(
+                vehicle,
+                &fs.state_matrix,
+                &fs.input_matrix,
+                &fs.gain,
+                ks,
+                0.0,
+            )?
+        }
+        Controller::Passive => baseline(LinearBaseline::Passive)?,
+        Controller::Skyhook => baseline(LinearBaseline::Skyhook)?,
+        Controller::Groundhook => baseline(LinearBaseline::Groundhook)?,
+        Controller::Hybrid => baseline(LinearBaseline::Hybrid)?,
+        Controller::SemiActiveSkyhook | Controller::SemiActiveClipped => {
+            return Err(AnalysisError::Nonlinear {
+                controller: controller.name(),
+            })
+        }
+    };
+    Ok(loop_)
+}

@@ -1,0 +1,285 @@
+//! Exact stochastic ride metrics on a random road (spec 03 sections 3.1–3.3).
+//!
+//! A road whose velocity is white noise of two-sided intensity q (the ISO 8608 road with
+//! waviness 2 at speed V: q = 2π² n0² Gd(n0) V) drives `z' = A z + g v`; the stationary
+//! covariance P of z solves one Lyapunov equation
+//!
+//! ```text
+//!     A P + P Aᵀ + q g gᵀ = 0,
+//! ```
+//!
+//! and every output `y = c z` has E[y²] = c P cᵀ. The ISO 2631-1 weighted body
+//! acceleration is an output of the loop augmented with the weighting filter
+//! `w' = A_w w + b_w x2''`, `a_w = c_w w` (relative degree 3 for Wk, so no feedthrough).
+//! The mean actuator power is E[F (x4 − x3)] = c_F P c_vᵀ; since F and the relative
+//! velocity are jointly Gaussian, E|F (x4 − x3)| = (2 σ_F σ_v / π)(sqrt(1 − ρ²) + ρ asin ρ)
+//! exactly.
+
+use nalgebra::{DMatrix, RowDVector};
+
+use super::closed_loop::{LinearClosedLoop, Output};
+use super::AnalysisError;
+use crate::comfort::{self, Weighting};
+use crate::linalg::lyapunov::solve_lyapunov;
+
+/// The ride metrics of one controller on one road (SI units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RideMetrics {
+    /// RMS body acceleration x2'' (m/s²).
+    pub body_acceleration_rms: f64,
+    /// RMS of the ISO 2631-1 Wk-weighted body acceleration a_w (m/s²).
+    pub weighted_acceleration_rms: f64,
+    /// ISO 2631-1 Annex C comfort reaction(s) of a_w (bands overlap).
+    pub comfort: String,
+    /// RMS suspension travel x1 − x2 (m).
+    pub suspension_travel_rms: f64,
+    /// RMS dynamic tyre deflection x1 − x0 (m).
+    pub tyre_deflection_rms: f64,
+    /// RMS dynamic tyre load over the static wheel load (1).
+    pub tyre_load_ratio_rms: f64,
+    /// RMS actuator force (N), the force beyond the passive spring and damper.
+    pub force_rms: f64,
+    /// Mean power the actuator delivers, E[F (x4 − x3)] (W; negative: it dissipates).
+    pub power_mean: f64,
+    /// Mean absolute power E|F (x4 − x3)| (W), what a hydraulic supply must at least
+    /// provide when energy cannot be recovered.
+    pub power_abs_mean: f64,
+    /// Vibration dose value (m/s^1.75) over the simulated duration; only for metrics
+    /// from a time series.
+    pub vibration_dose_value: Option<f64>,
+}
+
+/// The stationary covariance P of the loop's state on a white road velocity of two-sided
+/// intensity `intensity` (m²/s): `A P + P Aᵀ + q g gᵀ = 0`.
+pub fn stationary_covariance(
+    closed_loop: &LinearClosedLoop,
+    intensity: f64,
+) -> Result<DMatrix<f64>, AnalysisError> {
+    check_intensity(intensity)?;
+    require_stable(closed_loop)?;
+    let g = &closed_loop.road_velocity_input;
+    let q = g * g.transpose() * intensity;
+    // solve_lyapunov solves Mᵀ X + X M + Q = 0; M = Aᵀ gives A P + P Aᵀ + Q = 0.
+    Ok(solve_lyapunov(&closed_loop.state_matrix.transpose(), &q)?)
+}
+
+fn check_intensity(intensity: f64) -> Result<(), AnalysisError> {
+    if intensity.is_finite() && intensity >= 0.0 {
+        Ok(())
+    } else {
+        Err(AnalysisError::Parameter(crate::params::ParameterError::new(
+            "road velocity intensity",
+            intensity,
+            "m²/s",
+            "a finite number ≥ 0 m²/s",
+        )))
+    }
+}
+
+fn require_stable(closed_loop: &LinearClosedLoop) -> Result<(), AnalysisError> {
+    let ev = crate::linalg::eigenvalues(&closed_loop.state_matrix).ok_or_else(|| {
+        AnalysisError::NonFinite {
+            what: "the closed-loop eigenvalues".into(),
+        }
+    })?;
+    match ev.iter().find(|l| !(l.re < 0.0)) {
+        Some(l) => Err(AnalysisError::Unstable {
+            re: l.re,
+            im: l.im,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// c P cᵀ.
+fn quadratic(p: &DMatrix<f64>, c: &RowDVector<f64>, d: &RowDVector<f64>) -> f64 {
+    (c * p * d.transpose())[(0, 0)]
+}
+
+/// The loop augmented with a weighting filter on the body acceleration: the state
+/// matrix, the road-velocity column and the row of the weighted acceleration.
+pub fn augment_with_weighting(
+    closed_loop: &LinearClosedLoop,
+    weighting: Weighting,
+) -> (DMatrix<f64>, DMatrix<f64>, RowDVector<f64>) {
+    let filter = weighting.state_space();
+    let n = closed_loop.order();
+    let m = filter.a.nrows();
+    let (c_acc, _) = closed_loop.output_map(Output::BodyAcceleration);
+    let mut a = DMatrix::zeros(n + m, n + m);
+    a.view_mut((0, 0), (n, n))
+        .copy_from(&closed_loop.state_matrix);
+    a.view_mut((n, n), (m, m)).copy_from(&filter.a);
+    // w' = A_w w + b_w (c_acc z)
+    for i in 0..m {
+        for j in 0..n {
+            a[(n + i, j)] = filter.b[i] * c_acc[j];
+        }
+    }
+    let mut g = DMatrix::zeros(n + m, 1);
+    for i in 0..n {
+        g[(i, 0)] = closed_loop.road_velocity_input[i];
+    }
+    // a_w = c_w w + d_w c_acc z
+    let mut c = RowDVector::zeros(n + m);
+    for j in 0..n {
+        c[j] = filter.d * c_acc[j];
+    }
+    for i in 0..m {
+        c[n + i] = filter.c[i];
+    }
+    (a, g, c)
+}
+
+/// E|X Y| of zero-mean jointly Gaussian X, Y with variances sx², sy² and covariance sxy.
+pub fn gaussian_mean_abs_product(sx2: f64, sy2: f64, sxy: f64) -> f64 {
+    let (sx, sy) = (sx2.max(0.0).sqrt(), sy2.max(0.0).sqrt());
+    if sx == 0.0 || sy == 0.0 {
+        return 0.0;
+    }
+    let rho = (sxy / (sx * sy)).clamp(-1.0, 1.0);
+    2.0 * sx * sy / std::f64::consts::PI * ((1.0 - rho * rho).sqrt() + rho * rho.asin())
+}
+
+/// The ride metrics of a stable loop on a white road velocity of two-sided intensity
+/// `intensity` (m²/s), exactly (two Lyapunov solves: the loop, and the loop with the Wk
+/// filter).
+pub fn stochastic_metrics(
+    closed_loop: &LinearClosedLoop,
+    intensity: f64,
+) -> Result<RideMetrics, AnalysisError> {
+    check_intensity(intensity)?;
+    require_stable(closed_loop)?;
+    let (a, g, c_w) = augment_with_weighting(closed_loop, Weighting::Wk);
+    let q = &g * g.transpose() * intensity;
+    let p_aug = solve_lyapunov(&a.transpose(), &q)?;
+    let n = closed_loop.order();
+    // The loop's own covariance is the leading block of the augmented one.
+    let p = p_aug.view((0, 0), (n, n)).into_owned();
+    let var = |o: Output| {
+        let (c, _) = closed_loop.output_map(o);
+        quadratic(&p, &c, &c)
+    };
+    let rms = |o: Output| var(o).max(0.0).sqrt();
+    let (c_f, _) = closed_loop.output_map(Output::ActuatorForce);
+    let (c_v, _) = closed_loop.output_map(Output::RelativeVelocity);
+    let sfv = quadratic(&p, &c_f, &c_v);
+    let weighted = quadratic(&p_aug, &c_w, &c_w).max(0.0).sqrt();
+    let metrics = RideMetrics {
+        body_acceleration_rms: rms(Output::BodyAcceleration),
+        weighted_acceleration_rms: weighted,
+        comfort: comfort::comfort_label(weighted).unwrap_or_default(),
+        suspension_travel_rms: rms(Output::SuspensionTravel),
+        tyre_deflection_rms: rms(Output::TyreDeflection),
+        tyre_load_ratio_rms: rms(Output::TyreLoadRatio),
+        force_rms: rms(Output::ActuatorForce),
+        power_mean: sfv,
+        power_abs_mean: gaussian_mean_abs_product(
+            var(Output::ActuatorForce),
+            var(Output::RelativeVelocity),
+            sfv,
+        ),
+        vibration_dose_value: None,
+    };
+    check_metrics(&metrics)?;
+    Ok(metrics)
+}
+
+pub(crate) fn check_metrics(m: &RideMetrics) -> Result<(), AnalysisError> {
+    let values = [
+        m.body_acceleration_rms,
+        m.weighted_acceleration_rms,
+        m.suspension_travel_rms,
+        m.tyre_deflection_rms,
+        m.tyre_load_ratio_rms,
+        m.force_rms,
+        m.power_mean,
+        m.power_abs_mean,
+    ];
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(AnalysisError::NonFinite {
+            what: "a ride metric".into(),
+        })
+    }
+}
+
+/// Samples of the signals the ride metrics are computed from (SI units, equal length).
+#[derive(Debug, Clone, Copy)]
+pub struct RideSignals<'a> {
+    /// Sample interval (s).
+    pub time_step_s: f64,
+    /// Body acceleration (m/s²).
+    pub body_acceleration: &'a [f64],
+    /// Suspension travel x1 − x2 (m).
+    pub suspension_travel: &'a [f64],
+    /// Tyre deflection x1 − x0 (m).
+    pub tyre_deflection: &'a [f64],
+    /// Tyre load ratio (1).
+    pub tyre_load_ratio: &'a [f64],
+    /// Actuator force (N).
+    pub actuator_force: &'a [f64],
+    /// Relative velocity x4 − x3 (m/s).
+    pub relative_velocity: &'a [f64],
+}
+
+/// The ride metrics estimated from simulated signals, discarding the first `warm_up`
+/// samples (the start transient) from the averages; the Wk filter runs over the whole
+/// record. Also gives the vibration dose value of the kept part.
+pub fn metrics_from_signals(
+    signals: &RideSignals<'_>,
+    warm_up: usize,
+) -> Result<RideMetrics, AnalysisError> {
+    let len = signals.body_acceleration.len();
+    let all = [
+        signals.suspension_travel,
+        signals.tyre_deflection,
+        signals.tyre_load_ratio,
+        signals.actuator_force,
+        signals.relative_velocity,
+    ];
+    if all.iter().any(|s| s.len() != len) || warm_up >= len {
+        return Err(AnalysisError::NonFinite {
+            what: format!(
+                "the signals (lengths differ or the warm-up of {warm_up} samples leaves none of {len})"
+            ),
+        });
+    }
+    let weighted = comfort::weight_series(
+        Weighting::Wk,
+        signals.body_acceleration,
+        signals.time_step_s,
+    )?;
+    let kept = |s: &'_ [f64]| -> Vec<f64> { s[warm_up..].to_vec() };
+    let rms = |s: &[f64]| {
+        let k = &s[warm_up..];
+        (k.iter().map(|v| v * v).sum::<f64>() / k.len() as f64).sqrt()
+    };
+    let force = &signals.actuator_force[warm_up..];
+    let vel = &signals.relative_velocity[warm_up..];
+    let count = force.len() as f64;
+    let power_mean = force.iter().zip(vel).map(|(f, v)| f * v).sum::<f64>() / count;
+    let power_abs_mean = force
+        .iter()
+        .zip(vel)
+        .map(|(f, v)| (f * v).abs())
+        .sum::<f64>()
+        / count;
+    let weighted_kept = kept(&weighted);
+    let a_w = rms(&weighted);
+    let metrics = RideMetrics {
+        body_acceleration_rms: rms(signals.body_acceleration),
+        weighted_acceleration_rms: a_w,
+        comfort: comfort::comfort_label(a_w).unwrap_or_default(),
+        suspension_travel_rms: rms(signals.suspension_travel),
+        tyre_deflection_rms: rms(signals.tyre_deflection),
+        tyre_load_ratio_rms: rms(signals.tyre_load_ratio),
+        force_rms: rms(signals.actuator_force),
+        power_mean,
+        power_abs_mean,
+        vibration_dose_value: Some(comfort::vdv(&weighted_kept, signals.time_step_s)?),
+    };
+    check_metrics(&metrics)?;
+    Ok(metrics)
+}
