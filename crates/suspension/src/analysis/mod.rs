@@ -11,7 +11,7 @@
 pub mod closed_loop;
 // pub mod compare; // DEPENDS-ON-HELPERS
 pub mod frequency;
-// pub mod stochastic; // DEPENDS-ON-HELPERS
+pub mod stochastic;
 pub mod time;
 
 pub use closed_loop::{Controller, LinearClosedLoop, Output, UnknownController};
@@ -80,6 +80,9 @@ pub enum AnalysisError {
     /// The discretisation failed.
     #[error("{0}")]
     Discretisation(#[from] crate::linalg::expm::DiscretisationError),
+    /// A comfort computation failed.
+    #[error("{0}")]
+    Comfort(#[from] crate::comfort::ComfortError),
     // DEPENDS-ON-HELPERS-ERRORS
     /// The controller is nonlinear and has no linear closed loop.
     #[error(

@@ -67,12 +67,14 @@ fn check_intensity(intensity: f64) -> Result<(), AnalysisError> {
     if intensity.is_finite() && intensity >= 0.0 {
         Ok(())
     } else {
-        Err(AnalysisError::Parameter(crate::params::ParameterError::new(
-            "road velocity intensity",
-            intensity,
-            "m²/s",
-            "a finite number ≥ 0 m²/s",
-        )))
+        Err(AnalysisError::Parameter(
+            crate::params::ParameterError::new(
+                "road velocity intensity",
+                intensity,
+                "m²/s",
+                "a finite number ≥ 0 m²/s",
+            ),
+        ))
     }
 }
 
@@ -83,10 +85,7 @@ fn require_stable(closed_loop: &LinearClosedLoop) -> Result<(), AnalysisError> {
         }
     })?;
     match ev.iter().find(|l| !(l.re < 0.0)) {
-        Some(l) => Err(AnalysisError::Unstable {
-            re: l.re,
-            im: l.im,
-        }),
+        Some(l) => Err(AnalysisError::Unstable { re: l.re, im: l.im }),
         None => Ok(()),
     }
 }
