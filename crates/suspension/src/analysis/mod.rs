@@ -9,12 +9,12 @@
 //! * [`compare`]: one row of metrics per controller on an ISO 8608 road.
 
 pub mod closed_loop;
-// pub mod compare; // DEPENDS-ON-HELPERS
+pub mod compare;
 pub mod frequency;
 pub mod stochastic;
 pub mod time;
 
-pub use closed_loop::{Controller, LinearClosedLoop, Output, UnknownController};
+pub use closed_loop::{Controller, LinearClosedLoop, Output, UnknownController, STANDARD_GRAVITY};
 
 use crate::baseline::{linear_baseline_law, LinearBaseline};
 use crate::lqr::{DesignError, DesignReport};
@@ -83,7 +83,12 @@ pub enum AnalysisError {
     /// A comfort computation failed.
     #[error("{0}")]
     Comfort(#[from] crate::comfort::ComfortError),
-    // DEPENDS-ON-HELPERS-ERRORS
+    /// A road could not be synthesised.
+    #[error("{0}")]
+    Road(#[from] crate::road::RoadError),
+    /// A nonlinear simulation failed.
+    #[error("{0}")]
+    Simulation(#[from] crate::baseline::semi_active::SimulationError),
     /// The controller is nonlinear and has no linear closed loop.
     #[error(
         "the {controller} controller is nonlinear: it has no transfer function; \

@@ -1,0 +1,302 @@
+//! One row of ride metrics per controller on one ISO 8608 road at one speed.
+//!
+//! Linear laws get the exact values of [`stochastic_metrics`] on the white road velocity of
+//! the road (q = 2π² n0² Gd(n0) V, spec 03 section 3.2). Nonlinear (semi-active) laws, and
+//! linear ones when asked, are simulated on a seeded white-velocity road of the same q, so
+//! that both routes describe the same random road; their rows carry the record length and
+//! the seed, and the vibration dose value of the record.
+
+use super::closed_loop::{Controller, LinearClosedLoop, Output};
+use super::stochastic::{metrics_from_signals, stochastic_metrics, RideMetrics, RideSignals};
+use super::time::{time_response, Interpolation, RoadInput};
+use super::{linear_closed_loop, AnalysisError, STANDARD_GRAVITY};
+use crate::baseline::semi_active::{
+    simulate_semi_active, Integrator, RoadInterpolation, SampledRoad, SemiActiveKind,
+    SemiActiveSkyhook,
+};
+use crate::lqr::DesignReport;
+use crate::params::{ParameterError, Study};
+use crate::road::{white_velocity_road, IsoRoad, RoadSeries, SynthesisSettings};
+
+/// How a simulated row is computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationSettings {
+    /// Length of the simulated record (s).
+    pub duration_s: f64,
+    /// Sample interval (s).
+    pub time_step_s: f64,
+    /// Seed of the road.
+    pub seed: u64,
+    /// Start transient left out of the averages (s).
+    pub warm_up_s: f64,
+}
+
+impl SimulationSettings {
+    /// 200 s at 1 kHz after a 5 s warm-up, seed 1: the RMS values then have a statistical
+    /// standard error of about 1 % (the slowest mode, ≈ 1.5 Hz, is sampled over ~300 of
+    /// its correlation times).
+    pub const DEFAULT: Self = Self {
+        duration_s: 200.0,
+        time_step_s: 1e-3,
+        seed: 1,
+        warm_up_s: 5.0,
+    };
+
+    fn validate(&self) -> Result<(), AnalysisError> {
+        let positive = |key: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(ParameterError::new(key, v, "s", "a finite number > 0 s"))
+            }
+        };
+        positive("simulation.duration", self.duration_s)?;
+        positive("simulation.time_step", self.time_step_s)?;
+        if !(self.warm_up_s >= 0.0 && self.warm_up_s < self.duration_s) {
+            return Err(ParameterError::new(
+                "simulation.warm_up",
+                self.warm_up_s,
+                "s",
+                format!("a number ≥ 0 s and < the duration {} s", self.duration_s),
+            )
+            .into());
+        }
+        Ok(())
+    }
+}
+
+impl Default for SimulationSettings {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The road and how to compare on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComparisonSettings {
+    /// The road roughness.
+    pub road: IsoRoad,
+    /// Vehicle speed (m/s).
+    pub speed_m_per_s: f64,
+    /// Simulation of the nonlinear laws.
+    pub simulation: SimulationSettings,
+    /// Also simulate the linear laws (for the vibration dose value and as a check).
+    pub simulate_linear: bool,
+}
+
+/// Where a row's values come from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MetricsSource {
+    /// Exact, from the Lyapunov equation.
+    Exact,
+    /// Estimated from a simulated record.
+    Simulated {
+        /// Record length (s), warm-up excluded.
+        duration_s: f64,
+        /// Road seed.
+        seed: u64,
+    },
+}
+
+/// One controller's metrics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComparisonRow {
+    /// The controller.
+    pub controller: Controller,
+    /// Its metrics.
+    pub metrics: RideMetrics,
+    /// How they were computed.
+    pub source: MetricsSource,
+}
+
+/// The semi-active law of `controller` from the study's baseline settings.
+pub fn semi_active_law(controller: Controller, study: &Study) -> Option<SemiActiveSkyhook> {
+    let kind = match controller {
+        Controller::SemiActiveSkyhook => SemiActiveKind::OnOff,
+        Controller::SemiActiveClipped => SemiActiveKind::Clipped,
+        _ => return None,
+    };
+    let b = &study.baselines;
+    Some(SemiActiveSkyhook::with_vehicle_spring(
+        &study.vehicle,
+        kind,
+        b.sky_damping,
+        b.semi_active_min_damping,
+        b.semi_active_max_damping,
+    ))
+}
+
+/// Owned ride signals of a simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulatedSignals {
+    /// Sample interval (s).
+    pub time_step_s: f64,
+    /// Body acceleration (m/s²).
+    pub body_acceleration: Vec<f64>,
+    /// Suspension travel x1 − x2 (m).
+    pub suspension_travel: Vec<f64>,
+    /// Tyre deflection x1 − x0 (m).
+    pub tyre_deflection: Vec<f64>,
+    /// Tyre load ratio (1).
+    pub tyre_load_ratio: Vec<f64>,
+    /// Actuator (or controllable damper) force (N).
+    pub actuator_force: Vec<f64>,
+    /// Relative velocity x4 − x3 (m/s).
+    pub relative_velocity: Vec<f64>,
+}
+
+impl SimulatedSignals {
+    /// Borrowed view for [`metrics_from_signals`].
+    pub fn view(&self) -> RideSignals<'_> {
+        RideSignals {
+            time_step_s: self.time_step_s,
+            body_acceleration: &self.body_acceleration,
+            suspension_travel: &self.suspension_travel,
+            tyre_deflection: &self.tyre_deflection,
+            tyre_load_ratio: &self.tyre_load_ratio,
+            actuator_force: &self.actuator_force,
+            relative_velocity: &self.relative_velocity,
+        }
+    }
+}
+
+/// The signals of a linear loop on a sampled road (exact discretisation, the road linear
+/// between samples), from rest on the road's initial height.
+pub fn linear_signals(
+    closed_loop: &LinearClosedLoop,
+    road: &RoadSeries,
+) -> Result<SimulatedSignals, AnalysisError> {
+    let outputs = [
+        Output::BodyAcceleration,
+        Output::SuspensionTravel,
+        Output::TyreDeflection,
+        Output::TyreLoadRatio,
+        Output::ActuatorForce,
+        Output::RelativeVelocity,
+    ];
+    let r = time_response(
+        closed_loop,
+        &RoadInput::Sampled {
+            displacement_m: &road.displacement_m,
+            interpolation: Interpolation::Linear,
+        },
+        road.time_step_s,
+        0.0,
+        None,
+        &outputs,
+    )?;
+    let mut v = r.values.into_iter();
+    let mut next = || v.next().unwrap_or_default();
+    Ok(SimulatedSignals {
+        time_step_s: road.time_step_s,
+        body_acceleration: next(),
+        suspension_travel: next(),
+        tyre_deflection: next(),
+        tyre_load_ratio: next(),
+        actuator_force: next(),
+        relative_velocity: next(),
+    })
+}
+
+/// The signals of a semi-active law on a sampled road (fixed-step RK4, two substeps per
+/// sample, the road linear between samples), from rest on the road's initial height.
+pub fn semi_active_signals(
+    study: &Study,
+    law: &SemiActiveSkyhook,
+    road: &RoadSeries,
+    integrator: Integrator,
+) -> Result<SimulatedSignals, AnalysisError> {
+    let v = &study.vehicle;
+    let x0 = road.displacement_m.first().copied().unwrap_or(0.0);
+    let r = simulate_semi_active(
+        v,
+        law,
+        &SampledRoad {
+            time_step_s: road.time_step_s,
+            displacement_m: &road.displacement_m,
+            interpolation: RoadInterpolation::Linear,
+        },
+        integrator,
+        [x0, x0, 0.0, 0.0],
+    )?;
+    let load = -v.tyre_stiffness / (STANDARD_GRAVITY * (v.axle_mass + v.body_mass));
+    let n = r.time_s.len();
+    let tyre: Vec<f64> = (0..n)
+        .map(|k| r.axle_displacement_m[k] - road.displacement_m[k])
+        .collect();
+    Ok(SimulatedSignals {
+        time_step_s: road.time_step_s,
+        body_acceleration: r.body_acceleration_m_per_s2.clone(),
+        suspension_travel: (0..n)
+            .map(|k| r.axle_displacement_m[k] - r.body_displacement_m[k])
+            .collect(),
+        tyre_load_ratio: tyre.iter().map(|d| load * d).collect(),
+        tyre_deflection: tyre,
+        actuator_force: r.damper_force_n.clone(),
+        relative_velocity: (0..n)
+            .map(|k| r.body_velocity_m_per_s[k] - r.axle_velocity_m_per_s[k])
+            .collect(),
+    })
+}
+
+/// The default integrator of the semi-active simulations: classical RK4 with two
+/// substeps per road sample (at 1 kHz the fastest mode, ≈ 120 rad/s, has h|λ| ≈ 0.06).
+pub const SEMI_ACTIVE_INTEGRATOR: Integrator = Integrator::FixedStep {
+    substeps_per_sample: 2,
+};
+
+/// Metrics of every controller in `controllers` on the road of `settings`.
+pub fn compare(
+    study: &Study,
+    report: &DesignReport,
+    controllers: &[Controller],
+    settings: &ComparisonSettings,
+) -> Result<Vec<ComparisonRow>, AnalysisError> {
+    settings.simulation.validate()?;
+    let q = settings.road.velocity_intensity(settings.speed_m_per_s)?;
+    let sim = &settings.simulation;
+    let needs_road = settings.simulate_linear || controllers.iter().any(|c| c.is_nonlinear());
+    let road = if needs_road {
+        Some(white_velocity_road(
+            q,
+            &SynthesisSettings {
+                speed_m_per_s: settings.speed_m_per_s,
+                duration_s: sim.duration_s + sim.warm_up_s,
+                time_step_s: sim.time_step_s,
+                seed: sim.seed,
+            },
+        )?)
+    } else {
+        None
+    };
+    let warm_up = (sim.warm_up_s / sim.time_step_s).round() as usize;
+    let simulated = MetricsSource::Simulated {
+        duration_s: sim.duration_s,
+        seed: sim.seed,
+    };
+    let mut rows = Vec::with_capacity(controllers.len());
+    for &controller in controllers {
+        let (metrics, source) = match (semi_active_law(controller, study), &road) {
+            (Some(law), Some(road)) => {
+                let s = semi_active_signals(study, &law, road, SEMI_ACTIVE_INTEGRATOR)?;
+                (metrics_from_signals(&s.view(), warm_up)?, simulated)
+            }
+            _ => {
+                let l = linear_closed_loop(controller, study, report)?;
+                match (&road, settings.simulate_linear) {
+                    (Some(road), true) => {
+                        let s = linear_signals(&l, road)?;
+                        (metrics_from_signals(&s.view(), warm_up)?, simulated)
+                    }
+                    _ => (stochastic_metrics(&l, q)?, MetricsSource::Exact),
+                }
+            }
+        };
+        rows.push(ComparisonRow {
+            controller,
+            metrics,
+            source,
+        });
+    }
+    Ok(rows)
+}

@@ -1,0 +1,135 @@
+//! The comparison table, and the agreement of simulated road metrics with the exact ones
+//! within their statistical error.
+
+use suspension::analysis::compare::{
+    compare, linear_signals, semi_active_law, semi_active_signals, ComparisonSettings,
+    MetricsSource, SimulationSettings, SEMI_ACTIVE_INTEGRATOR,
+};
+use suspension::analysis::stochastic::{metrics_from_signals, stochastic_metrics};
+use suspension::analysis::{linear_closed_loop, Controller};
+use suspension::comfort::{weight_series, Weighting};
+use suspension::lqr::design;
+use suspension::params::Study;
+use suspension::road::{white_velocity_road, IsoRoad, RoadClass, SynthesisSettings};
+
+/// Mean of x² over the record and the standard error of that mean by batch means
+/// (20 batches, each much longer than the ≈ 1 s correlation time of the responses).
+fn mean_square_with_error(x: &[f64]) -> (f64, f64) {
+    let batches = 20;
+    let len = x.len() / batches;
+    let means: Vec<f64> = (0..batches)
+        .map(|b| x[b * len..(b + 1) * len].iter().map(|v| v * v).sum::<f64>() / len as f64)
+        .collect();
+    let m = means.iter().sum::<f64>() / batches as f64;
+    let var = means.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (batches - 1) as f64;
+    (m, (var / batches as f64).sqrt())
+}
+
+#[test]
+fn simulated_road_metrics_agree_with_the_exact_ones() {
+    // A 400 s seeded white-velocity road (ISO class C at 20 m/s); the estimate of each
+    // mean square must be within 4 standard errors (batch means) of the exact value, plus
+    // 1 % for the sampled road: a velocity held over 1 ms has the spectrum q sinc²(ωh/2),
+    // which differs from white by < 1 % below 50 Hz where these outputs have their power.
+    let study = Study::THESIS_RIG;
+    let report = design(&study).unwrap();
+    let road = IsoRoad::from_class(RoadClass::C);
+    let q = road.velocity_intensity(20.0).unwrap();
+    let series = white_velocity_road(
+        q,
+        &SynthesisSettings { speed_m_per_s: 20.0, duration_s: 405.0, time_step_s: 1e-3, seed: 7 },
+    )
+    .unwrap();
+    let warm_up = 5000;
+    for c in [Controller::Optimal, Controller::FrequencyShaped, Controller::Passive, Controller::Skyhook] {
+        let l = linear_closed_loop(c, &study, &report).unwrap();
+        let exact = stochastic_metrics(&l, q).unwrap();
+        let s = linear_signals(&l, &series).unwrap();
+        let weighted = weight_series(Weighting::Wk, &s.body_acceleration, 1e-3).unwrap();
+        for (name, signal, rms) in [
+            ("body acceleration", &s.body_acceleration, exact.body_acceleration_rms),
+            ("weighted acceleration", &weighted, exact.weighted_acceleration_rms),
+            ("travel", &s.suspension_travel, exact.suspension_travel_rms),
+            ("tyre deflection", &s.tyre_deflection, exact.tyre_deflection_rms),
+        ] {
+            let (ms, se) = mean_square_with_error(&signal[warm_up..]);
+            let e = rms * rms;
+            assert!(
+                (ms - e).abs() <= 4.0 * se + 0.01 * e,
+                "{c} {name}: simulated {ms:e} ± {se:e}, exact {e:e}"
+            );
+        }
+        let m = metrics_from_signals(&s.view(), warm_up).unwrap();
+        assert!(m.vibration_dose_value.unwrap() > 0.0);
+    }
+}
+
+#[test]
+fn a_semi_active_damper_with_fixed_damping_is_the_passive_car() {
+    // With c_min = c_max = cs the semi-active law is the passive damper, so its simulated
+    // metrics estimate the passive car's exact ones (same statistical bound as above).
+    let mut study = Study::THESIS_RIG;
+    study.baselines.semi_active_min_damping = study.baselines.passive_damping;
+    study.baselines.semi_active_max_damping = study.baselines.passive_damping;
+    let report = design(&study).unwrap();
+    let road = IsoRoad::from_class(RoadClass::B);
+    let q = road.velocity_intensity(25.0).unwrap();
+    let series = white_velocity_road(
+        q,
+        &SynthesisSettings { speed_m_per_s: 25.0, duration_s: 405.0, time_step_s: 1e-3, seed: 11 },
+    )
+    .unwrap();
+    let passive = linear_closed_loop(Controller::Passive, &study, &report).unwrap();
+    let exact = stochastic_metrics(&passive, q).unwrap();
+    let law = semi_active_law(Controller::SemiActiveSkyhook, &study).unwrap();
+    let s = semi_active_signals(&study, &law, &series, SEMI_ACTIVE_INTEGRATOR).unwrap();
+    for (name, signal, rms) in [
+        ("body acceleration", &s.body_acceleration, exact.body_acceleration_rms),
+        ("travel", &s.suspension_travel, exact.suspension_travel_rms),
+        ("tyre deflection", &s.tyre_deflection, exact.tyre_deflection_rms),
+    ] {
+        let (ms, se) = mean_square_with_error(&signal[5000..]);
+        let e = rms * rms;
+        assert!((ms - e).abs() <= 4.0 * se + 0.01 * e, "{name}: {ms:e} ± {se:e} vs {e:e}");
+    }
+    // The linear simulation of the passive car on the same road gives the same samples
+    // up to the integrator's error (RK4, 2 substeps per ms: ~1e−6 relative).
+    let lin = linear_signals(&passive, &series).unwrap();
+    let scale = lin.suspension_travel.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    for (a, b) in lin.suspension_travel.iter().zip(&s.suspension_travel) {
+        assert!((a - b).abs() <= 1e-5 * scale);
+    }
+}
+
+#[test]
+fn compare_gives_one_row_per_controller() {
+    let study = Study::THESIS_RIG;
+    let report = design(&study).unwrap();
+    let settings = ComparisonSettings {
+        road: IsoRoad::from_class(RoadClass::C),
+        speed_m_per_s: 20.0,
+        simulation: SimulationSettings { duration_s: 30.0, ..SimulationSettings::DEFAULT },
+        simulate_linear: false,
+    };
+    let rows = compare(&study, &report, &Controller::ALL, &settings).unwrap();
+    assert_eq!(rows.len(), Controller::ALL.len());
+    for r in &rows {
+        assert_eq!(r.source == MetricsSource::Exact, !r.controller.is_nonlinear(), "{}", r.controller);
+        let m = &r.metrics;
+        for v in [m.body_acceleration_rms, m.weighted_acceleration_rms, m.suspension_travel_rms, m.tyre_deflection_rms, m.tyre_load_ratio_rms] {
+            assert!(v.is_finite() && v > 0.0, "{}", r.controller);
+        }
+        assert!(!m.comfort.is_empty());
+        // Semi-active dampers can only dissipate.
+        if r.controller.is_nonlinear() {
+            assert!(m.power_mean <= 0.0);
+        }
+    }
+    // The optimal laws agree: five-signal is the optimal law rewritten.
+    let a = &rows[0].metrics;
+    let b = &rows[2].metrics;
+    assert!((a.weighted_acceleration_rms / b.weighted_acceleration_rms - 1.0).abs() < 1e-9);
+    // Bad speed is an error.
+    let bad = ComparisonSettings { speed_m_per_s: -1.0, ..settings };
+    assert!(compare(&study, &report, &Controller::ALL, &bad).is_err());
+}
