@@ -37,20 +37,42 @@ fn simulated_road_metrics_agree_with_the_exact_ones() {
     let q = road.velocity_intensity(20.0).unwrap();
     let series = white_velocity_road(
         q,
-        &SynthesisSettings { speed_m_per_s: 20.0, duration_s: 405.0, time_step_s: 1e-3, seed: 7 },
+        &SynthesisSettings {
+            speed_m_per_s: 20.0,
+            duration_s: 405.0,
+            time_step_s: 1e-3,
+            seed: 7,
+        },
     )
     .unwrap();
     let warm_up = 5000;
-    for c in [Controller::Optimal, Controller::FrequencyShaped, Controller::Passive, Controller::Skyhook] {
+    for c in [
+        Controller::Optimal,
+        Controller::FrequencyShaped,
+        Controller::Passive,
+        Controller::Skyhook,
+    ] {
         let l = linear_closed_loop(c, &study, &report).unwrap();
         let exact = stochastic_metrics(&l, q).unwrap();
         let s = linear_signals(&l, &series).unwrap();
         let weighted = weight_series(Weighting::Wk, &s.body_acceleration, 1e-3).unwrap();
         for (name, signal, rms) in [
-            ("body acceleration", &s.body_acceleration, exact.body_acceleration_rms),
-            ("weighted acceleration", &weighted, exact.weighted_acceleration_rms),
+            (
+                "body acceleration",
+                &s.body_acceleration,
+                exact.body_acceleration_rms,
+            ),
+            (
+                "weighted acceleration",
+                &weighted,
+                exact.weighted_acceleration_rms,
+            ),
             ("travel", &s.suspension_travel, exact.suspension_travel_rms),
-            ("tyre deflection", &s.tyre_deflection, exact.tyre_deflection_rms),
+            (
+                "tyre deflection",
+                &s.tyre_deflection,
+                exact.tyre_deflection_rms,
+            ),
         ] {
             let (ms, se) = mean_square_with_error(&signal[warm_up..]);
             let e = rms * rms;
@@ -76,7 +98,12 @@ fn a_semi_active_damper_with_fixed_damping_is_the_passive_car() {
     let q = road.velocity_intensity(25.0).unwrap();
     let series = white_velocity_road(
         q,
-        &SynthesisSettings { speed_m_per_s: 25.0, duration_s: 405.0, time_step_s: 1e-3, seed: 11 },
+        &SynthesisSettings {
+            speed_m_per_s: 25.0,
+            duration_s: 405.0,
+            time_step_s: 1e-3,
+            seed: 11,
+        },
     )
     .unwrap();
     let passive = linear_closed_loop(Controller::Passive, &study, &report).unwrap();
@@ -84,18 +111,32 @@ fn a_semi_active_damper_with_fixed_damping_is_the_passive_car() {
     let law = semi_active_law(Controller::SemiActiveSkyhook, &study).unwrap();
     let s = semi_active_signals(&study, &law, &series, SEMI_ACTIVE_INTEGRATOR).unwrap();
     for (name, signal, rms) in [
-        ("body acceleration", &s.body_acceleration, exact.body_acceleration_rms),
+        (
+            "body acceleration",
+            &s.body_acceleration,
+            exact.body_acceleration_rms,
+        ),
         ("travel", &s.suspension_travel, exact.suspension_travel_rms),
-        ("tyre deflection", &s.tyre_deflection, exact.tyre_deflection_rms),
+        (
+            "tyre deflection",
+            &s.tyre_deflection,
+            exact.tyre_deflection_rms,
+        ),
     ] {
         let (ms, se) = mean_square_with_error(&signal[5000..]);
         let e = rms * rms;
-        assert!((ms - e).abs() <= 4.0 * se + 0.01 * e, "{name}: {ms:e} ± {se:e} vs {e:e}");
+        assert!(
+            (ms - e).abs() <= 4.0 * se + 0.01 * e,
+            "{name}: {ms:e} ± {se:e} vs {e:e}"
+        );
     }
     // The linear simulation of the passive car on the same road gives the same samples
     // up to the integrator's error (RK4, 2 substeps per ms: ~1e−6 relative).
     let lin = linear_signals(&passive, &series).unwrap();
-    let scale = lin.suspension_travel.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let scale = lin
+        .suspension_travel
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
     for (a, b) in lin.suspension_travel.iter().zip(&s.suspension_travel) {
         assert!((a - b).abs() <= 1e-5 * scale);
     }
@@ -108,15 +149,29 @@ fn compare_gives_one_row_per_controller() {
     let settings = ComparisonSettings {
         road: IsoRoad::from_class(RoadClass::C),
         speed_m_per_s: 20.0,
-        simulation: SimulationSettings { duration_s: 30.0, ..SimulationSettings::DEFAULT },
+        simulation: SimulationSettings {
+            duration_s: 30.0,
+            ..SimulationSettings::DEFAULT
+        },
         simulate_linear: false,
     };
     let rows = compare(&study, &report, &Controller::ALL, &settings).unwrap();
     assert_eq!(rows.len(), Controller::ALL.len());
     for r in &rows {
-        assert_eq!(r.source == MetricsSource::Exact, !r.controller.is_nonlinear(), "{}", r.controller);
+        assert_eq!(
+            r.source == MetricsSource::Exact,
+            !r.controller.is_nonlinear(),
+            "{}",
+            r.controller
+        );
         let m = &r.metrics;
-        for v in [m.body_acceleration_rms, m.weighted_acceleration_rms, m.suspension_travel_rms, m.tyre_deflection_rms, m.tyre_load_ratio_rms] {
+        for v in [
+            m.body_acceleration_rms,
+            m.weighted_acceleration_rms,
+            m.suspension_travel_rms,
+            m.tyre_deflection_rms,
+            m.tyre_load_ratio_rms,
+        ] {
             assert!(v.is_finite() && v > 0.0, "{}", r.controller);
         }
         assert!(!m.comfort.is_empty());
@@ -130,6 +185,9 @@ fn compare_gives_one_row_per_controller() {
     let b = &rows[2].metrics;
     assert!((a.weighted_acceleration_rms / b.weighted_acceleration_rms - 1.0).abs() < 1e-9);
     // Bad speed is an error.
-    let bad = ComparisonSettings { speed_m_per_s: -1.0, ..settings };
+    let bad = ComparisonSettings {
+        speed_m_per_s: -1.0,
+        ..settings
+    };
     assert!(compare(&study, &report, &Controller::ALL, &bad).is_err());
 }

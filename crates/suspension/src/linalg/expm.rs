@@ -62,7 +62,7 @@ pub struct Discretisation {
     pub transition: DMatrix<f64>,
     /// Zero-order-hold input matrix Γ0.
     pub hold_input: DMatrix<f64>,
-    /// First-order-hold correction Γ1 (multiplies u[k+1] − u[k]).
+    /// First-order-hold correction Γ1 (multiplies `u[k+1] − u[k]`).
     pub ramp_input: DMatrix<f64>,
 }
 
