@@ -9,12 +9,18 @@
 //! is stated in the name or the doc comment. Errors are typed and carry the offending
 //! value with its unit.
 
+pub mod analysis;
+pub mod baseline;
 pub mod carex;
+pub mod comfort;
 pub mod linalg;
 pub mod lqr;
+pub mod ode;
 pub mod params;
 pub mod quarter_car;
+pub mod random;
 pub mod riccati;
+pub mod road;
 
 pub use nalgebra;
 pub use nalgebra::{Complex, DMatrix, DVector};

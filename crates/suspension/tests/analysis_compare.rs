@@ -191,3 +191,48 @@ fn compare_gives_one_row_per_controller() {
     };
     assert!(compare(&study, &report, &Controller::ALL, &bad).is_err());
 }
+
+#[test]
+fn streamed_semi_active_metrics_equal_the_stored_record_route() {
+    // Same simulation, reduced on the fly or from the stored signals: the sums are taken
+    // in the same order, so the results agree to rounding.
+    use suspension::analysis::compare::semi_active_metrics;
+    let study = Study::THESIS_RIG;
+    let q = IsoRoad::from_class(RoadClass::D)
+        .velocity_intensity(15.0)
+        .unwrap();
+    let series = white_velocity_road(
+        q,
+        &SynthesisSettings {
+            speed_m_per_s: 15.0,
+            duration_s: 30.0,
+            time_step_s: 1e-3,
+            seed: 3,
+        },
+    )
+    .unwrap();
+    for c in [Controller::SemiActiveSkyhook, Controller::SemiActiveClipped] {
+        let law = semi_active_law(c, &study).unwrap();
+        let streamed =
+            semi_active_metrics(&study, &law, &series, SEMI_ACTIVE_INTEGRATOR, 2000).unwrap();
+        let s = semi_active_signals(&study, &law, &series, SEMI_ACTIVE_INTEGRATOR).unwrap();
+        let stored = metrics_from_signals(&s.view(), 2000).unwrap();
+        let pairs = [
+            (streamed.body_acceleration_rms, stored.body_acceleration_rms),
+            (
+                streamed.weighted_acceleration_rms,
+                stored.weighted_acceleration_rms,
+            ),
+            (streamed.suspension_travel_rms, stored.suspension_travel_rms),
+            (streamed.tyre_load_ratio_rms, stored.tyre_load_ratio_rms),
+            (streamed.power_mean, stored.power_mean),
+            (
+                streamed.vibration_dose_value.unwrap(),
+                stored.vibration_dose_value.unwrap(),
+            ),
+        ];
+        for (a, b) in pairs {
+            assert!((a - b).abs() <= 1e-12 * b.abs(), "{c}: {a} vs {b}");
+        }
+    }
+}

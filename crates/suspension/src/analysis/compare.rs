@@ -7,12 +7,14 @@
 //! the seed, and the vibration dose value of the record.
 
 use super::closed_loop::{Controller, LinearClosedLoop, Output};
-use super::stochastic::{metrics_from_signals, stochastic_metrics, RideMetrics, RideSignals};
+use super::stochastic::{
+    metrics_from_signals, stochastic_metrics, RideAccumulator, RideMetrics, RideSample, RideSignals,
+};
 use super::time::{time_response, Interpolation, RoadInput};
 use super::{linear_closed_loop, AnalysisError, STANDARD_GRAVITY};
 use crate::baseline::semi_active::{
-    simulate_semi_active, Integrator, RoadInterpolation, SampledRoad, SemiActiveKind,
-    SemiActiveSkyhook,
+    simulate_semi_active, simulate_semi_active_each, Integrator, RoadInterpolation, SampledRoad,
+    SemiActiveKind, SemiActiveSkyhook,
 };
 use crate::lqr::DesignReport;
 use crate::params::{ParameterError, Study};
@@ -239,6 +241,44 @@ pub fn semi_active_signals(
     })
 }
 
+/// The ride metrics of a semi-active law on a sampled road, reduced while it is simulated
+/// (the same model and integrator as [`semi_active_signals`], without storing the record).
+pub fn semi_active_metrics(
+    study: &Study,
+    law: &SemiActiveSkyhook,
+    road: &RoadSeries,
+    integrator: Integrator,
+    warm_up: usize,
+) -> Result<RideMetrics, AnalysisError> {
+    let v = &study.vehicle;
+    let load = -v.tyre_stiffness / (STANDARD_GRAVITY * (v.axle_mass + v.body_mass));
+    let x0 = road.displacement_m.first().copied().unwrap_or(0.0);
+    let mut acc = RideAccumulator::new(road.time_step_s, warm_up)?;
+    simulate_semi_active_each(
+        v,
+        law,
+        &SampledRoad {
+            time_step_s: road.time_step_s,
+            displacement_m: &road.displacement_m,
+            interpolation: RoadInterpolation::Linear,
+        },
+        integrator,
+        [x0, x0, 0.0, 0.0],
+        |s| {
+            let tyre = s.axle_displacement_m - s.road_displacement_m;
+            acc.push(&RideSample {
+                body_acceleration: s.body_acceleration_m_per_s2,
+                suspension_travel: s.axle_displacement_m - s.body_displacement_m,
+                tyre_deflection: tyre,
+                tyre_load_ratio: load * tyre,
+                actuator_force: s.damper_force_n,
+                relative_velocity: s.body_velocity_m_per_s - s.axle_velocity_m_per_s,
+            })
+        },
+    )?;
+    acc.finish()
+}
+
 /// The default integrator of the semi-active simulations: classical RK4 with two
 /// substeps per road sample (at 1 kHz the fastest mode, ≈ 120 rad/s, has h|λ| ≈ 0.06).
 pub const SEMI_ACTIVE_INTEGRATOR: Integrator = Integrator::FixedStep {
@@ -277,10 +317,10 @@ pub fn compare(
     let mut rows = Vec::with_capacity(controllers.len());
     for &controller in controllers {
         let (metrics, source) = match (semi_active_law(controller, study), &road) {
-            (Some(law), Some(road)) => {
-                let s = semi_active_signals(study, &law, road, SEMI_ACTIVE_INTEGRATOR)?;
-                (metrics_from_signals(&s.view(), warm_up)?, simulated)
-            }
+            (Some(law), Some(road)) => (
+                semi_active_metrics(study, &law, road, SEMI_ACTIVE_INTEGRATOR, warm_up)?,
+                simulated,
+            ),
             _ => {
                 let l = linear_closed_loop(controller, study, report)?;
                 match (&road, settings.simulate_linear) {

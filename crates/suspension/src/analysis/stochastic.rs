@@ -223,6 +223,118 @@ pub struct RideSignals<'a> {
     pub relative_velocity: &'a [f64],
 }
 
+/// One sample of the signals the ride metrics are computed from (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RideSample {
+    /// Body acceleration (m/s²).
+    pub body_acceleration: f64,
+    /// Suspension travel x1 − x2 (m).
+    pub suspension_travel: f64,
+    /// Tyre deflection x1 − x0 (m).
+    pub tyre_deflection: f64,
+    /// Tyre load ratio (1).
+    pub tyre_load_ratio: f64,
+    /// Actuator force (N).
+    pub actuator_force: f64,
+    /// Relative velocity x4 − x3 (m/s).
+    pub relative_velocity: f64,
+}
+
+/// Ride metrics of a simulated record, accumulated sample by sample so that a long
+/// record need not be stored. The Wk filter runs over every sample from rest; the
+/// averages (and the VDV) leave out the first `warm_up` samples (the start transient).
+#[derive(Debug, Clone)]
+pub struct RideAccumulator {
+    time_step_s: f64,
+    warm_up: usize,
+    seen: usize,
+    weighting: comfort::WeightingStepper,
+    sums: [f64; 6],
+    power: f64,
+    power_abs: f64,
+    fourth: f64,
+}
+
+impl RideAccumulator {
+    /// An accumulator for samples every `time_step_s` (s), skipping `warm_up` samples.
+    pub fn new(time_step_s: f64, warm_up: usize) -> Result<Self, AnalysisError> {
+        Ok(Self {
+            time_step_s,
+            warm_up,
+            seen: 0,
+            weighting: comfort::WeightingStepper::new(Weighting::Wk, time_step_s)?,
+            sums: [0.0; 6],
+            power: 0.0,
+            power_abs: 0.0,
+            fourth: 0.0,
+        })
+    }
+
+    /// Add the next sample.
+    pub fn push(&mut self, s: &RideSample) {
+        let a_w = if self.seen == 0 {
+            self.weighting.start(s.body_acceleration)
+        } else {
+            self.weighting.step(s.body_acceleration)
+        };
+        self.seen += 1;
+        if self.seen <= self.warm_up {
+            return;
+        }
+        let values = [
+            s.body_acceleration,
+            a_w,
+            s.suspension_travel,
+            s.tyre_deflection,
+            s.tyre_load_ratio,
+            s.actuator_force,
+        ];
+        for (sum, v) in self.sums.iter_mut().zip(values) {
+            *sum += v * v;
+        }
+        let p = s.actuator_force * s.relative_velocity;
+        self.power += p;
+        self.power_abs += p.abs();
+        self.fourth += (a_w * a_w) * (a_w * a_w);
+    }
+
+    /// The metrics of the samples after the warm-up.
+    pub fn finish(&self) -> Result<RideMetrics, AnalysisError> {
+        let kept = self.seen.saturating_sub(self.warm_up);
+        if kept == 0 {
+            return Err(AnalysisError::NonFinite {
+                what: format!(
+                    "the simulated metrics (the warm-up of {} samples leaves none of {})",
+                    self.warm_up, self.seen
+                ),
+            });
+        }
+        let count = kept as f64;
+        let rms = |i: usize| (self.sums[i] / count).sqrt();
+        let a_w = rms(1);
+        let metrics = RideMetrics {
+            body_acceleration_rms: rms(0),
+            weighted_acceleration_rms: a_w,
+            comfort: comfort::comfort_label(a_w).unwrap_or_default(),
+            suspension_travel_rms: rms(2),
+            tyre_deflection_rms: rms(3),
+            tyre_load_ratio_rms: rms(4),
+            force_rms: rms(5),
+            power_mean: self.power / count,
+            power_abs_mean: self.power_abs / count,
+            // VDV = (Δt Σ a_w⁴)^{1/4}, rectangle rule (ISO 2631-1 6.3.2).
+            vibration_dose_value: Some((self.time_step_s * self.fourth).sqrt().sqrt()),
+        };
+        check_metrics(&metrics)?;
+        if !metrics.vibration_dose_value.is_some_and(f64::is_finite) {
+            return Err(AnalysisError::NonFinite {
+                what: "the vibration dose value".into(),
+            });
+        }
+        Ok(metrics)
+    }
+}
+
 /// The ride metrics estimated from simulated signals, discarding the first `warm_up`
 /// samples (the start transient) from the averages; the Wk filter runs over the whole
 /// record. Also gives the vibration dose value of the kept part.
@@ -238,47 +350,21 @@ pub fn metrics_from_signals(
         signals.actuator_force,
         signals.relative_velocity,
     ];
-    if all.iter().any(|s| s.len() != len) || warm_up >= len {
+    if all.iter().any(|s| s.len() != len) {
         return Err(AnalysisError::NonFinite {
-            what: format!(
-                "the signals (lengths differ or the warm-up of {warm_up} samples leaves none of {len})"
-            ),
+            what: "the signals (their lengths differ)".into(),
         });
     }
-    let weighted = comfort::weight_series(
-        Weighting::Wk,
-        signals.body_acceleration,
-        signals.time_step_s,
-    )?;
-    let kept = |s: &'_ [f64]| -> Vec<f64> { s[warm_up..].to_vec() };
-    let rms = |s: &[f64]| {
-        let k = &s[warm_up..];
-        (k.iter().map(|v| v * v).sum::<f64>() / k.len() as f64).sqrt()
-    };
-    let force = &signals.actuator_force[warm_up..];
-    let vel = &signals.relative_velocity[warm_up..];
-    let count = force.len() as f64;
-    let power_mean = force.iter().zip(vel).map(|(f, v)| f * v).sum::<f64>() / count;
-    let power_abs_mean = force
-        .iter()
-        .zip(vel)
-        .map(|(f, v)| (f * v).abs())
-        .sum::<f64>()
-        / count;
-    let weighted_kept = kept(&weighted);
-    let a_w = rms(&weighted);
-    let metrics = RideMetrics {
-        body_acceleration_rms: rms(signals.body_acceleration),
-        weighted_acceleration_rms: a_w,
-        comfort: comfort::comfort_label(a_w).unwrap_or_default(),
-        suspension_travel_rms: rms(signals.suspension_travel),
-        tyre_deflection_rms: rms(signals.tyre_deflection),
-        tyre_load_ratio_rms: rms(signals.tyre_load_ratio),
-        force_rms: rms(signals.actuator_force),
-        power_mean,
-        power_abs_mean,
-        vibration_dose_value: Some(comfort::vdv(&weighted_kept, signals.time_step_s)?),
-    };
-    check_metrics(&metrics)?;
-    Ok(metrics)
+    let mut acc = RideAccumulator::new(signals.time_step_s, warm_up)?;
+    for k in 0..len {
+        acc.push(&RideSample {
+            body_acceleration: signals.body_acceleration[k],
+            suspension_travel: signals.suspension_travel[k],
+            tyre_deflection: signals.tyre_deflection[k],
+            tyre_load_ratio: signals.tyre_load_ratio[k],
+            actuator_force: signals.actuator_force[k],
+            relative_velocity: signals.relative_velocity[k],
+        });
+    }
+    acc.finish()
 }

@@ -420,6 +420,26 @@ pub fn simulate_semi_active(
     integrator: Integrator,
     initial_state: [f64; 4],
 ) -> Result<SemiActiveResponse, SimulationError> {
+    let mut response = SemiActiveResponse::with_capacity(road.displacement_m.len());
+    response.statistics =
+        simulate_semi_active_each(vehicle, law, road, integrator, initial_state, |s| {
+            response.push(s)
+        })?;
+    Ok(response)
+}
+
+/// [`simulate_semi_active`] without storing the response: `on_sample` receives every
+/// sample in time order (each finite), for callers that reduce the response on the fly
+/// (a long random-road run). Returns the integrator's statistics; same errors.
+pub fn simulate_semi_active_each<F: FnMut(&SemiActiveSample)>(
+    vehicle: &QuarterCar,
+    law: &SemiActiveSkyhook,
+    road: &SampledRoad,
+    integrator: Integrator,
+    initial_state: [f64; 4],
+    mut on_sample: F,
+) -> Result<IntegrationStatistics, SimulationError> {
+    let sink = &mut on_sample;
     vehicle.validate("vehicle")?;
     law.validate("semi_active")?;
     require_positive("road.time_step", road.time_step_s, "s")?;
@@ -479,25 +499,29 @@ pub fn simulate_semi_active(
             }
             let step_s = road.time_step_s / substeps_per_sample as f64;
             let mut stepper = FixedStepRk4::new(4, step_s)?;
-            run(&mut stepper, &mut model, initial_state)
+            if law.update == SwitchingUpdate::EverySample {
+                // The same RK4 steps as the generic stepper, on fixed-size arrays.
+                return run_rk4_held(&model, substeps_per_sample, initial_state, sink);
+            }
+            run(&mut stepper, &mut model, initial_state, sink)
         }
         Integrator::Adaptive(options) => {
             let mut stepper = DormandPrince::new(4, options)?;
-            run(&mut stepper, &mut model, initial_state)
+            run(&mut stepper, &mut model, initial_state, sink)
         }
     }
 }
 
 /// The sample loop, for any stepper: at each sample record the response, set the
 /// segment and the held damping, restart, integrate to the next sample.
-fn run<St: Stepper>(
+fn run<St: Stepper, F: FnMut(&SemiActiveSample)>(
     stepper: &mut St,
     model: &mut SemiActiveModel,
     initial_state: [f64; 4],
-) -> Result<SemiActiveResponse, SimulationError> {
+    sink: &mut F,
+) -> Result<IntegrationStatistics, SimulationError> {
     let road = model.road;
     let samples = road.displacement_m.len();
-    let mut response = SemiActiveResponse::with_capacity(samples);
     stepper.reset(0.0, &initial_state)?;
     for k in 0..samples {
         let t_k = k as f64 * road.time_step_s;
@@ -513,7 +537,7 @@ fn run<St: Stepper>(
             }
         };
         let c = model.law.damping_n_s_per_m(x[2], x[3]);
-        record(&mut response, model, t_k, road.displacement_m[k], x, c)?;
+        record(sink, model, t_k, road.displacement_m[k], x, c)?;
         if k + 1 < samples {
             model.segment = k;
             model.held_damping_n_s_per_m = c;
@@ -521,13 +545,84 @@ fn run<St: Stepper>(
             stepper.integrate_to(model, (k + 1) as f64 * road.time_step_s)?;
         }
     }
-    response.statistics = stepper.statistics();
-    Ok(response)
+    Ok(stepper.statistics())
 }
 
-/// Append the outputs of one sample, refusing non-finite values.
-fn record(
-    response: &mut SemiActiveResponse,
+/// Fixed-step RK4 with the damping held over each sample interval: the steps of
+/// [`FixedStepRk4`] (equal substeps of Δt / substeps, classical RK4 tableau) written out
+/// on `[f64; 4]`, with the road linear (or held) over the interval, so that the hot loop
+/// has no dispatch, no slices and no per-step allocation. The generic path gives the
+/// same samples to rounding (tested).
+fn run_rk4_held<F: FnMut(&SemiActiveSample)>(
+    model: &SemiActiveModel,
+    substeps: usize,
+    initial_state: [f64; 4],
+    sink: &mut F,
+) -> Result<IntegrationStatistics, SimulationError> {
+    let road = model.road;
+    let samples = road.displacement_m.len();
+    let dt = road.time_step_s;
+    let h = dt / substeps as f64;
+    let (inv_m1, inv_m2) = (1.0 / model.axle_mass_kg, 1.0 / model.body_mass_kg);
+    let (ks, kt) = (
+        model.law.spring_stiffness_n_per_m,
+        model.tyre_stiffness_n_per_m,
+    );
+    let mut x = initial_state;
+    for k in 0..samples {
+        let t_k = k as f64 * dt;
+        let c = model.law.damping_n_s_per_m(x[2], x[3]);
+        record(sink, model, t_k, road.displacement_m[k], x, c)?;
+        if k + 1 == samples {
+            break;
+        }
+        let start = road.displacement_m[k];
+        let slope = match road.interpolation {
+            RoadInterpolation::Linear => (road.displacement_m[k + 1] - start) / dt,
+            RoadInterpolation::Hold => 0.0,
+        };
+        // τ is the time since the sample.
+        let f = |x: &[f64; 4], tau: f64| -> [f64; 4] {
+            let x0 = start + slope * tau;
+            let u = ks * (x[0] - x[1]) + c * (x[2] - x[3]);
+            [x[2], x[3], (kt * (x0 - x[0]) - u) * inv_m1, u * inv_m2]
+        };
+        let add = |x: &[f64; 4], a: f64, d: &[f64; 4]| {
+            [
+                x[0] + a * d[0],
+                x[1] + a * d[1],
+                x[2] + a * d[2],
+                x[3] + a * d[3],
+            ]
+        };
+        for i in 0..substeps {
+            let tau = i as f64 * h;
+            let k1 = f(&x, tau);
+            let k2 = f(&add(&x, 0.5 * h, &k1), tau + 0.5 * h);
+            let k3 = f(&add(&x, 0.5 * h, &k2), tau + 0.5 * h);
+            let k4 = f(&add(&x, h, &k3), tau + h);
+            for j in 0..4 {
+                x[j] += (h / 6.0) * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+            }
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(OdeError::NonFiniteState {
+                time_s: t_k,
+                step_s: h,
+            }
+            .into());
+        }
+    }
+    Ok(IntegrationStatistics {
+        accepted_steps: (samples - 1) * substeps,
+        rejected_steps: 0,
+        function_evaluations: 4 * (samples - 1) * substeps,
+    })
+}
+
+/// Hand the outputs of one sample to `sink`, refusing non-finite values.
+fn record<F: FnMut(&SemiActiveSample)>(
+    sink: &mut F,
     model: &SemiActiveModel,
     t_s: f64,
     road_m: f64,
@@ -554,15 +649,58 @@ fn record(
             value,
         });
     }
-    response.time_s.push(t_s);
-    response.road_displacement_m.push(road_m);
-    response.axle_displacement_m.push(x[0]);
-    response.body_displacement_m.push(x[1]);
-    response.axle_velocity_m_per_s.push(x[2]);
-    response.body_velocity_m_per_s.push(x[3]);
-    response.body_acceleration_m_per_s2.push(acceleration);
-    response.damper_force_n.push(damper_force);
-    response.total_force_n.push(total_force);
-    response.damping_n_s_per_m.push(damping);
+    sink(&SemiActiveSample {
+        time_s: t_s,
+        road_displacement_m: road_m,
+        axle_displacement_m: x[0],
+        body_displacement_m: x[1],
+        axle_velocity_m_per_s: x[2],
+        body_velocity_m_per_s: x[3],
+        body_acceleration_m_per_s2: acceleration,
+        damper_force_n: damper_force,
+        total_force_n: total_force,
+        damping_n_s_per_m: damping,
+    });
     Ok(())
+}
+
+/// The response at one road sample (the fields of [`SemiActiveResponse`], one value each).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SemiActiveSample {
+    /// t_k (s).
+    pub time_s: f64,
+    /// x0 (m).
+    pub road_displacement_m: f64,
+    /// x1 (m).
+    pub axle_displacement_m: f64,
+    /// x2 (m).
+    pub body_displacement_m: f64,
+    /// x3 (m/s).
+    pub axle_velocity_m_per_s: f64,
+    /// x4 (m/s).
+    pub body_velocity_m_per_s: f64,
+    /// x2'' (m/s²).
+    pub body_acceleration_m_per_s2: f64,
+    /// F_d = c (x3 − x4) (N).
+    pub damper_force_n: f64,
+    /// u = ks (x1 − x2) + F_d (N).
+    pub total_force_n: f64,
+    /// c (N·s/m).
+    pub damping_n_s_per_m: f64,
+}
+
+impl SemiActiveResponse {
+    fn push(&mut self, s: &SemiActiveSample) {
+        self.time_s.push(s.time_s);
+        self.road_displacement_m.push(s.road_displacement_m);
+        self.axle_displacement_m.push(s.axle_displacement_m);
+        self.body_displacement_m.push(s.body_displacement_m);
+        self.axle_velocity_m_per_s.push(s.axle_velocity_m_per_s);
+        self.body_velocity_m_per_s.push(s.body_velocity_m_per_s);
+        self.body_acceleration_m_per_s2
+            .push(s.body_acceleration_m_per_s2);
+        self.damper_force_n.push(s.damper_force_n);
+        self.total_force_n.push(s.total_force_n);
+        self.damping_n_s_per_m.push(s.damping_n_s_per_m);
+    }
 }

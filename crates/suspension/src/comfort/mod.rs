@@ -25,7 +25,7 @@ pub mod weighting;
 
 pub use metrics::{maximum_transient_vibration_value, rms, vdv, MTVV_INTEGRATION_TIME_S};
 pub use reaction::{comfort_label, comfort_reactions, ComfortReaction};
-pub use series::weight_series;
+pub use series::{weight_series, WeightingStepper};
 pub use weighting::{
     frequency_response, magnitude, weighted_rms_of_sine, UpwardStep, Weighting, WeightingFilter,
     WeightingParameters,

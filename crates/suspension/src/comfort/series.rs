@@ -63,48 +63,108 @@ pub fn weight_series(
     let Some(&first) = samples_m_per_s2.first() else {
         return Ok(Vec::new());
     };
-    let filter = weighting.state_space();
-    let disc = Discretisation::new(&filter.a, &filter.b, time_step_s).map_err(|reason| {
-        ComfortError::Discretisation {
-            time_step_s,
-            reason,
-        }
-    })?;
-    let n = filter.order();
-    // Row-major copies for a small allocation-free inner loop.
-    let phi: Vec<f64> = (0..n * n)
-        .map(|k| disc.transition[(k / n, k % n)])
-        .collect();
-    let gamma_now: Vec<f64> = (0..n)
-        .map(|i| disc.hold_input[(i, 0)] - disc.ramp_input[(i, 0)])
-        .collect();
-    let gamma_next: Vec<f64> = (0..n).map(|i| disc.ramp_input[(i, 0)]).collect();
-    let c: Vec<f64> = (0..n).map(|j| filter.c[(0, j)]).collect();
-    let d = filter.d;
-
+    let mut stepper = WeightingStepper::new(weighting, time_step_s)?;
     let mut out = Vec::with_capacity(samples_m_per_s2.len());
-    out.push(d * first);
-    let mut x = vec![0.0; n];
-    let mut x_next = vec![0.0; n];
-    for (k, pair) in samples_m_per_s2.windows(2).enumerate() {
-        let (u_now, u_next) = (pair[0], pair[1]);
-        for (i, xi) in x_next.iter_mut().enumerate() {
-            let row = &phi[i * n..(i + 1) * n];
-            let mut s = gamma_now[i] * u_now + gamma_next[i] * u_next;
-            for (p, xj) in row.iter().zip(&x) {
-                s += p * xj;
-            }
-            *xi = s;
-        }
-        std::mem::swap(&mut x, &mut x_next);
-        let y = c.iter().zip(&x).map(|(ci, xi)| ci * xi).sum::<f64>() + d * u_next;
-        if !(y.is_finite() && x.iter().all(|v| v.is_finite())) {
+    out.push(stepper.start(first));
+    for (k, &u_next) in samples_m_per_s2.iter().enumerate().skip(1) {
+        let y = stepper.step(u_next);
+        if !(y.is_finite() && stepper.state_is_finite()) {
             return Err(ComfortError::Overflow {
-                index: k + 1,
+                index: k,
                 input_m_per_s2: u_next,
             });
         }
         out.push(y);
     }
     Ok(out)
+}
+
+/// The weighting filter as a sample-by-sample recursion, for signals that are produced
+/// one sample at a time and need not be stored: the same exact first-order-hold step as
+/// [`weight_series`], which is built on it.
+#[derive(Debug, Clone)]
+pub struct WeightingStepper {
+    n: usize,
+    /// Φ, row-major.
+    phi: Vec<f64>,
+    gamma_now: Vec<f64>,
+    gamma_next: Vec<f64>,
+    c: Vec<f64>,
+    d: f64,
+    x: Vec<f64>,
+    x_next: Vec<f64>,
+    u_prev: f64,
+}
+
+impl WeightingStepper {
+    /// The recursion for `weighting` at time step `time_step_s` (s), at rest.
+    ///
+    /// # Errors
+    /// [`ComfortError::TimeStep`] for a Δt that is not finite and > 0;
+    /// [`ComfortError::Discretisation`] if the matrix exponential cannot be formed.
+    pub fn new(weighting: Weighting, time_step_s: f64) -> Result<Self, ComfortError> {
+        if !(time_step_s.is_finite() && time_step_s > 0.0) {
+            return Err(ComfortError::TimeStep {
+                value_s: time_step_s,
+            });
+        }
+        let filter = weighting.state_space();
+        let disc = Discretisation::new(&filter.a, &filter.b, time_step_s).map_err(|reason| {
+            ComfortError::Discretisation {
+                time_step_s,
+                reason,
+            }
+        })?;
+        let n = filter.order();
+        Ok(Self {
+            n,
+            phi: (0..n * n)
+                .map(|k| disc.transition[(k / n, k % n)])
+                .collect(),
+            gamma_now: (0..n)
+                .map(|i| disc.hold_input[(i, 0)] - disc.ramp_input[(i, 0)])
+                .collect(),
+            gamma_next: (0..n).map(|i| disc.ramp_input[(i, 0)]).collect(),
+            c: (0..n).map(|j| filter.c[(0, j)]).collect(),
+            d: filter.d,
+            x: vec![0.0; n],
+            x_next: vec![0.0; n],
+            u_prev: 0.0,
+        })
+    }
+
+    /// Restart at rest with the first sample `a0` (m/s²); returns a_w[0] = d a0 (m/s²).
+    pub fn start(&mut self, a0_m_per_s2: f64) -> f64 {
+        self.x.iter_mut().for_each(|v| *v = 0.0);
+        self.u_prev = a0_m_per_s2;
+        self.d * a0_m_per_s2
+    }
+
+    /// Advance by one sample to the input `a_next` (m/s²); returns a_w at that sample
+    /// (m/s²). Non-finite values propagate: check [`Self::state_is_finite`].
+    pub fn step(&mut self, a_next_m_per_s2: f64) -> f64 {
+        let n = self.n;
+        let u_now = self.u_prev;
+        for (i, xi) in self.x_next.iter_mut().enumerate() {
+            let row = &self.phi[i * n..(i + 1) * n];
+            let mut s = self.gamma_now[i] * u_now + self.gamma_next[i] * a_next_m_per_s2;
+            for (p, xj) in row.iter().zip(&self.x) {
+                s += p * xj;
+            }
+            *xi = s;
+        }
+        std::mem::swap(&mut self.x, &mut self.x_next);
+        self.u_prev = a_next_m_per_s2;
+        self.c
+            .iter()
+            .zip(&self.x)
+            .map(|(ci, xi)| ci * xi)
+            .sum::<f64>()
+            + self.d * a_next_m_per_s2
+    }
+
+    /// True while every filter state is finite.
+    pub fn state_is_finite(&self) -> bool {
+        self.x.iter().all(|v| v.is_finite())
+    }
 }
