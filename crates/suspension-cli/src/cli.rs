@@ -3,30 +3,53 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use suspension::analysis::compare::SimulationSettings;
 use suspension::riccati::CareOptions;
 
+/// The library's simulation defaults of `compare`.
+const SIMULATION: SimulationSettings = SimulationSettings::DEFAULT;
+
 const ABOUT: &str = "Active vehicle suspension with hydraulic control: LQR designs of the \
-quarter car and a Riccati (CARE) solver";
+quarter car, their frequency and step responses, ride comparisons on ISO 8608 roads, and a \
+Riccati (CARE) solver";
 
 const LONG_ABOUT: &str = "\
 Active vehicle suspension with hydraulic control: the LQR designs of the quarter car of the
 thesis \"A model analysis of an active vehicle suspension system using hydraulic control\",
-and a continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnostics.
+their analysis beside passive, skyhook, groundhook, hybrid and semi-active baselines, and a
+continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnostics.
 
-Every quantity is SI: masses in kg, stiffnesses in N/m, forces in N, poles in rad/s.
+  design    the LQR designs (gains, poles, performance index) beside the thesis's values
+  freq      frequency responses 20 log10 |Y/X0| (dB) to the road, with the invariant points
+  step      responses to a road step: time series and step characteristics
+  compare   RMS ride metrics of every controller on an ISO 8608 random road
+  road      a seeded ISO 8608 road profile as a time series, and its spectrum
+  riccati   solve any CARE given as JSON
+  config    the effective configuration, or the list of keys with their units
 
-Configuration (design, config): the preset `thesis-rig` sets every key; a TOML file given
-with --config overrides it key by key; each --set KEY=VALUE overrides both, in order.
-`suspension config --list` lists every key with its unit.
+Every quantity is SI: masses in kg, stiffnesses in N/m, forces in N, poles in rad/s,
+frequencies in Hz, speeds in m/s.
 
-Exit status: 0 success, 2 bad input (unknown key, bad value, unreadable or malformed file,
-a Riccati equation without a stabilising solution), 1 internal failure.";
+Configuration (design, freq, step, compare, config): the preset `thesis-rig` sets every
+key; a TOML file given with --config overrides it key by key; each --set KEY=VALUE
+overrides both, in order. `suspension config --list` lists every key with its unit.
+
+Exit status: 0 success, 2 bad input (unknown key, command-line value out of range, unknown
+controller or road class, unreadable or malformed file, unwritable output file, a Riccati
+equation without a stabilising solution), 1 internal failure.";
 
 const MAIN_EXAMPLES: &str = "\
 Examples:
   suspension design                          the thesis rig's designs, as a table
   suspension design --set weights.r=1e-7     a softer control weight
   suspension design --json > design.json     every number, for other programs
+  suspension freq --controller optimal,passive --plot bode.svg
+                                             magnitude plots, invariant points marked
+  suspension step --controller optimal --csv step.csv
+                                             the response to a 10 mm road step
+  suspension compare --road C --speed 20     ride metrics of every controller
+  suspension road --class C --speed 20 --duration 60 --csv road.csv
+                                             a random ISO 8608 class C road
   suspension riccati --input care.json       solve Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q = 0
   suspension config --list                   every configuration key with its unit";
 
@@ -55,6 +78,23 @@ pub enum Command {
     #[command(long_about = DESIGN_LONG_ABOUT, after_help = DESIGN_EXAMPLES)]
     Design(DesignArgs),
 
+    /// Frequency responses of the closed loops to the road displacement (dB, degrees),
+    /// with the invariant points.
+    #[command(long_about = FREQ_LONG_ABOUT, after_help = FREQ_EXAMPLES)]
+    Freq(FreqArgs),
+
+    /// Responses to a road step: step characteristics, time series, plots.
+    #[command(long_about = STEP_LONG_ABOUT, after_help = STEP_EXAMPLES)]
+    Step(StepArgs),
+
+    /// RMS ride metrics of several controllers on one ISO 8608 random road.
+    #[command(long_about = COMPARE_LONG_ABOUT, after_help = COMPARE_EXAMPLES)]
+    Compare(CompareArgs),
+
+    /// A seeded ISO 8608 random road profile as a time series, and its spectrum.
+    #[command(long_about = ROAD_LONG_ABOUT, after_help = ROAD_EXAMPLES)]
+    Road(RoadArgs),
+
     /// Solve a continuous-time algebraic Riccati equation given as JSON.
     #[command(long_about = RICCATI_LONG_ABOUT, after_help = RICCATI_EXAMPLES)]
     Riccati(RiccatiArgs),
@@ -72,8 +112,8 @@ pub struct ConfigArgs {
     pub preset: String,
 
     /// TOML file with sections [vehicle], [weights], [sub_optimal], [frequency_shaped],
-    /// [actuator]; it overrides the preset key by key (keys it omits keep the preset's
-    /// values).
+    /// [actuator], [baseline]; it overrides the preset key by key (keys it omits keep the
+    /// preset's values).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
 
@@ -247,4 +287,378 @@ pub struct ConfigCmdArgs {
     /// Print the key table (unit, thesis-rig value, meaning, thesis source) as Markdown.
     #[arg(long)]
     pub markdown: bool,
+}
+
+// ------------------------------------------------------------------------------ freq
+
+const FREQ_LONG_ABOUT: &str = "\
+Frequency responses of the closed loops to the road displacement X0, for every output:
+magnitude 20 log10 |Y/X0| (dB; thesis eq 5.1 for a linear system: peak-to-peak output over
+peak-to-peak road) and phase arg(Y/X0) (degrees, in (−180, 180]). The responses are exact:
+one complex solve of (jωI − A) Z = jω g X0 per frequency.
+
+Outputs (column stems): body (x2, dB re 1 m/m), axle (x1, m/m), body_acceleration (x2'',
+(m/s²)/m), travel (x1 − x2, m/m), tyre (x1 − x0, m/m), tyre_load_ratio (dynamic tyre load
+over the static wheel load, 1/m), force (actuator force beyond the passive spring and
+damper, N/m), relative_velocity (x4 − x3, (m/s)/m).
+
+Invariant points: with any force acting only between the masses, M1 x1'' + M2 x2'' =
+λ (x0 − x1), so every controller has |X2/X0| = M1/M2 and |X2''/X0| = λ/M2 at the wheel-hop
+frequency sqrt(λ/M1), and |X1 − X2|/|X0| = (M1 + M2)/M2 at sqrt(λ/(M1 + M2)) (thesis
+section 2.3.9). For the thesis rig: 8.188 Hz, −15.67 dB for the body. Each is printed with
+the predicted and the computed value.
+
+Controllers (linear only; the semi-active laws have no transfer function, use `step` or
+`compare`): optimal, sub-optimal, five-signal, frequency-shaped, passive, skyhook,
+groundhook, hybrid. Several, comma separated, are overlaid in the plot.
+
+Output: a table of the magnitudes over the whole grid, then the invariant points; --json
+prints {\"controller\", \"points\": [{\"freq_hz\", \"body_db\", \"body_phase_deg\", ..}],
+\"invariant_points\": [..]} for one controller and {\"responses\": [that, ..]} for several;
+--csv writes one row per frequency (freq_hz, then <output>_db and <output>_phase_deg for
+every output; with several controllers a leading `controller` column). --plot writes an
+SVG of the body, axle, travel and tyre magnitudes with the invariant points marked and the
+thesis's 1–15 Hz range shaded.";
+
+const FREQ_EXAMPLES: &str = "\
+Examples:
+  suspension freq                                   optimal LQR, 1–15 Hz, 281 points
+  suspension freq --controller optimal,passive,skyhook --plot bode.svg
+  suspension freq --from 0.1 --to 100 --points 400 --log --csv bode.csv
+  suspension freq --json | jq '.invariant_points[0]'
+  suspension freq --controller passive --set baseline.passive_damping=1500";
+
+/// Arguments of `suspension freq`.
+#[derive(Debug, Args)]
+pub struct FreqArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Controller(s), comma separated: optimal, sub-optimal, five-signal,
+    /// frequency-shaped, passive, skyhook, groundhook, hybrid.
+    #[arg(long, value_name = "NAME[,NAME..]", default_value = "optimal")]
+    pub controller: String,
+
+    /// First frequency of the grid (Hz, > 0).
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
+    pub from: f64,
+
+    /// Last frequency of the grid (Hz, > --from).
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 15.0,
+        allow_hyphen_values = true
+    )]
+    pub to: f64,
+
+    /// Number of grid points, from 2 (the default 281 gives 0.05 Hz steps over 1–15 Hz).
+    #[arg(long, value_name = "N", default_value_t = 281)]
+    pub points: usize,
+
+    /// Space the grid logarithmically (equal frequency ratios) instead of linearly.
+    #[arg(long)]
+    pub log: bool,
+
+    /// Write one JSON object instead of the table (SI units; shortest round-trip floats).
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+
+    /// Write the responses as CSV to FILE (`-`: standard output), one row per frequency.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<String>,
+
+    /// Write an SVG plot of the magnitudes (dB) against frequency (Hz) to FILE.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+}
+
+// ------------------------------------------------------------------------------ step
+
+const STEP_LONG_ABOUT: &str = "\
+Responses of the closed loops to a road step of height --amplitude at t = 0, from rest:
+every output sampled every --time-step for --duration, and the step characteristics of
+each output: final value, peak value (largest magnitude) and its time, overshoot
+100 (peak − final)/final (%), 10–90 % rise time, and the 2 % settling time (the last time
+the output is outside ±2 % of the final value, or of the peak when the final value is 0).
+Overshoot and rise time exist only for the outputs with a non-zero final value (body and
+axle displacement, which end at the step height).
+
+The linear laws are computed exactly (discretisation by the matrix exponential, so the
+samples have no integration error). The semi-active laws (semi-active-skyhook: on–off;
+semi-active-clipped) are simulated by classical RK4 with two steps per sample, the road
+held at the step height; their `force` is the controllable damper's force.
+
+Outputs (CSV columns): time_s, road_m, body_m (x2), axle_m (x1),
+body_acceleration_m_per_s2 (x2''), travel_m (x1 − x2), tyre_m (x1 − x0), tyre_load_ratio
+(dimensionless), force_n (actuator force beyond the passive spring and damper),
+relative_velocity_m_per_s (x4 − x3); with several controllers a leading `controller`
+column. --json prints the step characteristics ({\"controller\", \"amplitude_m\",
+\"metrics\": [..]}, or {\"responses\": [..]} for several controllers). --plot writes an SVG
+of the body and axle displacement, the suspension travel and the actuator force against
+time (s).
+
+Controllers: optimal, sub-optimal, five-signal, frequency-shaped, passive, skyhook,
+groundhook, hybrid, semi-active-skyhook, semi-active-clipped; several, comma separated,
+are overlaid in the plot.";
+
+const STEP_EXAMPLES: &str = "\
+Examples:
+  suspension step                                  optimal LQR, 10 mm step, 3 s
+  suspension step --controller optimal,passive,semi-active-skyhook --plot step.svg
+  suspension step --amplitude 0.05 --duration 5 --csv step.csv
+  suspension step --json | jq '.metrics[] | select(.output == \"body\")'";
+
+/// Arguments of `suspension step`.
+#[derive(Debug, Args)]
+pub struct StepArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Controller(s), comma separated: optimal, sub-optimal, five-signal,
+    /// frequency-shaped, passive, skyhook, groundhook, hybrid, semi-active-skyhook,
+    /// semi-active-clipped.
+    #[arg(long, value_name = "NAME[,NAME..]", default_value = "optimal")]
+    pub controller: String,
+
+    /// Height of the road step (m, finite, non-zero; negative steps down).
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.01,
+        allow_hyphen_values = true
+    )]
+    pub amplitude: f64,
+
+    /// Length of the response (s, > 0).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 3.0,
+        allow_hyphen_values = true
+    )]
+    pub duration: f64,
+
+    /// Sample interval (s, > 0).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1e-3,
+        allow_hyphen_values = true
+    )]
+    pub time_step: f64,
+
+    /// Write the step characteristics as one JSON object instead of the table.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+
+    /// Write the time series as CSV to FILE (`-`: standard output).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<String>,
+
+    /// Write an SVG plot of the responses against time (s) to FILE.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+}
+
+// --------------------------------------------------------------------------- compare
+
+const COMPARE_LONG_ABOUT: &str = "\
+Ride metrics of each controller on one ISO 8608 random road at one speed: RMS body
+acceleration x2'' (m/s²), RMS ISO 2631-1 Wk-weighted body acceleration a_w (m/s²) and its
+comfort reaction (ISO 2631-1 Annex C), RMS suspension travel x1 − x2 (m), RMS dynamic tyre
+deflection x1 − x0 (m), RMS dynamic tyre load over the static wheel load
+(dimensionless), RMS actuator force (N), mean actuator power E[F (x4 − x3)] (W; negative
+when it dissipates), mean absolute power E|F (x4 − x3)| (W), and the vibration dose value
+(m/s^1.75) of a simulated record.
+
+The road of class C (A–H) has the displacement PSD Gd(n) = Gd(n0) (n/n0)⁻² with the class's
+geometric mean Gd(n0) at n0 = 0.1 cycles/m; at the speed V its velocity is white with
+two-sided intensity q = 2π² n0² Gd(n0) V (m²/s).
+
+Method per row: `exact` for the linear laws (one Lyapunov equation for the stationary
+covariance; no simulation, no randomness); `simulated` for the semi-active laws (and for
+every law with --simulate-linear), on a seeded white-velocity road of the same q of
+--duration seconds after a --warm-up, sampled every --time-step.
+
+Controllers: optimal, sub-optimal, five-signal, frequency-shaped, passive, skyhook,
+groundhook, hybrid, semi-active-skyhook, semi-active-clipped, or `all` (the default).";
+
+const COMPARE_EXAMPLES: &str = "\
+Examples:
+  suspension compare                                  every controller, class C, 20 m/s
+  suspension compare --road D --speed 25 --controllers optimal,passive,semi-active-skyhook
+  suspension compare --json | jq '.rows[] | {controller, body_acceleration_rms}'
+  suspension compare --simulate-linear --duration 600 --seed 7 --csv compare.csv";
+
+/// Arguments of `suspension compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// ISO 8608 road class, A (very good) to H (very poor).
+    #[arg(long, value_name = "CLASS", default_value = "C")]
+    pub road: String,
+
+    /// Vehicle speed (m/s, > 0).
+    #[arg(
+        long,
+        value_name = "M/S",
+        default_value_t = 20.0,
+        allow_hyphen_values = true
+    )]
+    pub speed: f64,
+
+    /// Controllers, comma separated, or `all`.
+    #[arg(long, value_name = "NAME[,NAME..]", default_value = "all")]
+    pub controllers: String,
+
+    /// Length of a simulated record after the warm-up (s, > --warm-up).
+    #[arg(long, value_name = "S", default_value_t = SIMULATION.duration_s,
+          allow_hyphen_values = true)]
+    pub duration: f64,
+
+    /// Start transient of a simulation left out of the averages (s, ≥ 0).
+    #[arg(long, value_name = "S", default_value_t = SIMULATION.warm_up_s,
+          allow_hyphen_values = true)]
+    pub warm_up: f64,
+
+    /// Sample interval of a simulation (s, > 0).
+    #[arg(long, value_name = "S", default_value_t = SIMULATION.time_step_s,
+          allow_hyphen_values = true)]
+    pub time_step: f64,
+
+    /// Seed of the simulated road (the same seed gives the same road).
+    #[arg(long, value_name = "N", default_value_t = SIMULATION.seed)]
+    pub seed: u64,
+
+    /// Simulate the linear laws too (gives their vibration dose value, and checks the
+    /// exact values).
+    #[arg(long)]
+    pub simulate_linear: bool,
+
+    /// Write one JSON object instead of the table.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+
+    /// Write the rows as CSV to FILE (`-`: standard output).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<String>,
+}
+
+// ------------------------------------------------------------------------------ road
+
+const ROAD_LONG_ABOUT: &str = "\
+A seeded random road profile of an ISO 8608 spectrum, as the wheel sees it at a constant
+speed V: the one-sided displacement PSD Gd(n) = Gd(n0) (n/n0)⁻² (m³, n in cycles/m,
+n0 = 0.1 cycles/m) with the class's geometric mean Gd(n0) (A 16e-6 m³, B 64e-6, C 256e-6,
+… H 262144e-6) or the --psd given, sampled at t_k = k Δt for k = 0 … duration/Δt.
+
+Methods:
+  sines   sum of 2000 sinusoids over 0.01–10 cycles/m, logarithmically spaced, random
+          phases (ISO 8608 annex); needs 10 V ≤ 1/(2 Δt)
+  ifft    the same spectrum by one inverse FFT
+  filter  the exact discrete first-order shaping filter (cut-off 0.01 cycles/m)
+  white   the white road velocity of intensity q = 2π² n0² Gd(n0) V (a random walk), the
+          input of `compare`
+
+The same seed gives the same road. --csv writes time_s, distance_m (V t),
+displacement_m, velocity_m_per_s; a summary (samples, RMS) goes to standard output unless
+the CSV does. --plot writes the Welch PSD of the displacement (m²/Hz against Hz, log–log)
+beside the ISO spectrum G(f) = Gd(f/V)/V and the band between the class limits.";
+
+const ROAD_EXAMPLES: &str = "\
+Examples:
+  suspension road --class C --speed 20 --duration 60 --csv road.csv
+  suspension road --class D --seed 7 --method filter --csv - | head
+  suspension road --psd 1e-4 --speed 30 --plot road-psd.svg";
+
+/// How `suspension road` synthesises the profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RoadMethod {
+    /// Sum of sinusoids with random phases.
+    Sines,
+    /// Exact first-order shaping filter.
+    Filter,
+    /// Inverse FFT of the spectrum.
+    Ifft,
+    /// White road velocity (a random walk in displacement).
+    White,
+}
+
+impl RoadMethod {
+    /// The name used on the command line and in the output.
+    pub fn name(self) -> &'static str {
+        match self {
+            RoadMethod::Sines => "sines",
+            RoadMethod::Filter => "filter",
+            RoadMethod::Ifft => "ifft",
+            RoadMethod::White => "white",
+        }
+    }
+}
+
+/// Arguments of `suspension road`.
+#[derive(Debug, Args)]
+pub struct RoadArgs {
+    /// ISO 8608 road class, A (very good) to H (very poor); its Gd(n0) is the class's
+    /// geometric mean. Default C unless --psd is given.
+    #[arg(long, value_name = "CLASS", conflicts_with = "psd")]
+    pub class: Option<String>,
+
+    /// Gd(n0), the displacement PSD at n0 = 0.1 cycles/m (m³, > 0), instead of a class.
+    #[arg(long, value_name = "M3", allow_hyphen_values = true)]
+    pub psd: Option<f64>,
+
+    /// Vehicle speed (m/s, > 0).
+    #[arg(
+        long,
+        value_name = "M/S",
+        default_value_t = 20.0,
+        allow_hyphen_values = true
+    )]
+    pub speed: f64,
+
+    /// Length of the profile (s, ≥ --time-step).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 60.0,
+        allow_hyphen_values = true
+    )]
+    pub duration: f64,
+
+    /// Sample interval (s, > 0).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1e-3,
+        allow_hyphen_values = true
+    )]
+    pub time_step: f64,
+
+    /// Seed of the random numbers.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+
+    /// Synthesis method.
+    #[arg(long, value_enum, default_value_t = RoadMethod::Sines)]
+    pub method: RoadMethod,
+
+    /// Write the profile as CSV to FILE (`-`: standard output).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<String>,
+
+    /// Write an SVG plot of the profile's PSD against the ISO class to FILE.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
 }

@@ -52,9 +52,10 @@ impl Key {
     }
 }
 
-/// A unit for people: `dimensionless` for the empty unit.
+/// A unit for people: `dimensionless` for the empty unit (and for `1`, which some library
+/// errors use for a pure number).
 pub fn unit_label(unit: &str) -> &str {
-    if unit.is_empty() {
+    if unit.is_empty() || unit == "1" {
         "dimensionless"
     } else {
         unit
@@ -299,6 +300,48 @@ pub static KEYS: &[Key] = &[
         "a2 of the position filter 1/(s² + a1 s + a2)",
         "Figure 4.1 b",
         actuator.position_filter_a2
+    ),
+    key!(
+        "baseline.passive_damping",
+        "N·s/m",
+        "cs, passive damper between the masses of the linear baselines",
+        "toolkit default (not in the thesis)",
+        baselines.passive_damping
+    ),
+    key!(
+        "baseline.sky_damping",
+        "N·s/m",
+        "c_sky, skyhook damping to an inertial reference",
+        "toolkit default (not in the thesis)",
+        baselines.sky_damping
+    ),
+    key!(
+        "baseline.ground_damping",
+        "N·s/m",
+        "c_gnd, groundhook damping from the axle to the ground",
+        "toolkit default (not in the thesis)",
+        baselines.ground_damping
+    ),
+    key!(
+        "baseline.hybrid_blend",
+        "",
+        "α of the hybrid law, in [0, 1] (1 skyhook, 0 groundhook)",
+        "toolkit default (not in the thesis)",
+        baselines.hybrid_blend
+    ),
+    key!(
+        "baseline.semi_active_min_damping",
+        "N·s/m",
+        "c_min, softest setting of the semi-active damper",
+        "toolkit default (not in the thesis)",
+        baselines.semi_active_min_damping
+    ),
+    key!(
+        "baseline.semi_active_max_damping",
+        "N·s/m",
+        "c_max, hardest setting of the semi-active damper",
+        "toolkit default (not in the thesis)",
+        baselines.semi_active_max_damping
     ),
 ];
 
@@ -579,7 +622,7 @@ pub fn preset_study(name: &str) -> Result<Study, CliError> {
 
 /// The one-line message of a parameter error, with the unit written for people.
 pub fn parameter_message(e: &ParameterError) -> String {
-    let unit = if e.unit.is_empty() {
+    let unit = if e.unit.is_empty() || e.unit == "1" {
         " (dimensionless)".to_string()
     } else {
         format!(" {}", e.unit)
@@ -855,7 +898,8 @@ mod tests {
             (key.set)(&mut s, f64::NAN);
             let e = s.validate().expect_err(key.key);
             assert_eq!(e.key, key.key);
-            assert_eq!(e.unit, key.unit, "{}", key.key);
+            // The library writes a pure number's unit as "" or "1".
+            assert_eq!(unit_label(e.unit), key.unit_label(), "{}", key.key);
         }
     }
 

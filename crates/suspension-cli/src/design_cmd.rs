@@ -30,7 +30,7 @@ pub fn run(args: &DesignArgs) -> Result<String, CliError> {
 
 /// The CLI error for a design error: bad parameters and weights are input errors (exit 2),
 /// a numerical breakdown the input does not explain is internal (exit 1).
-fn design_error(config: &Config, e: &DesignError) -> CliError {
+pub(crate) fn design_error(config: &Config, e: &DesignError) -> CliError {
     match e {
         DesignError::Parameter(p) => config.parameter_error(p),
         DesignError::NotStabilising { .. } | DesignError::EigenvaluesFailed { .. } => {

@@ -4,13 +4,19 @@
 //! their own modules, formatting in [`output`]. Exit codes: 0 success, 2 bad input, 1
 //! internal failure.
 
+mod analysis_io;
 mod cli;
+mod compare_cmd;
 mod config;
 mod config_cmd;
 mod design_cmd;
 mod error;
+mod freq_cmd;
 mod output;
+mod plots;
 mod riccati_cmd;
+mod road_cmd;
+mod step_cmd;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -23,6 +29,10 @@ use crate::error::CliError;
 fn run(cli: &Cli) -> Result<String, CliError> {
     match &cli.command {
         Command::Design(args) => design_cmd::run(args),
+        Command::Freq(args) => freq_cmd::run(args),
+        Command::Step(args) => step_cmd::run(args),
+        Command::Compare(args) => compare_cmd::run(args),
+        Command::Road(args) => road_cmd::run(args),
         Command::Riccati(args) => riccati_cmd::run(args),
         Command::Config(args) => config_cmd::run(args),
     }

@@ -20,6 +20,7 @@ fn value(table: &toml::Table, section: &str, key: &str) -> f64 {
 fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
     let a = &s.actuator;
     let f = &s.frequency_shaped;
+    let b = &s.baselines;
     vec![
         ("vehicle", "axle_mass", s.vehicle.axle_mass),
         ("vehicle", "body_mass", s.vehicle.body_mass),
@@ -65,6 +66,20 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
         ("actuator", "position_filter_gain", a.position_filter_gain),
         ("actuator", "position_filter_a1", a.position_filter_a1),
         ("actuator", "position_filter_a2", a.position_filter_a2),
+        ("baseline", "passive_damping", b.passive_damping),
+        ("baseline", "sky_damping", b.sky_damping),
+        ("baseline", "ground_damping", b.ground_damping),
+        ("baseline", "hybrid_blend", b.hybrid_blend),
+        (
+            "baseline",
+            "semi_active_min_damping",
+            b.semi_active_min_damping,
+        ),
+        (
+            "baseline",
+            "semi_active_max_damping",
+            b.semi_active_max_damping,
+        ),
     ]
 }
 

@@ -116,3 +116,96 @@ pub fn assert_close(actual: f64, expected: f64, rel: f64, what: &str) {
         "{what}: {actual} is not within {rel} (relative) of {expected}"
     );
 }
+
+/// Assert that `svg` is a well-formed SVG document: an XML declaration, one `<svg>` root,
+/// every element closed in order, attribute values quoted, and `&` only in entities.
+pub fn assert_well_formed_svg(svg: &str) {
+    assert!(svg.starts_with("<?xml"), "no XML declaration");
+    let body = svg.split_once("?>").expect("XML declaration ends").1;
+    let mut stack: Vec<String> = Vec::new();
+    let mut roots = 0;
+    let mut rest = body;
+    while let Some(start) = rest.find('<') {
+        check_text(&rest[..start]);
+        let after = &rest[start + 1..];
+        if let Some(comment) = after.strip_prefix("!--") {
+            let end = comment.find("-->").expect("comment closed");
+            rest = &comment[end + 3..];
+            continue;
+        }
+        let end = after.find('>').expect("tag closed");
+        let tag = &after[..end];
+        rest = &after[end + 1..];
+        if let Some(name) = tag.strip_prefix('/') {
+            let open = stack
+                .pop()
+                .unwrap_or_else(|| panic!("</{name}> without an open tag"));
+            assert_eq!(open, name.trim(), "mismatched close tag");
+            continue;
+        }
+        let self_closing = tag.ends_with('/');
+        let tag = tag.trim_end_matches('/');
+        let name = tag.split_whitespace().next().expect("tag name").to_string();
+        assert!(
+            name.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == ':' || c == '-'),
+            "bad tag name {name:?}"
+        );
+        assert_eq!(
+            tag.matches('"').count() % 2,
+            0,
+            "unbalanced quotes in <{tag}>"
+        );
+        if stack.is_empty() {
+            roots += 1;
+            assert_eq!(name, "svg", "the root element is <svg>");
+        }
+        if !self_closing {
+            stack.push(name);
+        }
+    }
+    check_text(rest);
+    assert!(stack.is_empty(), "unclosed elements: {stack:?}");
+    assert_eq!(roots, 1, "one root element");
+}
+
+fn check_text(text: &str) {
+    for (i, _) in text.match_indices('&') {
+        let entity = &text[i..];
+        let ok = ["&amp;", "&lt;", "&gt;", "&quot;", "&apos;", "&#"]
+            .iter()
+            .any(|e| entity.starts_with(e));
+        assert!(
+            ok,
+            "unescaped & in {:?}",
+            &text[i..(i + 10).min(text.len())]
+        );
+    }
+}
+
+/// A path in Cargo's temporary directory for an output file of `name` (not created).
+pub fn temp_path(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("suspension-cli-tests");
+    std::fs::create_dir_all(&dir).expect("temporary directory");
+    let path = dir.join(format!("{}-{name}", std::process::id()));
+    let _ = std::fs::remove_file(&path);
+    path
+}
+
+/// Parse a CSV text without quoted fields into its header and rows.
+pub fn csv(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .expect("a header line")
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(row.len(), header.len(), "row {i} has {} fields", row.len());
+    }
+    (header, rows)
+}

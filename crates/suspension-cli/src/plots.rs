@@ -1,0 +1,223 @@
+//! The SVG plots of `freq`, `step` and `road`, drawn by `suspension-plot`.
+//!
+//! Each function only arranges library results into charts: labelled axes with units, one
+//! series per controller (overlays), the invariant points as markers, the thesis's 1–15 Hz
+//! range, the road class band.
+
+use suspension::analysis::frequency::{magnitude_db, FrequencyGrid, Spacing};
+use suspension::analysis::time::TimeResponse;
+use suspension::analysis::{Controller, Output};
+use suspension_plot::{
+    render_figure_svg, render_svg, Axis, Band, Chart, Figure, Marker, Panel, PlotError, Reference,
+    Series,
+};
+
+use crate::error::CliError;
+use crate::freq_cmd::ControllerResponse;
+use crate::output::{fmt_shortest, fmt_sig};
+
+/// The frequency range the thesis plots (Hz).
+pub const THESIS_RANGE_HZ: (f64, f64) = (1.0, 15.0);
+
+fn plot_error(e: &PlotError) -> CliError {
+    CliError::internal(format!("cannot draw the plot: {e}"))
+}
+
+/// The y-axis label of an output's magnitude, e.g. `|X2/X0| (dB re 1 m/m)`.
+fn magnitude_label(output: Output) -> String {
+    let ratio = match output {
+        Output::BodyDisplacement => "|X2/X0|",
+        Output::AxleDisplacement => "|X1/X0|",
+        Output::BodyAcceleration => "|X2''/X0|",
+        Output::SuspensionTravel => "|(X1 − X2)/X0|",
+        Output::TyreDeflection => "|(X1 − X0)/X0|",
+        Output::TyreLoadRatio => "|tyre load ratio/X0|",
+        Output::ActuatorForce => "|F/X0|",
+        Output::RelativeVelocity => "|(X4 − X3)/X0|",
+    };
+    format!("{ratio} (dB re 1 {})", output.per_road_unit())
+}
+
+/// Magnitudes (dB) of body, axle, travel and tyre against frequency (Hz), one panel each,
+/// one series per controller, the invariant points marked, the 1–15 Hz range shaded when
+/// the grid reaches beyond it.
+pub fn frequency_svg(
+    responses: &[ControllerResponse],
+    grid: &FrequencyGrid,
+) -> Result<String, CliError> {
+    let x = match grid.spacing {
+        Spacing::Linear => Axis::linear("frequency (Hz)"),
+        Spacing::Logarithmic => Axis::log10("frequency (Hz)"),
+    }
+    .with_range(grid.from_hz, grid.to_hz);
+    let (lo, hi) = THESIS_RANGE_HZ;
+    let beyond = grid.from_hz < lo || grid.to_hz > hi;
+    let title = format!(
+        "Frequency response to the road displacement X0, 20 log10 |Y/X0|{}",
+        if beyond {
+            ""
+        } else {
+            " (thesis range 1–15 Hz)"
+        }
+    );
+    let mut figure = Figure::new(title, x);
+    let outputs = [
+        Output::BodyDisplacement,
+        Output::AxleDisplacement,
+        Output::SuspensionTravel,
+        Output::TyreDeflection,
+    ];
+    for output in outputs {
+        let mut panel = Panel::new(output.description(), Axis::linear(magnitude_label(output)));
+        for c in responses {
+            if let Some(values) = c.response.of(output) {
+                let points = c
+                    .response
+                    .frequency_hz
+                    .iter()
+                    .zip(values)
+                    .map(|(&f, &h)| (f, magnitude_db(h)))
+                    .collect();
+                panel.series.push(Series::new(c.controller.name(), points));
+            }
+        }
+        // The invariant point is the same for every controller: mark it once.
+        if let Some(p) = responses
+            .first()
+            .and_then(|c| c.invariant_points.iter().find(|p| p.output == output))
+        {
+            panel.markers.push(Marker::new(
+                p.frequency_hz,
+                p.predicted_db(),
+                format!(
+                    "invariant point {} Hz, {:.2} dB",
+                    fmt_sig(p.frequency_hz, 4),
+                    p.predicted_db()
+                ),
+            ));
+        }
+        if beyond {
+            panel.references.push(Reference::XSpan {
+                from: lo,
+                to: hi,
+                label: "thesis range 1–15 Hz".into(),
+            });
+        }
+        figure.panels.push(panel);
+    }
+    figure.width_px = 900;
+    figure.height_px = 1150;
+    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+}
+
+/// One controller's step response, for [`step_svg`].
+pub struct StepCurve<'a> {
+    /// The controller.
+    pub controller: Controller,
+    /// Its samples.
+    pub response: &'a TimeResponse,
+}
+
+/// Body and axle displacement, suspension travel and actuator force against time (s), one
+/// panel each, one series per controller, the step height as a reference line.
+pub fn step_svg(curves: &[StepCurve<'_>], amplitude_m: f64) -> Result<String, CliError> {
+    let duration = curves
+        .iter()
+        .filter_map(|c| c.response.time_s.last().copied())
+        .fold(0.0_f64, f64::max);
+    let mut x = Axis::linear("time (s)");
+    if duration > 0.0 {
+        x = x.with_range(0.0, duration);
+    }
+    let mut figure = Figure::new(
+        format!(
+            "Response to a {} m road step at t = 0, from rest",
+            fmt_shortest(amplitude_m)
+        ),
+        x,
+    );
+    let panels = [
+        (Output::BodyDisplacement, "body displacement x2 (m)"),
+        (Output::AxleDisplacement, "axle displacement x1 (m)"),
+        (Output::SuspensionTravel, "travel x1 − x2 (m)"),
+        (Output::ActuatorForce, "actuator force (N)"),
+    ];
+    for (output, label) in panels {
+        let mut panel = Panel::new(output.description(), Axis::linear(label));
+        for c in curves {
+            if let Some(values) = c.response.of(output) {
+                let points = c
+                    .response
+                    .time_s
+                    .iter()
+                    .zip(values)
+                    .map(|(&t, &v)| (t, v))
+                    .collect();
+                panel.series.push(Series::new(c.controller.name(), points));
+            }
+        }
+        if matches!(output, Output::BodyDisplacement | Output::AxleDisplacement) {
+            panel.references.push(Reference::YLine {
+                y: amplitude_m,
+                label: format!("road step {} m", fmt_shortest(amplitude_m)),
+            });
+        }
+        figure.panels.push(panel);
+    }
+    figure.width_px = 900;
+    figure.height_px = 1100;
+    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+}
+
+/// A curve of (x, y) points in data units.
+pub type Curve = Vec<(f64, f64)>;
+
+/// What [`road_psd_svg`] draws.
+pub struct RoadPsdPlot<'a> {
+    /// Chart title.
+    pub title: String,
+    /// Welch estimate: frequencies (Hz) and one-sided PSD (m²/Hz).
+    pub welch: (&'a [f64], &'a [f64]),
+    /// Legend text of the estimate.
+    pub welch_label: String,
+    /// The ISO spectrum G(f) (Hz, m²/Hz), with its legend text.
+    pub iso: (Curve, String),
+    /// The class band: lower and upper curves (Hz, m²/Hz), with its legend text.
+    pub band: Option<(Curve, Curve, String)>,
+    /// The frequency range shown (Hz).
+    pub range_hz: (f64, f64),
+    /// The PSD range shown (m²/Hz).
+    pub range_psd: (f64, f64),
+}
+
+/// The road's displacement PSD against frequency, log–log, beside the ISO spectrum and
+/// its class band.
+pub fn road_psd_svg(plot: &RoadPsdPlot<'_>) -> Result<String, CliError> {
+    let (lo, hi) = plot.range_hz;
+    let mut chart = Chart::new(
+        plot.title.clone(),
+        Axis::log10("frequency (Hz)").with_range(lo, hi),
+        Axis::log10("displacement PSD (m²/Hz)").with_range(plot.range_psd.0, plot.range_psd.1),
+    );
+    if let Some((lower, upper, label)) = &plot.band {
+        chart
+            .bands
+            .push(Band::new(label.clone(), lower.clone(), upper.clone()));
+    }
+    let (f, p) = plot.welch;
+    let welch: Vec<(f64, f64)> = f
+        .iter()
+        .zip(p)
+        .filter(|(f, _)| **f >= lo && **f <= hi)
+        .map(|(&f, &p)| (f, p))
+        .collect();
+    chart
+        .series
+        .push(Series::new(plot.welch_label.clone(), welch));
+    chart
+        .series
+        .push(Series::new(plot.iso.1.clone(), plot.iso.0.clone()));
+    chart.width_px = 900;
+    chart.height_px = 600;
+    render_svg(&chart).map_err(|e| plot_error(&e))
+}

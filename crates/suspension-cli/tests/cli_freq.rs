@@ -1,0 +1,393 @@
+//! `suspension freq`: the JSON shape, the invariant points of every linear controller, a
+//! closed-form check of the passive response, the CSV, the plot, and the input errors.
+
+mod common;
+
+use common::{
+    arg, assert_close, assert_input_error, assert_well_formed_svg, csv, json, number, ok, run,
+    temp_path,
+};
+use serde_json::Value;
+
+const OUTPUT_KEYS: [&str; 8] = [
+    "body",
+    "axle",
+    "body_acceleration",
+    "travel",
+    "tyre",
+    "tyre_load_ratio",
+    "force",
+    "relative_velocity",
+];
+
+/// Thesis rig (spec 01): M1, M2, λ, ks; and the preset's passive damper cs.
+const M1: f64 = 11.9;
+const M2: f64 = 72.3;
+const LAMBDA: f64 = 31_500.0;
+const KS: f64 = 17_480.0;
+const CS: f64 = 675.0;
+
+fn freq_json(extra: &[&str]) -> Value {
+    let mut args = vec!["freq", "--json"];
+    args.extend_from_slice(extra);
+    json(&ok(&args))
+}
+
+#[test]
+fn json_has_the_issue_shape() {
+    let v = freq_json(&[]);
+    let object = v.as_object().expect("an object");
+    let mut keys: Vec<&str> = object.keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    assert_eq!(keys, ["controller", "invariant_points", "points"]);
+    assert_eq!(v["controller"], "optimal");
+    let points = v["points"].as_array().expect("points");
+    assert_eq!(points.len(), 281, "default grid: 1–15 Hz, 281 points");
+    assert_eq!(number(&v, "/points/0/freq_hz"), 1.0);
+    assert_close(number(&v, "/points/1/freq_hz"), 1.05, 1e-12, "0.05 Hz step");
+    assert_eq!(number(&v, "/points/280/freq_hz"), 15.0);
+    for p in points {
+        let p = p.as_object().unwrap();
+        assert_eq!(p.len(), 1 + 2 * OUTPUT_KEYS.len());
+        for key in OUTPUT_KEYS {
+            let db = p[&format!("{key}_db")].as_f64().expect("dB");
+            let phase = p[&format!("{key}_phase_deg")].as_f64().expect("phase");
+            assert!(db.is_finite());
+            assert!((-180.0..=180.0).contains(&phase), "{key}: {phase}");
+        }
+    }
+    let invariants = v["invariant_points"].as_array().unwrap();
+    assert_eq!(invariants.len(), 3);
+    let outputs: Vec<&str> = invariants
+        .iter()
+        .map(|p| p["output"].as_str().unwrap())
+        .collect();
+    assert_eq!(outputs, ["body", "body_acceleration", "travel"]);
+}
+
+#[test]
+fn every_linear_controller_has_the_invariant_points() {
+    let v = freq_json(&["--controller", "all", "--points", "3"]);
+    let responses = v["responses"].as_array().expect("several: responses");
+    let names: Vec<&str> = responses
+        .iter()
+        .map(|r| r["controller"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "optimal",
+            "sub-optimal",
+            "five-signal",
+            "frequency-shaped",
+            "passive",
+            "skyhook",
+            "groundhook",
+            "hybrid"
+        ]
+    );
+    // Written out here: sqrt(λ/M1) = 8.188 Hz, 20 log10(M1/M2) = −15.67 dB (spec 03 3.4).
+    let f1 = (LAMBDA / M1).sqrt() / (2.0 * std::f64::consts::PI);
+    let db1 = 20.0 * (M1 / M2).log10();
+    let f2 = (LAMBDA / (M1 + M2)).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((f1 - 8.188).abs() < 5e-4 && (db1 + 15.67).abs() < 5e-3);
+    for r in responses {
+        let name = r["controller"].as_str().unwrap();
+        let body = &r["invariant_points"][0];
+        assert_eq!(body["output"], "body");
+        assert_close(body["frequency_hz"].as_f64().unwrap(), f1, 1e-12, name);
+        assert_close(body["predicted_db"].as_f64().unwrap(), db1, 1e-12, name);
+        assert_close(body["computed_db"].as_f64().unwrap(), db1, 1e-9, name);
+        assert!(body["relative_error"].as_f64().unwrap() < 1e-9, "{name}");
+        let acc = &r["invariant_points"][1];
+        assert_close(
+            acc["computed_magnitude"].as_f64().unwrap(),
+            LAMBDA / M2,
+            1e-9,
+            name,
+        );
+        let travel = &r["invariant_points"][2];
+        assert_close(travel["frequency_hz"].as_f64().unwrap(), f2, 1e-12, name);
+        assert_close(
+            travel["computed_magnitude"].as_f64().unwrap(),
+            (M1 + M2) / M2,
+            1e-9,
+            name,
+        );
+    }
+}
+
+/// A minimal complex number for the closed form.
+#[derive(Clone, Copy)]
+struct C(f64, f64);
+
+impl C {
+    fn add(self, o: C) -> C {
+        C(self.0 + o.0, self.1 + o.1)
+    }
+    fn sub(self, o: C) -> C {
+        C(self.0 - o.0, self.1 - o.1)
+    }
+    fn mul(self, o: C) -> C {
+        C(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
+    }
+    fn div(self, o: C) -> C {
+        let d = o.0 * o.0 + o.1 * o.1;
+        C(
+            (self.0 * o.0 + self.1 * o.1) / d,
+            (self.1 * o.0 - self.0 * o.1) / d,
+        )
+    }
+    fn db(self) -> f64 {
+        20.0 * self.0.hypot(self.1).log10()
+    }
+}
+
+#[test]
+fn passive_response_matches_the_closed_form() {
+    // (M1 s² + λ + k) X1 − k X2 = λ X0 and (M2 s² + k) X2 = k X1 with k = ks + cs s.
+    let v = freq_json(&[
+        "--controller",
+        "passive",
+        "--from",
+        "0.5",
+        "--to",
+        "50",
+        "--points",
+        "21",
+        "--log",
+    ]);
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 21);
+    for p in points {
+        let f = p["freq_hz"].as_f64().unwrap();
+        let s = C(0.0, 2.0 * std::f64::consts::PI * f);
+        let k = C(KS, 0.0).add(C(CS, 0.0).mul(s));
+        let body_den = s.mul(s).mul(C(M2, 0.0)).add(k);
+        let axle_den = s
+            .mul(s)
+            .mul(C(M1, 0.0))
+            .add(C(LAMBDA, 0.0))
+            .add(k)
+            .sub(k.mul(k).div(body_den));
+        let x1 = C(LAMBDA, 0.0).div(axle_den);
+        let x2 = k.mul(x1).div(body_den);
+        let close = |key: &str, expected: f64| {
+            let got = p[key].as_f64().unwrap();
+            assert!(
+                (got - expected).abs() < 1e-9,
+                "{key} at {f} Hz: {got} vs {expected}"
+            );
+        };
+        close("axle_db", x1.db());
+        close("body_db", x2.db());
+        close("travel_db", x1.sub(x2).db());
+        close("tyre_db", x1.sub(C(1.0, 0.0)).db());
+    }
+    // Logarithmic grid: equal ratios, ends exact.
+    assert_eq!(number(&v, "/points/0/freq_hz"), 0.5);
+    assert_eq!(number(&v, "/points/20/freq_hz"), 50.0);
+    assert_close(
+        number(&v, "/points/10/freq_hz"),
+        5.0,
+        1e-12,
+        "geometric middle",
+    );
+}
+
+#[test]
+fn csv_has_a_header_with_units_and_one_row_per_frequency() {
+    let text = ok(&["freq", "--csv", "-"]);
+    let (header, rows) = csv(&text);
+    let mut expected = vec!["freq_hz".to_string()];
+    for key in OUTPUT_KEYS {
+        expected.push(format!("{key}_db"));
+        expected.push(format!("{key}_phase_deg"));
+    }
+    assert_eq!(header, expected);
+    assert_eq!(rows.len(), 281);
+    assert_eq!(rows[0][0], "1");
+    assert_eq!(rows[280][0], "15");
+    // The same numbers as the JSON, shortest round-trip.
+    let v = freq_json(&[]);
+    assert_eq!(
+        rows[100][1].parse::<f64>().unwrap(),
+        number(&v, "/points/100/body_db")
+    );
+
+    // To a file: the same text, and a short summary on standard output.
+    let path = temp_path("freq.csv");
+    let out = ok(&["freq", "--csv", arg(&path)]);
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
+    assert!(
+        out.contains("CSV written to") && out.contains("281 rows"),
+        "{out}"
+    );
+    assert!(out.contains("Invariant points"), "{out}");
+
+    // Several controllers: a leading controller column.
+    let (header, rows) = csv(&ok(&[
+        "freq",
+        "--controller",
+        "optimal,passive",
+        "--points",
+        "11",
+        "--csv",
+        "-",
+    ]));
+    assert_eq!(header[0], "controller");
+    assert_eq!(header[1], "freq_hz");
+    assert_eq!(rows.len(), 22);
+    assert_eq!(rows[0][0], "optimal");
+    assert_eq!(rows[21][0], "passive");
+}
+
+#[test]
+fn table_lists_the_grid_and_the_invariant_points() {
+    let out = ok(&["freq", "--points", "5"]);
+    assert!(out.contains("20 log10 |Y/X0|"), "{out}");
+    assert!(
+        out.contains("dB re m/m") && out.contains("dB re (m/s²)/m"),
+        "{out}"
+    );
+    let rows = out
+        .lines()
+        .filter(|l| l.trim_start().starts_with(|c: char| c.is_ascii_digit()))
+        .count();
+    assert_eq!(rows, 5, "{out}");
+    let body = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("body ") && l.contains("8.188"))
+        .expect("the body invariant point");
+    assert!(body.contains("-15.67"), "{body}");
+}
+
+#[test]
+fn plot_is_a_well_formed_svg_with_labelled_axes() {
+    let path = temp_path("bode.svg");
+    let out = ok(&[
+        "freq",
+        "--controller",
+        "optimal,passive,skyhook",
+        "--plot",
+        arg(&path),
+    ]);
+    assert!(out.contains("Plot written to"), "{out}");
+    let svg = std::fs::read_to_string(&path).expect("the plot was written");
+    assert_well_formed_svg(&svg);
+    for needle in [
+        "frequency (Hz)",
+        "dB re 1 m/m",
+        "invariant point 8.188 Hz, -15.67 dB",
+        "optimal",
+        "passive",
+        "skyhook",
+        "body displacement x2",
+        "suspension travel x1 − x2",
+    ] {
+        assert!(svg.contains(needle), "{needle:?} not in the plot");
+    }
+    // Beyond 1–15 Hz the thesis range is shaded and named.
+    let path = temp_path("bode-log.svg");
+    ok(&[
+        "freq",
+        "--from",
+        "0.5",
+        "--to",
+        "30",
+        "--log",
+        "--plot",
+        arg(&path),
+    ]);
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert_well_formed_svg(&svg);
+    assert!(svg.contains("thesis range 1–15 Hz"));
+}
+
+#[test]
+fn configuration_reaches_the_baselines() {
+    let soft = freq_json(&["--controller", "passive", "--points", "2"]);
+    let hard = freq_json(&[
+        "--controller",
+        "passive",
+        "--points",
+        "2",
+        "--set",
+        "baseline.passive_damping=3000",
+    ]);
+    assert_ne!(
+        number(&soft, "/points/0/body_db"),
+        number(&hard, "/points/0/body_db")
+    );
+    // The invariant point does not move.
+    assert_close(
+        number(&hard, "/invariant_points/0/computed_db"),
+        20.0 * (M1 / M2).log10(),
+        1e-9,
+        "invariant",
+    );
+}
+
+#[test]
+fn help_documents_units_and_examples() {
+    let out = ok(&["freq", "--help"]);
+    for needle in [
+        "Examples:",
+        "Usage:",
+        "--from <HZ>",
+        "--points <N>",
+        "sqrt(λ/M1)",
+        "eq 5.1",
+    ] {
+        assert!(out.contains(needle), "{needle:?} not in:\n{out}");
+    }
+    let top = ok(&["--help"]);
+    for command in ["freq", "step", "compare", "road"] {
+        assert!(top.contains(&format!("suspension {command}")), "{command}");
+    }
+}
+
+// ------------------------------------------------------------------------ error paths
+
+#[test]
+fn bad_grids_are_input_errors() {
+    assert_input_error(&run(&["freq", "--from", "5", "--to", "2"]), &["to = 2 Hz"]);
+    assert_input_error(
+        &run(&["freq", "--from", "5", "--to", "5"]),
+        &["> from = 5 Hz"],
+    );
+    assert_input_error(&run(&["freq", "--points", "0"]), &["points = 0"]);
+    assert_input_error(&run(&["freq", "--points", "1"]), &["points = 1"]);
+    assert_input_error(&run(&["freq", "--from", "-1"]), &["from = -1 Hz"]);
+    assert_input_error(&run(&["freq", "--from", "0"]), &["from = 0 Hz"]);
+}
+
+#[test]
+fn bad_controllers_are_input_errors() {
+    let r = run(&["freq", "--controller", "optimal,bogus"]);
+    assert_input_error(&r, &["unknown controller 'bogus'"]);
+    assert!(r.stderr.contains("sub-optimal"), "the hint lists the names");
+    for nonlinear in ["semi-active-skyhook", "semi-active-clipped"] {
+        let r = run(&["freq", "--controller", nonlinear]);
+        assert_input_error(
+            &r,
+            &[nonlinear, "no transfer function", "`step` or `compare`"],
+        );
+    }
+}
+
+#[test]
+fn unwritable_outputs_are_input_errors() {
+    let missing = "/nonexistent-directory/x.svg";
+    assert_input_error(
+        &run(&["freq", "--plot", missing]),
+        &["cannot write the plot file"],
+    );
+    assert_input_error(
+        &run(&["freq", "--csv", missing]),
+        &["cannot write the CSV file"],
+    );
+    // JSON and CSV both want standard output.
+    let r = run(&["freq", "--json", "--csv", "-"]);
+    assert_eq!(r.code, 2);
+}
