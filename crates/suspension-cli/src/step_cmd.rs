@@ -8,17 +8,19 @@
 //! velocities).
 
 use serde_json::{json, Value};
-use suspension::analysis::compare::{semi_active_law, SEMI_ACTIVE_INTEGRATOR};
+use suspension::analysis::compare::{
+    semi_active_law, semi_active_time_response, SEMI_ACTIVE_INTEGRATOR,
+};
 use suspension::analysis::time::{
     step_metrics, time_response, RoadInput, StepMetrics, TimeResponse, MAX_SAMPLES,
 };
-use suspension::analysis::{linear_closed_loop, Controller, Output, STANDARD_GRAVITY};
-use suspension::baseline::semi_active::{simulate_semi_active, RoadInterpolation, SampledRoad};
+use suspension::analysis::{linear_closed_loop, Controller, Output};
+use suspension::baseline::semi_active::RoadInterpolation;
 use suspension::lqr::DesignReport;
 
 use crate::analysis_io::{
     analysis_error, cell, csv_field, csv_number, design_report, is_stdout, parse_controllers,
-    require_positive, simulation_error, table, unit_suffix, write_file,
+    require_positive, table, unit_suffix, write_file,
 };
 use crate::cli::StepArgs;
 use crate::config::Config;
@@ -120,10 +122,7 @@ fn step_response(
     let error = |e| analysis_error(config, &e);
     if controller.is_nonlinear() {
         let response = semi_active_step(config, controller, args)?;
-        // The final values depend only on the output, not on the law (the displacements
-        // end at the step height, everything else at 0): any linear loop supplies them.
-        let reference = linear_closed_loop(Controller::Passive, study, report).map_err(error)?;
-        let metrics = step_metrics(&reference, &response, args.amplitude);
+        let metrics = step_metrics(&response, args.amplitude);
         return Ok(StepResult {
             controller,
             method: Method::Simulated,
@@ -143,7 +142,7 @@ fn step_response(
         &Output::ALL,
     )
     .map_err(error)?;
-    let metrics = step_metrics(&closed_loop, &response, args.amplitude);
+    let metrics = step_metrics(&response, args.amplitude);
     Ok(StepResult {
         controller,
         method: Method::Exact,
@@ -173,47 +172,16 @@ fn semi_active_step(
     let law = semi_active_law(controller, &config.study).ok_or_else(|| {
         CliError::internal(format!("{} has no semi-active law", controller.name()))
     })?;
-    let r = simulate_semi_active(
-        &config.study.vehicle,
+    semi_active_time_response(
+        &config.study,
         &law,
-        &SampledRoad {
-            time_step_s: args.time_step,
-            displacement_m: &road,
-            interpolation: RoadInterpolation::Hold,
-        },
+        &road,
+        args.time_step,
+        RoadInterpolation::Hold,
         SEMI_ACTIVE_INTEGRATOR,
-        [0.0; 4],
+        Some([0.0; 4]),
     )
-    .map_err(|e| simulation_error(config, &e))?;
-    let v = &config.study.vehicle;
-    let load = -v.tyre_stiffness / (STANDARD_GRAVITY * (v.axle_mass + v.body_mass));
-    let n = r.time_s.len();
-    let tyre: Vec<f64> = (0..n)
-        .map(|k| r.axle_displacement_m[k] - r.road_displacement_m[k])
-        .collect();
-    let values = Output::ALL
-        .iter()
-        .map(|o| match o {
-            Output::BodyDisplacement => r.body_displacement_m.clone(),
-            Output::AxleDisplacement => r.axle_displacement_m.clone(),
-            Output::BodyAcceleration => r.body_acceleration_m_per_s2.clone(),
-            Output::SuspensionTravel => (0..n)
-                .map(|k| r.axle_displacement_m[k] - r.body_displacement_m[k])
-                .collect(),
-            Output::TyreDeflection => tyre.clone(),
-            Output::TyreLoadRatio => tyre.iter().map(|d| load * d).collect(),
-            Output::ActuatorForce => r.damper_force_n.clone(),
-            Output::RelativeVelocity => (0..n)
-                .map(|k| r.body_velocity_m_per_s[k] - r.axle_velocity_m_per_s[k])
-                .collect(),
-        })
-        .collect();
-    Ok(TimeResponse {
-        time_s: r.time_s,
-        road_m: r.road_displacement_m,
-        outputs: Output::ALL.to_vec(),
-        values,
-    })
+    .map_err(|e| analysis_error(config, &e))
 }
 
 // ----------------------------------------------------------------------------- columns

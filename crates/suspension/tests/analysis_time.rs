@@ -115,14 +115,10 @@ fn a_held_sampled_step_equals_the_step_input() {
         &outs,
     )
     .unwrap();
-    for o in 0..outs.len() {
-        for k in 0..road.len() {
-            let scale = a.values[o].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            assert!(
-                (a.values[o][k] - b.values[o][k]).abs() <= 1e-12 * scale,
-                "{:?} {k}",
-                outs[o]
-            );
+    for ((output, ya), yb) in outs.iter().zip(&a.values).zip(&b.values) {
+        let scale = ya.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for (k, (va, vb)) in ya.iter().zip(yb).enumerate() {
+            assert!((va - vb).abs() <= 1e-12 * scale, "{output:?} {k}");
         }
     }
 }
@@ -140,7 +136,7 @@ fn step_characteristics_of_the_body() {
         &[Output::BodyDisplacement, Output::SuspensionTravel],
     )
     .unwrap();
-    let m = step_metrics(&l, &r, 0.01);
+    let m = step_metrics(&r, 0.01);
     let body = &m[0];
     assert_eq!(body.final_value, 0.01);
     // The samples themselves: the peak is the largest sample, overshoot follows from it.
@@ -196,4 +192,36 @@ fn bad_time_inputs_are_errors() {
         &o
     )
     .is_err());
+}
+
+#[test]
+fn step_final_values_are_the_static_equilibrium_of_every_law() {
+    // step_metrics takes the final value from the output kind; for every linear law that
+    // is the steady state of the loop, d·H with d the road feed-through of the output map.
+    let study = Study::THESIS_RIG;
+    for c in Controller::ALL.iter().filter(|c| !c.is_nonlinear()) {
+        let l = loop_of(&study, *c);
+        for o in Output::ALL {
+            let (_, d) = l.output_map(o);
+            assert_eq!(d == 1.0, o.is_absolute_displacement(), "{c} {o:?}");
+        }
+        let r = time_response(
+            &l,
+            &RoadInput::Step { amplitude_m: 0.01 },
+            1e-3,
+            30.0,
+            None,
+            &Output::ALL,
+        )
+        .unwrap();
+        for m in step_metrics(&r, 0.01) {
+            let last = *r.of(m.output).unwrap().last().unwrap();
+            assert!(
+                (last - m.final_value).abs() < 1e-6 * m.peak_value.abs().max(1e-12),
+                "{c} {:?}: {last} vs {}",
+                m.output,
+                m.final_value
+            );
+        }
+    }
 }

@@ -10,7 +10,7 @@ fn exponential_of_a_rotation_generator_is_a_rotation() {
     for wt in [1e-3, 0.5, 3.0, 40.0] {
         let a = DMatrix::from_row_slice(2, 2, &[0.0, wt, -wt, 0.0]);
         let e = expm(&a).unwrap();
-        let (s, c) = (wt as f64).sin_cos();
+        let (s, c) = wt.sin_cos();
         let expected = DMatrix::from_row_slice(2, 2, &[c, s, -s, c]);
         assert!((e - expected).amax() < 1e-13 * wt.max(1.0), "{wt}");
     }

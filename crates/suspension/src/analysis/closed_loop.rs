@@ -76,6 +76,12 @@ impl Output {
         }
     }
 
+    /// True for x1 and x2, the displacements measured from the static equilibrium on a
+    /// level road (not relative to the road).
+    pub fn is_absolute_displacement(self) -> bool {
+        matches!(self, Output::BodyDisplacement | Output::AxleDisplacement)
+    }
+
     /// Human name.
     pub fn description(self) -> &'static str {
         match self {

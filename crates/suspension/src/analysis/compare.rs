@@ -10,7 +10,7 @@ use super::closed_loop::{Controller, LinearClosedLoop, Output};
 use super::stochastic::{
     metrics_from_signals, stochastic_metrics, RideAccumulator, RideMetrics, RideSample, RideSignals,
 };
-use super::time::{time_response, Interpolation, RoadInput};
+use super::time::{time_response, Interpolation, RoadInput, TimeResponse};
 use super::{linear_closed_loop, AnalysisError, STANDARD_GRAVITY};
 use crate::baseline::semi_active::{
     simulate_semi_active, simulate_semi_active_each, Integrator, RoadInterpolation, SampledRoad,
@@ -200,44 +200,90 @@ pub fn linear_signals(
     })
 }
 
-/// The signals of a semi-active law on a sampled road (fixed-step RK4, two substeps per
-/// sample, the road linear between samples), from rest on the road's initial height.
+/// The response of a semi-active law on a sampled road (m, at `time_step_s`), as every
+/// output of [`Output::ALL`], from `initial_state` = [x1 (m), x2 (m), x3 (m/s), x4 (m/s)]
+/// or, when `None`, from rest at the height of the first sample (a step of the road at
+/// t = 0 is a held road with every sample at the step height and `Some([0.0; 4])`). The
+/// actuator force is the controllable damper's force c (x3 − x4).
+pub fn semi_active_time_response(
+    study: &Study,
+    law: &SemiActiveSkyhook,
+    road_m: &[f64],
+    time_step_s: f64,
+    interpolation: RoadInterpolation,
+    integrator: Integrator,
+    initial_state: Option<[f64; 4]>,
+) -> Result<TimeResponse, AnalysisError> {
+    let v = &study.vehicle;
+    let x0 = road_m.first().copied().unwrap_or(0.0);
+    let initial_state = initial_state.unwrap_or([x0, x0, 0.0, 0.0]);
+    let r = simulate_semi_active(
+        v,
+        law,
+        &SampledRoad {
+            time_step_s,
+            displacement_m: road_m,
+            interpolation,
+        },
+        integrator,
+        initial_state,
+    )?;
+    let load = -v.tyre_stiffness / (STANDARD_GRAVITY * (v.axle_mass + v.body_mass));
+    let n = r.time_s.len();
+    let tyre: Vec<f64> = (0..n)
+        .map(|k| r.axle_displacement_m[k] - r.road_displacement_m[k])
+        .collect();
+    let values = Output::ALL
+        .iter()
+        .map(|o| match o {
+            Output::BodyDisplacement => r.body_displacement_m.clone(),
+            Output::AxleDisplacement => r.axle_displacement_m.clone(),
+            Output::BodyAcceleration => r.body_acceleration_m_per_s2.clone(),
+            Output::SuspensionTravel => (0..n)
+                .map(|k| r.axle_displacement_m[k] - r.body_displacement_m[k])
+                .collect(),
+            Output::TyreDeflection => tyre.clone(),
+            Output::TyreLoadRatio => tyre.iter().map(|d| load * d).collect(),
+            Output::ActuatorForce => r.damper_force_n.clone(),
+            Output::RelativeVelocity => (0..n)
+                .map(|k| r.body_velocity_m_per_s[k] - r.axle_velocity_m_per_s[k])
+                .collect(),
+        })
+        .collect();
+    Ok(TimeResponse {
+        time_s: r.time_s,
+        road_m: r.road_displacement_m,
+        outputs: Output::ALL.to_vec(),
+        values,
+    })
+}
+
+/// The signals of a semi-active law on a sampled road (the road linear between samples),
+/// from rest on the road's initial height.
 pub fn semi_active_signals(
     study: &Study,
     law: &SemiActiveSkyhook,
     road: &RoadSeries,
     integrator: Integrator,
 ) -> Result<SimulatedSignals, AnalysisError> {
-    let v = &study.vehicle;
-    let x0 = road.displacement_m.first().copied().unwrap_or(0.0);
-    let r = simulate_semi_active(
-        v,
+    let r = semi_active_time_response(
+        study,
         law,
-        &SampledRoad {
-            time_step_s: road.time_step_s,
-            displacement_m: &road.displacement_m,
-            interpolation: RoadInterpolation::Linear,
-        },
+        &road.displacement_m,
+        road.time_step_s,
+        RoadInterpolation::Linear,
         integrator,
-        [x0, x0, 0.0, 0.0],
+        None,
     )?;
-    let load = -v.tyre_stiffness / (STANDARD_GRAVITY * (v.axle_mass + v.body_mass));
-    let n = r.time_s.len();
-    let tyre: Vec<f64> = (0..n)
-        .map(|k| r.axle_displacement_m[k] - road.displacement_m[k])
-        .collect();
+    let take = |o: Output| r.of(o).map(<[f64]>::to_vec).unwrap_or_default();
     Ok(SimulatedSignals {
         time_step_s: road.time_step_s,
-        body_acceleration: r.body_acceleration_m_per_s2.clone(),
-        suspension_travel: (0..n)
-            .map(|k| r.axle_displacement_m[k] - r.body_displacement_m[k])
-            .collect(),
-        tyre_load_ratio: tyre.iter().map(|d| load * d).collect(),
-        tyre_deflection: tyre,
-        actuator_force: r.damper_force_n.clone(),
-        relative_velocity: (0..n)
-            .map(|k| r.body_velocity_m_per_s[k] - r.axle_velocity_m_per_s[k])
-            .collect(),
+        body_acceleration: take(Output::BodyAcceleration),
+        suspension_travel: take(Output::SuspensionTravel),
+        tyre_deflection: take(Output::TyreDeflection),
+        tyre_load_ratio: take(Output::TyreLoadRatio),
+        actuator_force: take(Output::ActuatorForce),
+        relative_velocity: take(Output::RelativeVelocity),
     })
 }
 

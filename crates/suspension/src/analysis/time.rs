@@ -286,19 +286,21 @@ pub struct StepMetrics {
 /// Settling band as a fraction of the reference (2 %).
 pub const SETTLING_FRACTION: f64 = 0.02;
 
-/// The characteristics of each output of a step response of height `amplitude_m`.
-pub fn step_metrics(
-    closed_loop: &LinearClosedLoop,
-    response: &TimeResponse,
-    amplitude_m: f64,
-) -> Vec<StepMetrics> {
+/// The characteristics of each output of a step response of height `amplitude_m` (m),
+/// from a linear loop or a simulation. The final values are exact for every controller
+/// of the toolkit, because each returns to equilibrium relative to the road: the
+/// absolute displacements end at the step height, every other output at 0.
+pub fn step_metrics(response: &TimeResponse, amplitude_m: f64) -> Vec<StepMetrics> {
     response
         .outputs
         .iter()
         .zip(&response.values)
         .map(|(&output, y)| {
-            let (_, d) = closed_loop.output_map(output);
-            let final_value = d * amplitude_m;
+            let final_value = if output.is_absolute_displacement() {
+                amplitude_m
+            } else {
+                0.0
+            };
             let (mut peak_value, mut peak_time_s) = (0.0_f64, 0.0);
             for (k, &v) in y.iter().enumerate() {
                 if v.abs() > peak_value.abs() {

@@ -67,7 +67,7 @@ impl BaselineSettings {
             return Err(ParameterError::new(
                 &k("hybrid_blend"),
                 self.hybrid_blend,
-                "1",
+                "",
                 "a number in [0, 1]",
             ));
         }
