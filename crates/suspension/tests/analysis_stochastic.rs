@@ -195,3 +195,21 @@ fn unstable_loops_and_bad_intensity_are_errors() {
     l.state_matrix[(3, 3)] = 50.0;
     assert!(stochastic_metrics(&l, 1.0).is_err());
 }
+
+#[test]
+fn every_law_dissipates_the_power_the_road_puts_in() {
+    // Energy balance in the stationary state: the road does work λ (x0 − x1) x0' on the
+    // tyre, whose mean for a white velocity of intensity q is λ q / 2 (the Itô correction
+    // of E[x̂1 v] = −q/2); the spring energies are stationary, so the whole force between
+    // the masses must take out exactly that: E[u (x4 − x3)] = −λ q / 2, for every law.
+    let study = Study::THESIS_RIG;
+    let q = 1.3e-3;
+    let expected = -study.vehicle.tyre_stiffness * q / 2.0;
+    for c in Controller::ALL.iter().filter(|c| !c.is_nonlinear()) {
+        let l = loop_of(&study, *c);
+        let p = stationary_covariance(&l, q).unwrap();
+        let (cv, _) = l.output_map(Output::RelativeVelocity);
+        let power = (&l.force_gain * &p * cv.transpose())[(0, 0)];
+        assert!((power / expected - 1.0).abs() < 1e-9, "{c}: {power} W vs {expected} W");
+    }
+}

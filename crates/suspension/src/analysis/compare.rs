@@ -34,9 +34,9 @@ pub struct SimulationSettings {
 }
 
 impl SimulationSettings {
-    /// 200 s at 1 kHz after a 5 s warm-up, seed 1: the RMS values then have a statistical
-    /// standard error of about 1 % (the slowest mode, ≈ 1.5 Hz, is sampled over ~300 of
-    /// its correlation times).
+    /// 200 s at 1 kHz after a 5 s warm-up, seed 1. On the thesis rig the RMS values then
+    /// scatter by 1–3 % between seeds (one standard deviation; measured for the passive
+    /// car against its exact values: 1 % for a_w, 2 % for the travel).
     pub const DEFAULT: Self = Self {
         duration_s: 200.0,
         time_step_s: 1e-3,
