@@ -481,7 +481,8 @@ when it dissipates), mean absolute power E|F (x4 − x3)| (W), and the vibration
 
 The road of class C (A–H) has the displacement PSD Gd(n) = Gd(n0) (n/n0)⁻² with the class's
 geometric mean Gd(n0) at n0 = 0.1 cycles/m; at the speed V its velocity is white with
-two-sided intensity q = 2π² n0² Gd(n0) V (m²/s).
+two-sided intensity q = 2π² n0² Gd(n0) V (m²/s). Instead of a class, --psd gives Gd(n0)
+(m³) and --theta the thesis's θ of S(Ω) = θ Ω⁻² (θ = n0² Gd(n0), m).
 
 Method per row: `exact` for the linear laws (one Lyapunov equation for the stationary
 covariance; no simulation, no randomness); `simulated` for the semi-active laws (and for
@@ -505,9 +506,24 @@ pub struct CompareArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
 
-    /// ISO 8608 road class, A (very good) to H (very poor).
-    #[arg(long, value_name = "CLASS", default_value = "C")]
-    pub road: String,
+    /// ISO 8608 road class, A (very good) to H (very poor); its Gd(n0) is the class's
+    /// geometric mean. Default C unless --psd or --theta is given.
+    #[arg(long, value_name = "CLASS", conflicts_with_all = ["psd", "theta"])]
+    pub road: Option<String>,
+
+    /// Gd(n0), the displacement PSD at n0 = 0.1 cycles/m (m³, > 0), instead of a class.
+    #[arg(
+        long,
+        value_name = "M3",
+        allow_hyphen_values = true,
+        conflicts_with = "theta"
+    )]
+    pub psd: Option<f64>,
+
+    /// The thesis's road roughness θ of S(Ω) = θ Ω⁻² (one-sided, Ω in cycles/m; m,
+    /// > 0): θ = n0² Gd(n0) (thesis section 2.2), instead of a class.
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub theta: Option<f64>,
 
     /// Vehicle speed (m/s, > 0).
     #[arg(

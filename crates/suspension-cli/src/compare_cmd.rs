@@ -22,7 +22,10 @@ use crate::output::{fmt_shortest, fmt_sig, json_text, num};
 
 /// The road of a comparison, as the output describes it.
 struct RoadInfo {
+    /// The class given, or the class the given Gd(n0) falls in.
     class: RoadClass,
+    /// True when the class was given (not derived from --psd or --theta).
+    class_given: bool,
     road: IsoRoad,
     speed_m_per_s: f64,
     velocity_intensity_m2_per_s: f64,
@@ -107,16 +110,32 @@ const COLUMNS: [Column; 9] = [
 /// Run `suspension compare` and return the text to print.
 pub fn run(args: &CompareArgs) -> Result<String, CliError> {
     let config = load(&args.config)?;
-    let class: RoadClass = args
-        .road
-        .parse()
-        .map_err(|e| road_error(&e).with_hint("give an ISO 8608 class A to H, e.g. --road C"))?;
+    let (road, class_given) = match (&args.road, args.psd, args.theta) {
+        (_, Some(psd), _) => {
+            require_positive("--psd", psd, "m³")?;
+            (IsoRoad::new(psd, 2.0).map_err(|e| road_error(&e))?, false)
+        }
+        (_, None, Some(theta)) => {
+            require_positive("--theta", theta, "m")?;
+            (
+                IsoRoad::from_thesis(theta, 2.0).map_err(|e| road_error(&e))?,
+                false,
+            )
+        }
+        (name, None, None) => {
+            let class: RoadClass = name.as_deref().unwrap_or("C").parse().map_err(|e| {
+                road_error(&e).with_hint("give an ISO 8608 class A to H, e.g. --road C")
+            })?;
+            (IsoRoad::from_class(class), true)
+        }
+    };
+    let class =
+        RoadClass::classify(road.displacement_psd_at_reference_m3).map_err(|e| road_error(&e))?;
     require_positive("--speed", args.speed, "m/s")?;
     let controllers = parse_controllers(&args.controllers, "--controllers", false)?;
     require_positive("--duration", args.duration, "s")?;
     require_positive("--time-step", args.time_step, "s")?;
     require_non_negative("--warm-up", args.warm_up, "s")?;
-    let road = IsoRoad::from_class(class);
     let velocity_intensity_m2_per_s = road
         .velocity_intensity(args.speed)
         .map_err(|e| road_error(&e))?;
@@ -136,6 +155,7 @@ pub fn run(args: &CompareArgs) -> Result<String, CliError> {
         .map_err(|e| compare_error(&config, &e))?;
     let info = RoadInfo {
         class,
+        class_given,
         road,
         speed_m_per_s: args.speed,
         velocity_intensity_m2_per_s,
@@ -221,6 +241,8 @@ fn report_json(info: &RoadInfo, settings: &ComparisonSettings, rows: &[Compariso
     json!({
         "road": {
             "class": info.class.to_string(),
+            "class_given": info.class_given,
+            "thesis_theta_m": num(info.road.thesis_theta().unwrap_or(f64::NAN)),
             "displacement_psd_at_reference_m3": num(info.road.displacement_psd_at_reference_m3),
             "waviness": num(info.road.waviness),
             "speed_m_per_s": num(info.speed_m_per_s),
@@ -267,8 +289,9 @@ fn report_text(
     rows: &[ComparisonRow],
 ) -> String {
     let mut out = format!(
-        "Ride metrics on an ISO 8608 class {} road (Gd(n0) = {} m³) at {} m/s: white road velocity of intensity q = {} m²/s (configuration: {}).\n",
+        "Ride metrics on an ISO 8608 class {}{} road (Gd(n0) = {} m³) at {} m/s: white road velocity of intensity q = {} m²/s (configuration: {}).\n",
         info.class,
+        if info.class_given { "" } else { " (by its Gd(n0))" },
         fmt_shortest(info.road.displacement_psd_at_reference_m3),
         fmt_shortest(info.speed_m_per_s),
         fmt_sig(info.velocity_intensity_m2_per_s, 4),

@@ -282,3 +282,23 @@ fn bad_values_are_input_errors() {
         &["baseline.hybrid_blend = 2 (dimensionless)", "[0, 1]"],
     );
 }
+
+#[test]
+fn the_road_can_be_given_by_gd_or_by_the_thesis_theta() {
+    // θ = n0² Gd(n0): θ = 2.56e−6 m is class C's Gd(n0) = 2.56e−4 m³, so the exact rows
+    // are identical to those of --road C.
+    let by_class = compare_json(&["--controllers", "optimal,passive", "--road", "C"]);
+    let by_theta = compare_json(&["--controllers", "optimal,passive", "--theta", "2.56e-6"]);
+    let by_psd = compare_json(&["--controllers", "optimal,passive", "--psd", "2.56e-4"]);
+    for v in [&by_theta, &by_psd] {
+        assert_eq!(v["road"]["class"], "C");
+        assert_eq!(v["road"]["class_given"], false);
+        for c in ["optimal", "passive"] {
+            let a = number(row(&by_class, c), "/weighted_acceleration_rms");
+            let b = number(row(v, c), "/weighted_acceleration_rms");
+            assert!((a / b - 1.0).abs() < 1e-12, "{c}: {a} vs {b}");
+        }
+    }
+    assert_input_error(&run(&["compare", "--theta", "-1"]), &["--theta"]);
+    assert_input_error(&run(&["compare", "--psd", "0"]), &["--psd"]);
+}

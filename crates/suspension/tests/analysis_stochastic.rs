@@ -210,6 +210,9 @@ fn every_law_dissipates_the_power_the_road_puts_in() {
         let p = stationary_covariance(&l, q).unwrap();
         let (cv, _) = l.output_map(Output::RelativeVelocity);
         let power = (&l.force_gain * &p * cv.transpose())[(0, 0)];
-        assert!((power / expected - 1.0).abs() < 1e-9, "{c}: {power} W vs {expected} W");
+        assert!(
+            (power / expected - 1.0).abs() < 1e-9,
+            "{c}: {power} W vs {expected} W"
+        );
     }
 }
