@@ -75,6 +75,9 @@ fn method_text(method: RoadMethod) -> String {
     }
 }
 
+/// Bands per octave of the plotted PSD.
+const PSD_BANDS_PER_OCTAVE: usize = 12;
+
 /// Run `suspension road` and return the text to print.
 pub fn run(args: &RoadArgs) -> Result<String, CliError> {
     let (road, class, from_class) = road_of(args)?;
@@ -299,15 +302,19 @@ fn psd_svg(
             )
         }
     );
+    // Averaged in 1/12-octave bands: a sum of log-spaced sines has lines further apart
+    // than the Welch resolution at high frequency, which would plot as a comb.
+    let smoothed = psd.band_averaged(PSD_BANDS_PER_OCTAVE);
     plots::road_psd_svg(&RoadPsdPlot {
         title,
-        welch: (&psd.frequency_hz, &psd.one_sided_psd),
+        welch: (&smoothed.frequency_hz, &smoothed.one_sided_psd),
         welch_label: format!(
-            "profile ({}, seed {}), Welch: {} segments of {} samples",
+            "profile ({}, seed {}), Welch: {} segments of {} samples, 1/{} octave bands",
             args.method.name(),
             args.seed,
             psd.segments,
-            psd.segment_length
+            psd.segment_length,
+            PSD_BANDS_PER_OCTAVE
         ),
         iso: (
             iso,

@@ -249,3 +249,42 @@ fn bad_inputs_are_typed_errors() {
         "L = 2 is the smallest segment"
     );
 }
+
+#[test]
+fn band_averaging_keeps_a_flat_spectrum_flat_and_orders_the_bands() {
+    use suspension::road::Psd;
+    // A flat PSD averages to the same level in every band; the reported frequencies are
+    // increasing, inside (0, f_max], and the DC bin is dropped; at low frequency, where a
+    // band holds at most one bin, the bins come through unchanged.
+    let n = 4097;
+    let df = 0.05;
+    let psd = Psd {
+        frequency_hz: (0..n).map(|k| k as f64 * df).collect(),
+        one_sided_psd: vec![3.5e-6; n],
+        segments: 1,
+        segment_length: 8192,
+        resolution_hz: df,
+    };
+    let b = psd.band_averaged(12);
+    assert!(!b.frequency_hz.is_empty() && b.frequency_hz.len() < n - 1);
+    assert!(b
+        .one_sided_psd
+        .iter()
+        .all(|p| (p / 3.5e-6 - 1.0).abs() < 1e-12));
+    assert!(b.frequency_hz.windows(2).all(|w| w[0] < w[1]));
+    assert_eq!(b.frequency_hz[0], df);
+    assert!(*b.frequency_hz.last().unwrap() <= (n - 1) as f64 * df);
+    // A line in one bin keeps its power spread over its band: band mean × bins = line.
+    let mut line = psd.clone();
+    line.one_sided_psd = vec![0.0; n];
+    line.one_sided_psd[3000] = 1.0;
+    let lb = line.band_averaged(12);
+    let f = 3000.0 * df;
+    let bins_in_band = (0..n)
+        .map(|k| k as f64 * df)
+        .filter(|&x| x > 0.0 && (12.0 * x.log2() + 0.5).floor() == (12.0 * f.log2() + 0.5).floor())
+        .count();
+    let peak = lb.one_sided_psd.iter().cloned().fold(0.0, f64::max);
+    assert!((peak * bins_in_band as f64 - 1.0).abs() < 1e-12);
+    assert!(psd.band_averaged(0).frequency_hz.is_empty());
+}

@@ -25,6 +25,57 @@ pub struct Psd {
     pub resolution_hz: f64,
 }
 
+impl Psd {
+    /// The estimate averaged over fractional-octave bands (`bands_per_octave` ≥ 1 per
+    /// octave, e.g. 6), for display on a logarithmic frequency axis: each band
+    /// [f_c 2^(−1/(2b)), f_c 2^(1/(2b))) with centres f_c = 2^(i/b) Hz holds the mean of
+    /// the PSD values in it (unit²/Hz) and is reported at the mean of their frequencies.
+    /// Empty bands (below a few times the resolution) are skipped, so at low frequency the
+    /// result keeps the individual bins. The mean of a PSD over a band is the band's
+    /// power divided by its width, so band powers are preserved to the bin quantisation.
+    /// The DC bin is left out. `bands_per_octave` of 0 gives an empty result.
+    pub fn band_averaged(&self, bands_per_octave: usize) -> Psd {
+        let mut frequency_hz = Vec::new();
+        let mut one_sided_psd = Vec::new();
+        if bands_per_octave > 0 {
+            let b = bands_per_octave as f64;
+            let band_of = |f: f64| (b * f.log2() + 0.5).floor() as i64;
+            let mut current: Option<(i64, f64, f64, usize)> = None;
+            for (&f, &p) in self.frequency_hz.iter().zip(&self.one_sided_psd) {
+                if !(f > 0.0) {
+                    continue;
+                }
+                let band = band_of(f);
+                match &mut current {
+                    Some((id, sf, sp, n)) if *id == band => {
+                        *sf += f;
+                        *sp += p;
+                        *n += 1;
+                    }
+                    _ => {
+                        if let Some((_, sf, sp, n)) = current.take() {
+                            frequency_hz.push(sf / n as f64);
+                            one_sided_psd.push(sp / n as f64);
+                        }
+                        current = Some((band, f, p, 1));
+                    }
+                }
+            }
+            if let Some((_, sf, sp, n)) = current {
+                frequency_hz.push(sf / n as f64);
+                one_sided_psd.push(sp / n as f64);
+            }
+        }
+        Psd {
+            frequency_hz,
+            one_sided_psd,
+            segments: self.segments,
+            segment_length: self.segment_length,
+            resolution_hz: self.resolution_hz,
+        }
+    }
+}
+
 /// Welch PSD of `samples` taken every `time_step_s` Δt (finite, > 0 s), with segments of
 /// `segment_length` L (≥ 2, ≤ the number of samples) samples, a periodic Hann window
 /// w_m = ½ (1 − cos(2π m/L)), and 50 % overlap (hop ⌊L/2⌋); K = ⌊(N − L)/hop⌋ + 1
