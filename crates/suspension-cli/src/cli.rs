@@ -112,7 +112,7 @@ pub struct ConfigArgs {
     pub preset: String,
 
     /// TOML file with sections [vehicle], [weights], [sub_optimal], [frequency_shaped],
-    /// [actuator], [baseline]; it overrides the preset key by key (keys it omits keep the
+    /// [hydraulic], [baseline]; it overrides the preset key by key (keys it omits keep the
     /// preset's values).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,

@@ -183,119 +183,119 @@ pub static KEYS: &[Key] = &[
         frequency_shaped.control
     ),
     key!(
-        "actuator.bulk_modulus",
+        "hydraulic.bulk_modulus",
         "Pa",
         "β, oil bulk modulus",
         "Figure 4.1 b",
         actuator.bulk_modulus
     ),
     key!(
-        "actuator.supply_pressure",
+        "hydraulic.supply_pressure",
         "Pa",
         "Ps, supply pressure",
         "Figure 4.1 b",
         actuator.supply_pressure
     ),
     key!(
-        "actuator.return_pressure",
+        "hydraulic.return_pressure",
         "Pa",
         "Pe, return pressure",
         "Figure 4.1 b",
         actuator.return_pressure
     ),
     key!(
-        "actuator.initial_chamber_pressure",
+        "hydraulic.initial_chamber_pressure",
         "Pa",
         "Py0 = Pz0, initial chamber pressure",
         "Figure 4.1 b (as coded)",
         actuator.initial_chamber_pressure
     ),
     key!(
-        "actuator.spool_flow_coefficient",
+        "hydraulic.flow_coefficient",
         "m³/s/(m·√Pa)",
         "Csp, spool flow coefficient",
         "Figure 4.1 b, eq 4.20",
         actuator.spool_flow_coefficient
     ),
     key!(
-        "actuator.spool_gain",
+        "hydraulic.spool_gain",
         "m/V",
         "Kf, spool displacement per volt of force error",
         "Figure 4.1 b, eq 4.18",
         actuator.spool_gain
     ),
     key!(
-        "actuator.spool_limit",
+        "hydraulic.spool_limit",
         "m",
         "Xmax, spool travel limit",
         "Figure 4.1 b, eq 4.18",
         actuator.spool_limit
     ),
     key!(
-        "actuator.piston_area_y",
+        "hydraulic.piston_area_y",
         "m²",
         "Ay, piston area on the y side",
         "Figure 4.1 b",
         actuator.piston_area_y
     ),
     key!(
-        "actuator.piston_area_z",
+        "hydraulic.piston_area_z",
         "m²",
         "Az, piston area on the z side",
         "Figure 4.1 b",
         actuator.piston_area_z
     ),
     key!(
-        "actuator.chamber_volume_y",
+        "hydraulic.chamber_volume_y",
         "m³",
         "Vy0, y chamber volume at zero deflection",
         "Figure 4.1 b",
         actuator.chamber_volume_y
     ),
     key!(
-        "actuator.chamber_volume_z",
+        "hydraulic.chamber_volume_z",
         "m³",
         "Vz0, z chamber volume at zero deflection",
         "Figure 4.1 b",
         actuator.chamber_volume_z
     ),
     key!(
-        "actuator.leakage_coefficient",
+        "hydraulic.leakage",
         "m³/s/Pa",
         "Cp, leakage across the piston",
         "Figure 5.11 (0 in Figure 4.1 b)",
         actuator.leakage_coefficient
     ),
     key!(
-        "actuator.load_cell_gain",
+        "hydraulic.load_cell_gain",
         "V/N",
         "Klc, load-cell gain",
         "Figure 4.1 b, eq 4.13",
         actuator.load_cell_gain
     ),
     key!(
-        "actuator.position_gain",
+        "hydraulic.position_gain",
         "V/m",
         "Klp, body-position transducer gain (as coded)",
         "Figure 4.1 b, eq 4.14",
         actuator.position_gain
     ),
     key!(
-        "actuator.position_filter_gain",
+        "hydraulic.position_filter_gain",
         "",
         "Klpfilter, gain of the position filter",
         "Figure 4.1 b",
         actuator.position_filter_gain
     ),
     key!(
-        "actuator.position_filter_a1",
+        "hydraulic.position_filter_a1",
         "1/s",
         "a1 of the position filter 1/(s² + a1 s + a2)",
         "Figure 4.1 b",
         actuator.position_filter_a1
     ),
     key!(
-        "actuator.position_filter_a2",
+        "hydraulic.position_filter_a2",
         "1/s²",
         "a2 of the position filter 1/(s² + a1 s + a2)",
         "Figure 4.1 b",

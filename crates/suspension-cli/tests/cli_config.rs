@@ -41,31 +41,31 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
         ("frequency_shaped", "q2", f.suspension_travel),
         ("frequency_shaped", "q3", f.filtered_travel),
         ("frequency_shaped", "r", f.control),
-        ("actuator", "bulk_modulus", a.bulk_modulus),
-        ("actuator", "supply_pressure", a.supply_pressure),
-        ("actuator", "return_pressure", a.return_pressure),
+        ("hydraulic", "bulk_modulus", a.bulk_modulus),
+        ("hydraulic", "supply_pressure", a.supply_pressure),
+        ("hydraulic", "return_pressure", a.return_pressure),
         (
-            "actuator",
+            "hydraulic",
             "initial_chamber_pressure",
             a.initial_chamber_pressure,
         ),
         (
-            "actuator",
-            "spool_flow_coefficient",
+            "hydraulic",
+            "flow_coefficient",
             a.spool_flow_coefficient,
         ),
-        ("actuator", "spool_gain", a.spool_gain),
-        ("actuator", "spool_limit", a.spool_limit),
-        ("actuator", "piston_area_y", a.piston_area_y),
-        ("actuator", "piston_area_z", a.piston_area_z),
-        ("actuator", "chamber_volume_y", a.chamber_volume_y),
-        ("actuator", "chamber_volume_z", a.chamber_volume_z),
-        ("actuator", "leakage_coefficient", a.leakage_coefficient),
-        ("actuator", "load_cell_gain", a.load_cell_gain),
-        ("actuator", "position_gain", a.position_gain),
-        ("actuator", "position_filter_gain", a.position_filter_gain),
-        ("actuator", "position_filter_a1", a.position_filter_a1),
-        ("actuator", "position_filter_a2", a.position_filter_a2),
+        ("hydraulic", "spool_gain", a.spool_gain),
+        ("hydraulic", "spool_limit", a.spool_limit),
+        ("hydraulic", "piston_area_y", a.piston_area_y),
+        ("hydraulic", "piston_area_z", a.piston_area_z),
+        ("hydraulic", "chamber_volume_y", a.chamber_volume_y),
+        ("hydraulic", "chamber_volume_z", a.chamber_volume_z),
+        ("hydraulic", "leakage", a.leakage_coefficient),
+        ("hydraulic", "load_cell_gain", a.load_cell_gain),
+        ("hydraulic", "position_gain", a.position_gain),
+        ("hydraulic", "position_filter_gain", a.position_filter_gain),
+        ("hydraulic", "position_filter_a1", a.position_filter_a1),
+        ("hydraulic", "position_filter_a2", a.position_filter_a2),
         ("baseline", "passive_damping", b.passive_damping),
         ("baseline", "sky_damping", b.sky_damping),
         ("baseline", "ground_damping", b.ground_damping),
@@ -148,12 +148,12 @@ fn set_overrides_the_preset() {
         "--set",
         "weights.r=2e-8",
         "--set",
-        "actuator.spool_gain=3e-4",
+        "hydraulic.spool_gain=3e-4",
     ]);
     let table: toml::Table = out.parse().unwrap();
     assert_eq!(value(&table, "vehicle", "axle_mass"), 12.5);
     assert_eq!(value(&table, "weights", "r"), 2e-8);
-    assert_eq!(value(&table, "actuator", "spool_gain"), 3e-4);
+    assert_eq!(value(&table, "hydraulic", "spool_gain"), 3e-4);
     assert_eq!(value(&table, "vehicle", "body_mass"), 72.3);
     // The later --set of the same key wins.
     let out = ok(&["config", "--set", "weights.q1=3", "--set", "weights.q1=4"]);
@@ -175,7 +175,7 @@ fn a_file_overrides_key_by_key_and_set_overrides_the_file() {
     // Keys the file does not set keep the preset's values.
     assert_eq!(value(&table, "weights", "q2"), 1.0);
     assert_eq!(value(&table, "vehicle", "axle_mass"), 11.9);
-    assert_eq!(value(&table, "actuator", "bulk_modulus"), 1500e6);
+    assert_eq!(value(&table, "hydraulic", "bulk_modulus"), 1500e6);
 
     let out = ok(&["config", "--config", arg(&file), "--set", "weights.r=3e-8"]);
     let table: toml::Table = out.parse().unwrap();
@@ -287,8 +287,8 @@ fn non_finite_values_are_rejected() {
         ),
         ("frequency_shaped.kp=-inf", "frequency_shaped.kp = -inf"),
         (
-            "actuator.position_gain=NaN",
-            "actuator.position_gain = nan V/m",
+            "hydraulic.position_gain=NaN",
+            "hydraulic.position_gain = nan V/m",
         ),
     ] {
         let r = run(&["design", "--set", set]);
@@ -404,12 +404,12 @@ fn unknown_preset_is_rejected() {
 
 #[test]
 fn cross_key_constraints_are_reported() {
-    let r = run(&["config", "--set", "actuator.return_pressure=1e8"]);
+    let r = run(&["config", "--set", "hydraulic.return_pressure=1e8"]);
     assert_input_error(
         &r,
         &[
-            "actuator.return_pressure = 1e8 Pa",
-            "actuator.supply_pressure",
+            "hydraulic.return_pressure = 1e8 Pa",
+            "hydraulic.supply_pressure",
         ],
     );
 }

@@ -210,7 +210,7 @@ impl HydraulicActuator {
         position_filter_a2: 10.0,
     };
 
-    /// Check every value; `prefix` is the configuration section (`actuator`).
+    /// Check every value; `prefix` is the configuration section (`hydraulic`).
     pub fn validate(&self, prefix: &str) -> Result<(), ParameterError> {
         let k = |name: &str| format!("{prefix}.{name}");
         require_positive(&k("bulk_modulus"), self.bulk_modulus, "Pa")?;
@@ -222,7 +222,7 @@ impl HydraulicActuator {
                 self.return_pressure,
                 "Pa",
                 format!(
-                    "a pressure below actuator.supply_pressure = {} Pa",
+                    "a pressure below {prefix}.supply_pressure = {} Pa",
                     self.supply_pressure
                 ),
             ));
@@ -233,7 +233,7 @@ impl HydraulicActuator {
             "Pa",
         )?;
         require_positive(
-            &k("spool_flow_coefficient"),
+            &k("flow_coefficient"),
             self.spool_flow_coefficient,
             "m³/s/(m·√Pa)",
         )?;
@@ -244,7 +244,7 @@ impl HydraulicActuator {
         require_positive(&k("chamber_volume_y"), self.chamber_volume_y, "m³")?;
         require_positive(&k("chamber_volume_z"), self.chamber_volume_z, "m³")?;
         require_non_negative(
-            &k("leakage_coefficient"),
+            &k("leakage"),
             self.leakage_coefficient,
             "m³/s/Pa",
         )?;
@@ -297,7 +297,7 @@ impl Study {
             "N/m",
         )?;
         self.frequency_shaped.validate("frequency_shaped")?;
-        self.actuator.validate("actuator")?;
+        self.actuator.validate("hydraulic")?;
         self.baselines.validate("baseline")?;
         Ok(())
     }
