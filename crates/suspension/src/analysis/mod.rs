@@ -7,10 +7,13 @@
 //! * [`stochastic`]: RMS metrics on a white road velocity by one Lyapunov solve, with the
 //!   ISO 2631-1 weighting, and the same metrics from simulated signals.
 //! * [`compare`]: one row of metrics per controller on an ISO 8608 road.
+//! * [`periodic`]: the sinusoidal steady state of a nonlinear model, detected period by
+//!   period, with unbiased peak-to-peak values.
 
 pub mod closed_loop;
 pub mod compare;
 pub mod frequency;
+pub mod periodic;
 pub mod stochastic;
 pub mod time;
 
@@ -89,6 +92,25 @@ pub enum AnalysisError {
     /// A nonlinear simulation failed.
     #[error("{0}")]
     Simulation(#[from] crate::baseline::semi_active::SimulationError),
+    /// An integration failed.
+    #[error("integration failed: {0}")]
+    Integration(#[from] crate::ode::OdeError),
+    /// A sinusoidal run did not become periodic.
+    #[error(
+        "the response at {frequency_hz} Hz is not periodic after {periods} periods: the last \
+         cycle-to-cycle change was {last_change_db:e} dB against a tolerance of \
+         {tolerance_db:e} dB; allow more periods or a looser tolerance"
+    )]
+    NotPeriodic {
+        /// Frequency (Hz).
+        frequency_hz: f64,
+        /// Periods run.
+        periods: usize,
+        /// Last change (dB).
+        last_change_db: f64,
+        /// Tolerance (dB).
+        tolerance_db: f64,
+    },
     /// The controller is nonlinear and has no linear closed loop.
     #[error(
         "the {controller} controller is nonlinear: it has no transfer function; \

@@ -1,0 +1,283 @@
+//! Sinusoidal steady state of a nonlinear model: integrate period by period until the
+//! response has become periodic, and measure peak-to-peak values without sampling bias.
+//!
+//! The thesis integrated "until the transient has died" for a fixed time (spec 02
+//! section 2.4). Here each period T = 1/f ends exactly at k T, and the peak-to-peak value
+//! of each monitored signal is measured in every period; the run stops when the
+//! cycle-to-cycle change, *and* the change still to come estimated from the geometric
+//! decay of the changes, are below a tolerance in dB:
+//!
+//! ```text
+//!     δ_k = |20 log10(pp_k / pp_{k−1})|,   r = δ_k / δ_{k−1},
+//!     remaining ≤ δ_k · r / (1 − r)  (for 0 < r < 1),  converged when δ_k + remaining < tol
+//! ```
+//!
+//! for two consecutive periods. A transient that decays as e^{σt} makes the changes a
+//! geometric sequence of ratio e^{σT}, so the bound is the tail of that sequence.
+//!
+//! Extrema are found where the signal's velocity (another state) changes sign between
+//! two samples, by the cubic Hermite interpolant through the two samples' values and
+//! derivatives: its error is O(h⁴), so 64 samples per period leave ~1e−6 relative.
+
+use super::AnalysisError;
+use crate::ode::{OdeError, OdeSystem, Stepper};
+
+/// A monitored signal: a state and the state that is its time derivative (x2 and x4 = x2').
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PeriodicSignal {
+    /// Index of the signal in the state vector.
+    pub position_index: usize,
+    /// Index of its time derivative in the state vector.
+    pub velocity_index: usize,
+}
+
+/// When a response counts as periodic.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicOptions {
+    /// Largest cycle-to-cycle change plus extrapolated remaining change accepted (dB).
+    pub tolerance_db: f64,
+    /// Periods always run before convergence is tested (the first is the start-up).
+    pub min_periods: usize,
+    /// Give up after this many periods (an error says so).
+    pub max_periods: usize,
+    /// Samples per period at which the integrator stops exactly (≥ 8).
+    pub samples_per_period: usize,
+}
+
+impl PeriodicOptions {
+    /// 1e−5 dB, at least 4 and at most 5000 periods, 64 samples per period.
+    pub const DEFAULT: Self = Self {
+        tolerance_db: 1e-5,
+        min_periods: 4,
+        max_periods: 5000,
+        samples_per_period: 64,
+    };
+
+    fn validate(&self) -> Result<(), AnalysisError> {
+        if !(self.tolerance_db.is_finite() && self.tolerance_db > 0.0) {
+            return Err(crate::params::ParameterError::new(
+                "periodic.tolerance",
+                self.tolerance_db,
+                "dB",
+                "a finite number > 0 dB",
+            )
+            .into());
+        }
+        if self.samples_per_period < 8 {
+            return Err(crate::params::ParameterError::new(
+                "periodic.samples_per_period",
+                self.samples_per_period as f64,
+                "",
+                "a whole number ≥ 8",
+            )
+            .into());
+        }
+        if self.max_periods < self.min_periods.max(2) {
+            return Err(crate::params::ParameterError::new(
+                "periodic.max_periods",
+                self.max_periods as f64,
+                "",
+                format!("a whole number ≥ {}", self.min_periods.max(2)),
+            )
+            .into());
+        }
+        Ok(())
+    }
+}
+
+impl Default for PeriodicOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The periodic steady state reached.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicResponse {
+    /// Excitation frequency (Hz).
+    pub frequency_hz: f64,
+    /// Periods integrated.
+    pub periods: usize,
+    /// Peak-to-peak value of each monitored signal over the last period (its unit).
+    pub peak_to_peak: Vec<f64>,
+    /// Largest cycle-to-cycle change of the last period (dB).
+    pub last_change_db: f64,
+    /// The state at the end of the last period.
+    pub final_state: Vec<f64>,
+    /// End time (s).
+    pub time_s: f64,
+}
+
+/// Integrate `system` with `stepper` from `x0` at t = 0 under an excitation of
+/// `frequency_hz` until the peak-to-peak values of `signals` are periodic
+/// (module documentation). `on_sample(period, t, x)` sees every sample (the caller can
+/// accumulate per-period quantities, e.g. the time the spool spends at its limit; a new
+/// `period` index means a new period has begun).
+pub fn run_to_periodic<S, St, F>(
+    system: &mut S,
+    stepper: &mut St,
+    x0: &[f64],
+    frequency_hz: f64,
+    signals: &[PeriodicSignal],
+    options: &PeriodicOptions,
+    mut on_sample: F,
+) -> Result<PeriodicResponse, AnalysisError>
+where
+    S: OdeSystem + ?Sized,
+    St: Stepper,
+    F: FnMut(usize, f64, &[f64]),
+{
+    options.validate()?;
+    if !(frequency_hz.is_finite() && frequency_hz > 0.0) {
+        return Err(crate::params::ParameterError::new(
+            "frequency",
+            frequency_hz,
+            "Hz",
+            "a finite number > 0 Hz",
+        )
+        .into());
+    }
+    let n = system.dimension();
+    if let Some(s) = signals
+        .iter()
+        .find(|s| s.position_index >= n || s.velocity_index >= n)
+    {
+        return Err(AnalysisError::InitialState {
+            expected: n,
+            found: s.position_index.max(s.velocity_index) + 1,
+        });
+    }
+    stepper.reset(0.0, x0).map_err(ode_error)?;
+    let period = 1.0 / frequency_hz;
+    let m = options.samples_per_period;
+    let h = period / m as f64;
+    let mut previous: Vec<f64> = Vec::new();
+    let mut changes: Vec<f64> = Vec::new();
+    let mut converged_runs = 0;
+    let mut prev = stepper.state().to_vec();
+    let mut extremes = vec![(f64::INFINITY, f64::NEG_INFINITY); signals.len()];
+    on_sample(0, 0.0, &prev);
+    for k in 0..options.max_periods {
+        for e in extremes.iter_mut() {
+            *e = (f64::INFINITY, f64::NEG_INFINITY);
+        }
+        for (e, s) in extremes.iter_mut().zip(signals) {
+            let p = prev[s.position_index];
+            *e = (p, p);
+        }
+        for j in 1..=m {
+            let t = if j == m {
+                (k + 1) as f64 * period
+            } else {
+                k as f64 * period + j as f64 * h
+            };
+            stepper.integrate_to(system, t).map_err(ode_error)?;
+            let x = stepper.state();
+            for (e, s) in extremes.iter_mut().zip(signals) {
+                let (pa, va) = (prev[s.position_index], prev[s.velocity_index]);
+                let (pb, vb) = (x[s.position_index], x[s.velocity_index]);
+                e.0 = e.0.min(pb);
+                e.1 = e.1.max(pb);
+                if va * vb < 0.0 {
+                    let extremum = hermite_extremum(pa, va, pb, vb, h);
+                    e.0 = e.0.min(extremum);
+                    e.1 = e.1.max(extremum);
+                }
+            }
+            prev.copy_from_slice(x);
+            on_sample(k, t, x);
+        }
+        let pp: Vec<f64> = extremes.iter().map(|(lo, hi)| hi - lo).collect();
+        if let Some((i, v)) = pp.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(AnalysisError::NonFinite {
+                what: format!("the peak-to-peak value of signal {i} ({v}) in period {k}"),
+            });
+        }
+        if !previous.is_empty() {
+            let change = pp
+                .iter()
+                .zip(&previous)
+                .map(|(a, b)| {
+                    if *a == *b {
+                        0.0
+                    } else if *a > 0.0 && *b > 0.0 {
+                        (20.0 * (a / b).log10()).abs()
+                    } else {
+                        f64::INFINITY
+                    }
+                })
+                .fold(0.0, f64::max);
+            let remaining = match changes.last() {
+                Some(&last) if last > 0.0 && change < last => {
+                    let r = change / last;
+                    change * r / (1.0 - r)
+                }
+                Some(_) if change == 0.0 => 0.0,
+                _ => f64::INFINITY,
+            };
+            changes.push(change);
+            if k + 1 >= options.min_periods && change + remaining < options.tolerance_db {
+                converged_runs += 1;
+            } else {
+                converged_runs = 0;
+            }
+            if converged_runs >= 2 {
+                return Ok(PeriodicResponse {
+                    frequency_hz,
+                    periods: k + 1,
+                    peak_to_peak: pp,
+                    last_change_db: change,
+                    final_state: prev,
+                    time_s: (k + 1) as f64 * period,
+                });
+            }
+        }
+        previous = pp;
+    }
+    Err(AnalysisError::NotPeriodic {
+        frequency_hz,
+        periods: options.max_periods,
+        last_change_db: changes.last().copied().unwrap_or(f64::INFINITY),
+        tolerance_db: options.tolerance_db,
+    })
+}
+
+fn ode_error(e: OdeError) -> AnalysisError {
+    AnalysisError::Integration(e)
+}
+
+/// The extremum of the cubic Hermite interpolant of a signal with values pa, pb and
+/// derivatives va, vb (of opposite signs) at the ends of an interval of length h.
+fn hermite_extremum(pa: f64, va: f64, pb: f64, vb: f64, h: f64) -> f64 {
+    // p(s) = h00 pa + h10 h va + h01 pb + h11 h vb, s ∈ [0, 1];
+    // dp/ds = a s² + b s + c with:
+    let d = pa - pb;
+    let a = 6.0 * d + 3.0 * h * (va + vb);
+    let b = -6.0 * d - h * (4.0 * va + 2.0 * vb);
+    let c = h * va;
+    let root = if a.abs() < 1e-300 {
+        if b == 0.0 {
+            0.5
+        } else {
+            -c / b
+        }
+    } else {
+        let disc = (b * b - 4.0 * a * c).max(0.0).sqrt();
+        // Numerically stable roots; pick the one in [0, 1].
+        let q = -0.5 * (b + b.signum() * disc);
+        let r1 = if q != 0.0 { c / q } else { 0.5 };
+        let r2 = q / a;
+        if (0.0..=1.0).contains(&r1) {
+            r1
+        } else {
+            r2
+        }
+    };
+    let s = root.clamp(0.0, 1.0);
+    let (s2, s3) = (s * s, s * s * s);
+    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    let h10 = s3 - 2.0 * s2 + s;
+    let h01 = -2.0 * s3 + 3.0 * s2;
+    let h11 = s3 - s2;
+    h00 * pa + h10 * h * va + h01 * pb + h11 * h * vb
+}

@@ -1,0 +1,186 @@
+//! Periodic steady state: the period-by-period detection and the unbiased peak-to-peak
+//! values, checked on linear loops against their exact transfer functions.
+
+use suspension::analysis::frequency::transfer_at;
+use suspension::analysis::periodic::{run_to_periodic, PeriodicOptions, PeriodicSignal};
+use suspension::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
+use suspension::lqr::design;
+use suspension::ode::{AdaptiveOptions, DormandPrince, FixedStepRk4, OdeSystem};
+use suspension::params::Study;
+use suspension::quarter_car::QuarterCar;
+
+/// The passive quarter car in physical coordinates [x1, x2, x3, x4] on x0 = X0 sin 2πft,
+/// written independently of the library's closed loops.
+struct PassiveOnSine {
+    car: QuarterCar,
+    cs: f64,
+    amplitude: f64,
+    omega: f64,
+}
+
+impl OdeSystem for PassiveOnSine {
+    fn dimension(&self) -> usize {
+        4
+    }
+    fn derivative(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+        let x0 = self.amplitude * (self.omega * t).sin();
+        let u = self.car.spring_stiffness * (x[0] - x[1]) + self.cs * (x[2] - x[3]);
+        dx[0] = x[2];
+        dx[1] = x[3];
+        dx[2] = (self.car.tyre_stiffness * (x0 - x[0]) - u) / self.car.axle_mass;
+        dx[3] = u / self.car.body_mass;
+    }
+}
+
+const AXLE: PeriodicSignal = PeriodicSignal {
+    position_index: 0,
+    velocity_index: 2,
+};
+const BODY: PeriodicSignal = PeriodicSignal {
+    position_index: 1,
+    velocity_index: 3,
+};
+
+#[test]
+fn steady_peak_to_peak_equals_the_transfer_function() {
+    // The convergence test stops within 1e−5 dB of the steady state; the Hermite extrema
+    // at 64 samples per period are within ~1e−6 relative (1e−5 dB); DoPri at rtol 1e−10
+    // adds ~1e−9. So the dB values agree with the exact |H| to 5e−5 dB.
+    let study = Study::THESIS_RIG;
+    let report = design(&study).unwrap();
+    let passive = linear_closed_loop(Controller::Passive, &study, &report).unwrap();
+    for f in [1.0, 2.0, 3.3, 8.188, 15.0] {
+        let mut system = PassiveOnSine {
+            car: study.vehicle,
+            cs: study.baselines.passive_damping,
+            amplitude: 0.0041,
+            omega: 2.0 * std::f64::consts::PI * f,
+        };
+        let options = AdaptiveOptions {
+            relative_tolerance: 1e-10,
+            absolute_tolerance: 1e-14,
+            ..AdaptiveOptions::default()
+        };
+        let mut stepper = DormandPrince::new(4, options).unwrap();
+        let r = run_to_periodic(
+            &mut system,
+            &mut stepper,
+            &[0.0; 4],
+            f,
+            &[AXLE, BODY],
+            &PeriodicOptions::DEFAULT,
+            |_, _, _| {},
+        )
+        .unwrap();
+        for (i, o) in [Output::AxleDisplacement, Output::BodyDisplacement]
+            .iter()
+            .enumerate()
+        {
+            let exact = 20.0 * transfer_at(&passive, f, *o).unwrap().norm().log10();
+            let got = 20.0 * (r.peak_to_peak[i] / (2.0 * 0.0041)).log10();
+            assert!(
+                (got - exact).abs() < 5e-5,
+                "{f} Hz {o:?}: {got} vs {exact} dB"
+            );
+        }
+        assert!(r.periods >= 4 && r.last_change_db < 1e-5);
+    }
+}
+
+#[test]
+fn fixed_step_rk4_gives_the_same_steady_state() {
+    // RK4 at 256 steps per period of 3.3 Hz (h ≈ 1.2 ms, h|λ| ≤ 0.1) is accurate to ~1e−7.
+    let study = Study::THESIS_RIG;
+    let f = 3.3;
+    let mut system = PassiveOnSine {
+        car: study.vehicle,
+        cs: study.baselines.passive_damping,
+        amplitude: 0.0041,
+        omega: 2.0 * std::f64::consts::PI * f,
+    };
+    let mut stepper = FixedStepRk4::new(4, 1.0 / (f * 256.0)).unwrap();
+    let rk4 = run_to_periodic(
+        &mut system,
+        &mut stepper,
+        &[0.0; 4],
+        f,
+        &[BODY],
+        &PeriodicOptions::DEFAULT,
+        |_, _, _| {},
+    )
+    .unwrap();
+    let mut stepper = DormandPrince::new(
+        4,
+        AdaptiveOptions {
+            relative_tolerance: 1e-10,
+            absolute_tolerance: 1e-14,
+            ..AdaptiveOptions::default()
+        },
+    )
+    .unwrap();
+    let dopri = run_to_periodic(
+        &mut system,
+        &mut stepper,
+        &[0.0; 4],
+        f,
+        &[BODY],
+        &PeriodicOptions::DEFAULT,
+        |_, _, _| {},
+    )
+    .unwrap();
+    assert!((rk4.peak_to_peak[0] / dopri.peak_to_peak[0] - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn a_response_that_never_settles_is_an_error() {
+    // Undamped passive car (cs = 0) started at rest: the free oscillation never decays.
+    let study = Study::THESIS_RIG;
+    let mut system = PassiveOnSine {
+        car: study.vehicle,
+        cs: 0.0,
+        amplitude: 0.0041,
+        omega: 2.0 * std::f64::consts::PI * 5.0,
+    };
+    let mut stepper = FixedStepRk4::new(4, 1e-3).unwrap();
+    let options = PeriodicOptions {
+        max_periods: 50,
+        ..PeriodicOptions::DEFAULT
+    };
+    let r = run_to_periodic(
+        &mut system,
+        &mut stepper,
+        &[0.0; 4],
+        5.0,
+        &[BODY],
+        &options,
+        |_, _, _| {},
+    );
+    assert!(
+        matches!(r, Err(AnalysisError::NotPeriodic { periods: 50, .. })),
+        "{r:?}"
+    );
+    let bad = PeriodicOptions {
+        samples_per_period: 2,
+        ..PeriodicOptions::DEFAULT
+    };
+    assert!(run_to_periodic(
+        &mut system,
+        &mut stepper,
+        &[0.0; 4],
+        5.0,
+        &[BODY],
+        &bad,
+        |_, _, _| {}
+    )
+    .is_err());
+    assert!(run_to_periodic(
+        &mut system,
+        &mut stepper,
+        &[0.0; 4],
+        -1.0,
+        &[BODY],
+        &PeriodicOptions::DEFAULT,
+        |_, _, _| {}
+    )
+    .is_err());
+}
