@@ -13,6 +13,7 @@
 pub mod closed_loop;
 pub mod compare;
 pub mod frequency;
+pub mod parallel;
 pub mod periodic;
 pub mod stochastic;
 pub mod time;
