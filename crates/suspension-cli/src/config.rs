@@ -343,6 +343,13 @@ pub static KEYS: &[Key] = &[
         "toolkit default (not in the thesis)",
         baselines.semi_active_max_damping
     ),
+    key!(
+        "road.amplitude",
+        "m",
+        "X0, amplitude of the sinusoidal road of the nonlinear runs",
+        "Figure 4.1 b (X0 = 4.1 mm, 8.2 mm peak to peak)",
+        road.amplitude
+    ),
 ];
 
 /// The embedded presets: name and TOML text.

@@ -80,6 +80,7 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
             "semi_active_max_damping",
             b.semi_active_max_damping,
         ),
+        ("road", "amplitude", s.road.amplitude),
     ]
 }
 

@@ -273,6 +273,26 @@ pub struct Study {
     pub actuator: HydraulicActuator,
     /// Gains of the passive, skyhook, groundhook, hybrid and semi-active baselines.
     pub baselines: crate::baseline::BaselineSettings,
+    /// The road of the nonlinear runs.
+    pub road: RoadSettings,
+}
+
+/// The road of the nonlinear (hydraulic) runs, whose response depends on its amplitude.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoadSettings {
+    /// X0, amplitude of the sinusoidal road x0 = X0 sin(2π f t) (m); the thesis's 4.1 mm
+    /// (8.2 mm peak to peak, Figure 4.1 b).
+    pub amplitude: f64,
+}
+
+impl RoadSettings {
+    /// The thesis's road: X0 = 4.1 mm.
+    pub const THESIS: Self = Self { amplitude: 0.0041 };
+
+    /// Check every value; `prefix` is the configuration section (`road`).
+    pub fn validate(&self, prefix: &str) -> Result<(), ParameterError> {
+        require_positive(&format!("{prefix}.amplitude"), self.amplitude, "m")
+    }
 }
 
 impl Study {
@@ -285,6 +305,7 @@ impl Study {
         frequency_shaped: FrequencyShapedSettings::THESIS,
         actuator: HydraulicActuator::THESIS_RIG,
         baselines: crate::baseline::BaselineSettings::DEFAULT,
+        road: RoadSettings::THESIS,
     };
 
     /// Validate every section.
@@ -299,6 +320,7 @@ impl Study {
         self.frequency_shaped.validate("frequency_shaped")?;
         self.actuator.validate("hydraulic")?;
         self.baselines.validate("baseline")?;
+        self.road.validate("road")?;
         Ok(())
     }
 }
