@@ -21,11 +21,12 @@
 //! change the input, restart, go on. No method step crosses a breakpoint, so the
 //! integrator's order is not lost there.
 //!
-//! A stiff integrator (Rosenbrock or Radau IIA, for the hydraulic actuator) is meant to
-//! be another [`Stepper`], with the same [`OdeError`], [`IntegrationStatistics`] and
-//! [`AdaptiveOptions`]. It would get its Jacobian by finite differences of
-//! [`OdeSystem::derivative`] or from an extension trait of [`OdeSystem`], so existing
-//! systems keep compiling.
+//! - [`rosenbrock`]: RODAS4 (Hairer & Wanner, *Solving ODEs II*, 2nd ed. 1996, VI.4), an
+//!   L-stable, stiffly accurate Rosenbrock method of order 4(3) with dense output, for
+//!   stiff models such as the hydraulic actuator at high servo gain ([`Rodas4`],
+//!   [`integrate_stiff`]). Systems give their Jacobian through [`OdeJacobian`]
+//!   (`Rodas4::integrate_to_with_jacobian`); through the plain [`Stepper`] trait it uses
+//!   a forward-difference Jacobian ([`FiniteDifferenceJacobian`]).
 //!
 //! # Errors
 //!
@@ -34,6 +35,7 @@
 
 pub mod dormand_prince;
 pub mod rk4;
+pub mod rosenbrock;
 
 pub use dormand_prince::{
     integrate_adaptive, integrate_adaptive_at, AdaptiveOptions, DormandPrince,
@@ -41,6 +43,10 @@ pub use dormand_prince::{
 pub use rk4::{
     integrate_fixed_step, integrate_fixed_step_at, rk4_step, FixedStepRk4, Rk4Workspace,
     MAX_FIXED_STEPS,
+};
+pub use rosenbrock::{
+    integrate_stiff, integrate_stiff_at, FiniteDifferenceJacobian, OdeJacobian, Rodas4,
+    StiffStatistics,
 };
 
 /// A system of ordinary differential equations x' = f(t, x) of fixed dimension.
