@@ -13,6 +13,7 @@ pub mod analysis;
 pub mod baseline;
 pub mod carex;
 pub mod comfort;
+pub mod hydraulic;
 pub mod linalg;
 pub mod lqr;
 pub mod ode;

@@ -10,6 +10,7 @@
 //! * [`periodic`]: the sinusoidal steady state of a nonlinear model, detected period by
 //!   period, with unbiased peak-to-peak values.
 
+pub mod actuator;
 pub mod closed_loop;
 pub mod compare;
 pub mod frequency;
@@ -112,6 +113,19 @@ pub enum AnalysisError {
         /// Tolerance (dB).
         tolerance_db: f64,
     },
+    /// A semi-active law asked to drive the hydraulic actuator.
+    #[error(
+        "the {controller} controller commands a damper, not the hydraulic actuator; \
+         choose an active law (optimal, sub-optimal, five-signal, frequency-shaped, \
+         passive, skyhook, groundhook, hybrid)"
+    )]
+    NotThroughActuator {
+        /// Its name.
+        controller: &'static str,
+    },
+    /// The hydraulic model refused its data or state.
+    #[error("{0}")]
+    Hydraulic(#[from] crate::hydraulic::HydraulicError),
     /// The controller is nonlinear and has no linear closed loop.
     #[error(
         "the {controller} controller is nonlinear: it has no transfer function; \

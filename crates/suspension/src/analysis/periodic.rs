@@ -20,7 +20,65 @@
 //! derivatives: its error is O(h⁴), so 64 samples per period leave ~1e−6 relative.
 
 use super::AnalysisError;
-use crate::ode::{OdeError, OdeSystem, Stepper};
+use crate::ode::{OdeError, OdeJacobian, OdeSystem, Rodas4, Stepper};
+
+/// Something that advances a state to given times exactly: a system with its stepper.
+pub trait Propagator {
+    /// Number of states.
+    fn dimension(&self) -> usize;
+    /// Start again from `x0` at t = 0.
+    fn reset(&mut self, x0: &[f64]) -> Result<(), OdeError>;
+    /// Advance to `t_s` (s) exactly.
+    fn advance_to(&mut self, t_s: f64) -> Result<(), OdeError>;
+    /// The current state.
+    fn state(&self) -> &[f64];
+}
+
+/// A system integrated by any [`Stepper`].
+pub struct StepperPropagator<'a, S: OdeSystem + ?Sized, St: Stepper> {
+    /// The system.
+    pub system: &'a mut S,
+    /// Its stepper.
+    pub stepper: &'a mut St,
+}
+
+impl<S: OdeSystem + ?Sized, St: Stepper> Propagator for StepperPropagator<'_, S, St> {
+    fn dimension(&self) -> usize {
+        self.system.dimension()
+    }
+    fn reset(&mut self, x0: &[f64]) -> Result<(), OdeError> {
+        self.stepper.reset(0.0, x0)
+    }
+    fn advance_to(&mut self, t_s: f64) -> Result<(), OdeError> {
+        self.stepper.integrate_to(self.system, t_s)
+    }
+    fn state(&self) -> &[f64] {
+        self.stepper.state()
+    }
+}
+
+/// A system with an analytic Jacobian integrated by RODAS4.
+pub struct JacobianPropagator<'a, S: OdeJacobian + ?Sized> {
+    /// The system.
+    pub system: &'a mut S,
+    /// The stiff stepper.
+    pub stepper: &'a mut Rodas4,
+}
+
+impl<S: OdeJacobian + ?Sized> Propagator for JacobianPropagator<'_, S> {
+    fn dimension(&self) -> usize {
+        self.system.dimension()
+    }
+    fn reset(&mut self, x0: &[f64]) -> Result<(), OdeError> {
+        self.stepper.reset(0.0, x0)
+    }
+    fn advance_to(&mut self, t_s: f64) -> Result<(), OdeError> {
+        self.stepper.integrate_to_with_jacobian(self.system, t_s)
+    }
+    fn state(&self) -> &[f64] {
+        self.stepper.state()
+    }
+}
 
 /// A monitored signal: a state and the state that is its time derivative (x2 and x4 = x2').
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -120,11 +178,28 @@ pub fn run_to_periodic<S, St, F>(
     frequency_hz: f64,
     signals: &[PeriodicSignal],
     options: &PeriodicOptions,
-    mut on_sample: F,
+    on_sample: F,
 ) -> Result<PeriodicResponse, AnalysisError>
 where
     S: OdeSystem + ?Sized,
     St: Stepper,
+    F: FnMut(usize, f64, &[f64]),
+{
+    let mut p = StepperPropagator { system, stepper };
+    run_propagator_to_periodic(&mut p, x0, frequency_hz, signals, options, on_sample)
+}
+
+/// [`run_to_periodic`] for any [`Propagator`] (e.g. RODAS4 with an analytic Jacobian).
+pub fn run_propagator_to_periodic<P, F>(
+    propagator: &mut P,
+    x0: &[f64],
+    frequency_hz: f64,
+    signals: &[PeriodicSignal],
+    options: &PeriodicOptions,
+    mut on_sample: F,
+) -> Result<PeriodicResponse, AnalysisError>
+where
+    P: Propagator + ?Sized,
     F: FnMut(usize, f64, &[f64]),
 {
     options.validate()?;
@@ -137,7 +212,7 @@ where
         )
         .into());
     }
-    let n = system.dimension();
+    let n = propagator.dimension();
     if let Some(s) = signals
         .iter()
         .find(|s| s.position_index >= n || s.velocity_index >= n)
@@ -147,14 +222,14 @@ where
             found: s.position_index.max(s.velocity_index) + 1,
         });
     }
-    stepper.reset(0.0, x0).map_err(ode_error)?;
+    propagator.reset(x0).map_err(ode_error)?;
     let period = 1.0 / frequency_hz;
     let m = options.samples_per_period;
     let h = period / m as f64;
     let mut previous: Vec<f64> = Vec::new();
     let mut changes: Vec<f64> = Vec::new();
     let mut converged_runs = 0;
-    let mut prev = stepper.state().to_vec();
+    let mut prev = propagator.state().to_vec();
     let mut extremes = vec![(f64::INFINITY, f64::NEG_INFINITY); signals.len()];
     on_sample(0, 0.0, &prev);
     for k in 0..options.max_periods {
@@ -171,8 +246,8 @@ where
             } else {
                 k as f64 * period + j as f64 * h
             };
-            stepper.integrate_to(system, t).map_err(ode_error)?;
-            let x = stepper.state();
+            propagator.advance_to(t).map_err(ode_error)?;
+            let x = propagator.state();
             for (e, s) in extremes.iter_mut().zip(signals) {
                 let (pa, va) = (prev[s.position_index], prev[s.velocity_index]);
                 let (pb, vb) = (x[s.position_index], x[s.velocity_index]);
