@@ -275,6 +275,8 @@ pub struct Study {
     pub baselines: crate::baseline::BaselineSettings,
     /// The road of the nonlinear runs.
     pub road: RoadSettings,
+    /// Options of the hydraulic model (all off for the thesis rig).
+    pub hydraulic_options: crate::hydraulic::HydraulicOptions,
 }
 
 /// The road of the nonlinear (hydraulic) runs, whose response depends on its amplitude.
@@ -306,6 +308,7 @@ impl Study {
         actuator: HydraulicActuator::THESIS_RIG,
         baselines: crate::baseline::BaselineSettings::DEFAULT,
         road: RoadSettings::THESIS,
+        hydraulic_options: crate::hydraulic::HydraulicOptions::THESIS,
     };
 
     /// Validate every section.
@@ -321,6 +324,7 @@ impl Study {
         self.actuator.validate("hydraulic")?;
         self.baselines.validate("baseline")?;
         self.road.validate("road")?;
+        self.hydraulic_options.validate("hydraulic")?;
         Ok(())
     }
 }

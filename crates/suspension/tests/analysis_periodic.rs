@@ -32,6 +32,12 @@ impl OdeSystem for PassiveOnSine {
     }
 }
 
+/// The tolerance the bounds below are derived for.
+const TIGHT: PeriodicOptions = PeriodicOptions {
+    tolerance_db: 1e-5,
+    ..PeriodicOptions::DEFAULT
+};
+
 const AXLE: PeriodicSignal = PeriodicSignal {
     position_index: 0,
     velocity_index: 2,
@@ -68,7 +74,7 @@ fn steady_peak_to_peak_equals_the_transfer_function() {
             &[0.0; 4],
             f,
             &[AXLE, BODY],
-            &PeriodicOptions::DEFAULT,
+            &TIGHT,
             |_, _, _| {},
         )
         .unwrap();
@@ -105,7 +111,7 @@ fn fixed_step_rk4_gives_the_same_steady_state() {
         &[0.0; 4],
         f,
         &[BODY],
-        &PeriodicOptions::DEFAULT,
+        &TIGHT,
         |_, _, _| {},
     )
     .unwrap();
@@ -124,7 +130,7 @@ fn fixed_step_rk4_gives_the_same_steady_state() {
         &[0.0; 4],
         f,
         &[BODY],
-        &PeriodicOptions::DEFAULT,
+        &TIGHT,
         |_, _, _| {},
     )
     .unwrap();
@@ -144,7 +150,7 @@ fn a_response_that_never_settles_is_an_error() {
     let mut stepper = FixedStepRk4::new(4, 1e-3).unwrap();
     let options = PeriodicOptions {
         max_periods: 50,
-        ..PeriodicOptions::DEFAULT
+        ..TIGHT
     };
     let r = run_to_periodic(
         &mut system,
@@ -161,7 +167,7 @@ fn a_response_that_never_settles_is_an_error() {
     );
     let bad = PeriodicOptions {
         samples_per_period: 2,
-        ..PeriodicOptions::DEFAULT
+        ..TIGHT
     };
     assert!(run_to_periodic(
         &mut system,
@@ -179,7 +185,7 @@ fn a_response_that_never_settles_is_an_error() {
         &[0.0; 4],
         -1.0,
         &[BODY],
-        &PeriodicOptions::DEFAULT,
+        &TIGHT,
         |_, _, _| {}
     )
     .is_err());

@@ -14,6 +14,7 @@ pub mod actuator;
 pub mod closed_loop;
 pub mod compare;
 pub mod frequency;
+pub mod hydraulic_runs;
 pub mod parallel;
 pub mod periodic;
 pub mod stochastic;
@@ -112,6 +113,18 @@ pub enum AnalysisError {
         last_change_db: f64,
         /// Tolerance (dB).
         tolerance_db: f64,
+    },
+    /// A fixed RK4 step beyond the linearised stability limit, not allowed.
+    #[error(
+        "the RK4 step {step_s:e} s exceeds the linearised stability limit {limit_s:.3e} s \
+         (beyond it the spool clamp keeps the answer finite but wrong); use a step below \
+         the limit, the stiff or adaptive integrator, or force it"
+    )]
+    UnstableStep {
+        /// Step asked for (s).
+        step_s: f64,
+        /// Stability limit (s).
+        limit_s: f64,
     },
     /// A semi-active law asked to drive the hydraulic actuator.
     #[error(

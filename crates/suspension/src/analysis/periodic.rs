@@ -103,9 +103,9 @@ pub struct PeriodicOptions {
 }
 
 impl PeriodicOptions {
-    /// 1e−5 dB, at least 4 and at most 5000 periods, 64 samples per period.
+    /// 1e−4 dB, at least 4 and at most 5000 periods, 64 samples per period.
     pub const DEFAULT: Self = Self {
-        tolerance_db: 1e-5,
+        tolerance_db: 1e-4,
         min_periods: 4,
         max_periods: 5000,
         samples_per_period: 64,

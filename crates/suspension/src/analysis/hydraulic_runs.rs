@@ -1,0 +1,797 @@
+//! Runs of the hydraulic actuator model in closed loop with any controller: the choice of
+//! integrator from the linearised model, time-domain runs (the thesis's step test, road
+//! steps, sines, road profiles) and the nonlinear frequency response by the sinusoidal
+//! steady state (spec 02 sections 2.4–2.6).
+//!
+//! Integrators: fixed-step RK4 (as the thesis), adaptive Dormand–Prince 5(4), and RODAS4
+//! with the model's analytic Jacobian for the stiff case (high servo gain: an eigenvalue
+//! near −1e5 /s at Csp·Kf = 150e−9). `Auto` linearises the model at the initial state:
+//! when the RK4 stability limit is below [`STIFF_STEP_LIMIT_S`] (fast pressure dynamics)
+//! it takes RODAS4, otherwise RK4 at half the stability limit (Dormand–Prince when the
+//! linearisation has no limit, e.g. an unstable one). A requested RK4 step beyond the stability
+//! limit is refused unless allowed: beyond it RK4 does not blow up (the spool clamp keeps
+//! the state bounded), it is simply wrong.
+
+use super::parallel::parallel_map;
+use super::periodic::{run_propagator_to_periodic, PeriodicOptions, PeriodicSignal, Propagator};
+use super::AnalysisError;
+use crate::hydraulic::{
+    rk4_stability_limit_s, DesiredForce, HydraulicModel, RoadInput, StateLayout,
+};
+use crate::ode::{
+    AdaptiveOptions, DormandPrince, FixedStepRk4, OdeError, OdeJacobian, Rodas4, Stepper,
+};
+use crate::params::{ParameterError, Study};
+
+/// Below this RK4 stability limit (s) `Auto` treats the model as stiff.
+pub const STIFF_STEP_LIMIT_S: f64 = 2e-4;
+
+/// The integrator the user asks for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntegratorRequest {
+    /// Chosen from the linearised model.
+    Auto,
+    /// Classical RK4 with this step (s); `None`: half the linearised stability limit.
+    Rk4 {
+        /// Step (s).
+        step_s: Option<f64>,
+    },
+    /// Dormand–Prince 5(4) with error control.
+    Adaptive,
+    /// RODAS4 with the analytic Jacobian.
+    Stiff,
+}
+
+/// The integrator used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IntegratorKind {
+    /// Fixed-step RK4.
+    Rk4,
+    /// Dormand–Prince 5(4).
+    Adaptive,
+    /// RODAS4.
+    Stiff,
+}
+
+impl IntegratorKind {
+    /// CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            IntegratorKind::Rk4 => "rk4",
+            IntegratorKind::Adaptive => "adaptive",
+            IntegratorKind::Stiff => "stiff",
+        }
+    }
+}
+
+/// How a run is integrated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSettings {
+    /// Which integrator.
+    pub integrator: IntegratorRequest,
+    /// Relative tolerance of the adaptive integrators (1).
+    pub relative_tolerance: f64,
+    /// Run an RK4 step beyond the linearised stability limit anyway.
+    pub allow_unstable_step: bool,
+}
+
+impl RunSettings {
+    /// Automatic choice, relative tolerance 1e−7 for the adaptive integrators (at the
+    /// rig's gains the responses then agree with rtol 1e−12 runs to ~1e−5 dB).
+    pub const DEFAULT: Self = Self {
+        integrator: IntegratorRequest::Auto,
+        relative_tolerance: 1e-7,
+        allow_unstable_step: false,
+    };
+}
+
+impl Default for RunSettings {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The integrator chosen and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntegratorPlan {
+    /// The integrator.
+    pub kind: IntegratorKind,
+    /// RK4's step (s), for RK4.
+    pub rk4_step_s: Option<f64>,
+    /// The largest stable RK4 step of the model linearised at the initial state (s);
+    /// `None` when the linearisation is unstable or could not be formed.
+    pub rk4_stability_limit_s: Option<f64>,
+    /// max |λ| of the linearisation (1/s); NaN when it could not be formed.
+    pub fastest_eigenvalue_per_s: f64,
+    /// Stiffness ratio of the linearisation (1).
+    pub stiffness_ratio: Option<f64>,
+    /// Why this integrator.
+    pub reason: String,
+    /// A warning for the user (an RK4 step beyond the stability limit that was allowed).
+    pub warning: Option<String>,
+}
+
+/// Choose the integrator for `model` started at `x0` (module documentation).
+pub fn plan_integrator(
+    model: &HydraulicModel,
+    x0: &[f64],
+    settings: &RunSettings,
+) -> Result<IntegratorPlan, AnalysisError> {
+    if !(settings.relative_tolerance.is_finite()
+        && settings.relative_tolerance > 0.0
+        && settings.relative_tolerance < 1.0)
+    {
+        return Err(ParameterError::new(
+            "relative_tolerance",
+            settings.relative_tolerance,
+            "",
+            "a number in (0, 1)",
+        )
+        .into());
+    }
+    let lin = model.linearise(0.0, x0).ok();
+    let limit = lin.as_ref().and_then(|l| rk4_stability_limit_s(l).ok());
+    let fastest = lin
+        .as_ref()
+        .map_or(f64::NAN, |l| l.fastest_eigenvalue_magnitude);
+    let stiffness_ratio = lin.as_ref().and_then(|l| l.stiffness_ratio);
+    let describe = |l: Option<f64>| match l {
+        Some(l) => format!("the linearised RK4 stability limit is {:.3e} s", l),
+        None => "the linearisation at the initial state is not stable or not defined".into(),
+    };
+    let mut plan = IntegratorPlan {
+        kind: IntegratorKind::Adaptive,
+        rk4_step_s: None,
+        rk4_stability_limit_s: limit,
+        fastest_eigenvalue_per_s: fastest,
+        stiffness_ratio,
+        reason: String::new(),
+        warning: None,
+    };
+    match settings.integrator {
+        IntegratorRequest::Auto => {
+            if limit.is_some_and(|l| l < STIFF_STEP_LIMIT_S) {
+                plan.kind = IntegratorKind::Stiff;
+                plan.reason = format!(
+                    "stiff: {}, below {STIFF_STEP_LIMIT_S:e} s (fastest eigenvalue {:.3e} /s)",
+                    describe(limit),
+                    fastest
+                );
+            } else if let Some(l) = limit {
+                plan.kind = IntegratorKind::Rk4;
+                plan.rk4_step_s = Some(0.5 * l);
+                plan.reason = format!(
+                    "not stiff: {}; RK4 at half of it, {:.3e} s (checked against the \
+                     adaptive integrator at rtol 1e−12 to 5e−5 dB on the rig)",
+                    describe(limit),
+                    0.5 * l
+                );
+            } else {
+                plan.kind = IntegratorKind::Adaptive;
+                plan.reason = format!("no RK4 step limit: {}", describe(limit));
+            }
+        }
+        IntegratorRequest::Adaptive => {
+            plan.kind = IntegratorKind::Adaptive;
+            plan.reason = format!("requested; {}", describe(limit));
+        }
+        IntegratorRequest::Stiff => {
+            plan.kind = IntegratorKind::Stiff;
+            plan.reason = format!("requested; {}", describe(limit));
+        }
+        IntegratorRequest::Rk4 { step_s } => {
+            plan.kind = IntegratorKind::Rk4;
+            let step = match (step_s, limit) {
+                (Some(h), _) => h,
+                (None, Some(l)) => 0.5 * l,
+                (None, None) => {
+                    return Err(ParameterError::new(
+                        "step",
+                        f64::NAN,
+                        "s",
+                        "a step given explicitly: the linearisation has no stability limit",
+                    )
+                    .into())
+                }
+            };
+            if !(step.is_finite() && step > 0.0) {
+                return Err(ParameterError::new("step", step, "s", "a finite number > 0 s").into());
+            }
+            plan.rk4_step_s = Some(step);
+            plan.reason = format!("requested with step {step:e} s; {}", describe(limit));
+            if let Some(l) = limit {
+                if step > l {
+                    if settings.allow_unstable_step {
+                        plan.warning = Some(format!(
+                            "the RK4 step {step:e} s exceeds the linearised stability limit {l:.3e} s: \
+                             the spool clamp keeps the solution finite but it is wrong"
+                        ));
+                    } else {
+                        return Err(AnalysisError::UnstableStep {
+                            step_s: step,
+                            limit_s: l,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    Ok(plan)
+}
+
+impl OdeJacobian for HydraulicModel {
+    fn jacobian(&mut self, t_s: f64, x: &[f64], jacobian_row_major: &mut [f64]) {
+        if HydraulicModel::jacobian(self, t_s, x, jacobian_row_major).is_err() {
+            // RODAS4 reports a non-finite Jacobian as an error naming the time.
+            jacobian_row_major.iter_mut().for_each(|v| *v = f64::NAN);
+        }
+    }
+}
+
+/// Absolute tolerances per state: the relative tolerance times a typical magnitude
+/// (Pa for pressures, m, m/s, V…), so that every state is controlled to the same
+/// relative accuracy.
+fn absolute_tolerances(model: &HydraulicModel, rtol: f64) -> Vec<f64> {
+    let layout = model.state_layout();
+    let mut typical = vec![1e-3; layout.dimension];
+    typical[StateLayout::PY] = 1e6;
+    typical[StateLayout::PZ] = 1e6;
+    typical[StateLayout::X1] = 1e-3;
+    typical[StateLayout::X2] = 1e-3;
+    typical[StateLayout::X3] = 1e-2;
+    typical[StateLayout::X4] = 1e-2;
+    typical[StateLayout::VLPD] = 1e-5;
+    typical[StateLayout::VLPOUT] = 1e-5;
+    typical.iter().map(|t| rtol * t).collect()
+}
+
+enum Engine {
+    Rk4(FixedStepRk4),
+    Adaptive(DormandPrince),
+    Stiff(Rodas4),
+}
+
+/// The model with its integrator, as a [`Propagator`].
+struct ModelPropagator<'a> {
+    model: &'a mut HydraulicModel,
+    engine: Engine,
+}
+
+impl ModelPropagator<'_> {
+    fn new<'a>(
+        model: &'a mut HydraulicModel,
+        plan: &IntegratorPlan,
+        settings: &RunSettings,
+    ) -> Result<ModelPropagator<'a>, AnalysisError> {
+        let n = model.state_layout().dimension;
+        let atol = absolute_tolerances(model, settings.relative_tolerance);
+        let options = AdaptiveOptions {
+            relative_tolerance: settings.relative_tolerance,
+            absolute_tolerance: 1e-12,
+            max_steps: 10_000_000,
+            ..AdaptiveOptions::default()
+        };
+        let engine = match plan.kind {
+            IntegratorKind::Rk4 => Engine::Rk4(FixedStepRk4::new(
+                n,
+                plan.rk4_step_s.unwrap_or(STIFF_STEP_LIMIT_S),
+            )?),
+            IntegratorKind::Adaptive => {
+                let mut s = DormandPrince::new(n, options)?;
+                s.set_absolute_tolerances(&atol)?;
+                Engine::Adaptive(s)
+            }
+            IntegratorKind::Stiff => {
+                let mut s = Rodas4::new(n, options)?;
+                s.set_absolute_tolerances(&atol)?;
+                Engine::Stiff(s)
+            }
+        };
+        Ok(ModelPropagator { model, engine })
+    }
+
+    fn restart(&mut self) {
+        match &mut self.engine {
+            Engine::Rk4(s) => s.restart(),
+            Engine::Adaptive(s) => s.restart(),
+            Engine::Stiff(s) => s.restart(),
+        }
+    }
+
+    fn statistics(&self) -> crate::ode::IntegrationStatistics {
+        match &self.engine {
+            Engine::Rk4(s) => s.statistics(),
+            Engine::Adaptive(s) => s.statistics(),
+            Engine::Stiff(s) => s.statistics(),
+        }
+    }
+}
+
+impl Propagator for ModelPropagator<'_> {
+    fn dimension(&self) -> usize {
+        self.model.state_layout().dimension
+    }
+    fn reset(&mut self, x0: &[f64]) -> Result<(), OdeError> {
+        match &mut self.engine {
+            Engine::Rk4(s) => s.reset(0.0, x0),
+            Engine::Adaptive(s) => s.reset(0.0, x0),
+            Engine::Stiff(s) => s.reset(0.0, x0),
+        }
+    }
+    fn advance_to(&mut self, t_s: f64) -> Result<(), OdeError> {
+        match &mut self.engine {
+            Engine::Rk4(s) => s.integrate_to(self.model, t_s),
+            Engine::Adaptive(s) => s.integrate_to(self.model, t_s),
+            Engine::Stiff(s) => s.integrate_to_with_jacobian(self.model, t_s),
+        }
+    }
+    fn state(&self) -> &[f64] {
+        match &self.engine {
+            Engine::Rk4(s) => s.state(),
+            Engine::Adaptive(s) => s.state(),
+            Engine::Stiff(s) => s.state(),
+        }
+    }
+}
+
+/// What a time-domain run is driven by.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunInput {
+    /// The thesis's step test (spec 02 section 2.4): the axle held `axle_offset_m` up
+    /// (0.0106 m) and released at t = 0 on a flat road; `balanced` pre-loads the position
+    /// filter so that the valve error is zero at t = 0.
+    ThesisStep {
+        /// Initial axle displacement (m).
+        axle_offset_m: f64,
+        /// Pre-balanced variant.
+        balanced: bool,
+    },
+    /// A road step of `height_m` (m) at t = 0 from rest.
+    RoadStep {
+        /// Step height (m).
+        height_m: f64,
+    },
+    /// x0 = amplitude sin(2π f t) from the thesis's sine start (zero state, Py = Pz = Py0).
+    Sine {
+        /// Frequency (Hz).
+        frequency_hz: f64,
+        /// Amplitude (m).
+        amplitude_m: f64,
+    },
+    /// A sampled road profile (m) every `time_step_s`, linear between samples; the output
+    /// step must equal the road's.
+    Road {
+        /// Sample interval (s).
+        time_step_s: f64,
+        /// Samples (m).
+        displacement_m: Vec<f64>,
+    },
+}
+
+/// Peaks and times of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HydraulicSummary {
+    /// max |x2| (m).
+    pub peak_body_m: f64,
+    /// max |x1| (m).
+    pub peak_axle_m: f64,
+    /// max |F| (N).
+    pub peak_force_n: f64,
+    /// max |Xsp| (m).
+    pub peak_spool_m: f64,
+    /// Time the spool command is clamped (s), counted over the output samples (each
+    /// saturated sample counts one output step).
+    pub time_at_spool_limit_s: f64,
+    /// Last time x2 is outside ±2 % of its peak around its final value (s); `None` when
+    /// the run ends outside.
+    pub body_settling_time_s: Option<f64>,
+    /// Largest chamber pressure (Pa).
+    pub max_pressure_pa: f64,
+    /// Smallest chamber pressure (Pa).
+    pub min_pressure_pa: f64,
+    /// Integrator work: accepted steps, rejected steps, function evaluations.
+    pub statistics: crate::ode::IntegrationStatistics,
+}
+
+/// A time-domain run: samples of every signal, the summary and the integrator used.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HydraulicSeries {
+    /// Sample times (s).
+    pub time_s: Vec<f64>,
+    /// Named columns (name with unit, e.g. `body_m`), each one value per sample.
+    pub columns: Vec<(&'static str, Vec<f64>)>,
+    /// Peaks and times.
+    pub summary: HydraulicSummary,
+    /// The integrator.
+    pub plan: IntegratorPlan,
+}
+
+impl HydraulicSeries {
+    /// The column `name`, if present.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+}
+
+/// The column names of [`HydraulicSeries`], in order.
+pub const COLUMNS: [&str; 16] = [
+    "road_m",
+    "axle_m",
+    "body_m",
+    "axle_velocity_m_per_s",
+    "body_velocity_m_per_s",
+    "force_n",
+    "desired_force_n",
+    "pressure_y_pa",
+    "pressure_z_pa",
+    "spool_m",
+    "flow_y_m3_per_s",
+    "flow_z_m3_per_s",
+    "hydraulic_power_w",
+    "body_acceleration_m_per_s2",
+    "travel_m",
+    "tyre_m",
+];
+
+/// Largest number of output samples of one run.
+pub const MAX_RUN_SAMPLES: usize = 20_000_000;
+
+/// Simulate the hydraulic actuator with the desired force `law` on `input` for
+/// `duration_s`, reporting every `output_step_s` (module documentation).
+pub fn simulate_hydraulic(
+    study: &Study,
+    law: DesiredForce,
+    input: &RunInput,
+    duration_s: f64,
+    output_step_s: f64,
+    settings: &RunSettings,
+) -> Result<HydraulicSeries, AnalysisError> {
+    let positive = |key: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(ParameterError::new(key, v, "s", "a finite number > 0 s"))
+        }
+    };
+    positive("duration", duration_s)?;
+    positive("output step", output_step_s)?;
+    let (road, sampled) = match input {
+        RunInput::ThesisStep { .. } => (RoadInput::flat(), false),
+        RunInput::RoadStep { height_m } => (RoadInput::step(*height_m, 0.0)?, false),
+        RunInput::Sine {
+            frequency_hz,
+            amplitude_m,
+        } => (RoadInput::sine(*amplitude_m, *frequency_hz)?, false),
+        RunInput::Road {
+            time_step_s,
+            displacement_m,
+        } => {
+            if (time_step_s - output_step_s).abs() > 1e-12 * output_step_s {
+                return Err(ParameterError::new(
+                    "output step",
+                    output_step_s,
+                    "s",
+                    format!("the road's sample interval {time_step_s} s"),
+                )
+                .into());
+            }
+            (
+                RoadInput::sampled(0.0, *time_step_s, displacement_m.clone())?,
+                true,
+            )
+        }
+    };
+    let steps = match input {
+        RunInput::Road { displacement_m, .. } => displacement_m.len().saturating_sub(1) as f64,
+        _ => (duration_s / output_step_s).round(),
+    };
+    if !(steps < MAX_RUN_SAMPLES as f64) {
+        return Err(AnalysisError::TooManySamples {
+            samples: steps + 1.0,
+            limit: MAX_RUN_SAMPLES,
+        });
+    }
+    let steps = steps as usize;
+    let mut model = HydraulicModel::from_study(study, law, study.hydraulic_options, road)?;
+    let x0 = match input {
+        RunInput::ThesisStep {
+            axle_offset_m,
+            balanced: false,
+        } => model.initial_state_step(*axle_offset_m)?,
+        RunInput::ThesisStep {
+            axle_offset_m,
+            balanced: true,
+        } => model.initial_state_step_balanced(*axle_offset_m)?,
+        _ => model.initial_state_sine(),
+    };
+    let plan = plan_integrator(&model, &x0, settings)?;
+    let probe = model.clone();
+    let mut prop = ModelPropagator::new(&mut model, &plan, settings)?;
+    prop.reset(&x0)?;
+    let mut time_s = Vec::with_capacity(steps + 1);
+    let mut columns: Vec<Vec<f64>> = (0..COLUMNS.len())
+        .map(|_| Vec::with_capacity(steps + 1))
+        .collect();
+    let mut saturated = 0usize;
+    for k in 0..=steps {
+        let t = k as f64 * output_step_s;
+        if k > 0 {
+            prop.advance_to(t)?;
+            if sampled {
+                prop.restart();
+            }
+        }
+        let x = prop.state();
+        probe.check_state(t, x)?;
+        let o = probe.outputs(t, x)?;
+        if o.spool_saturated {
+            saturated += 1;
+        }
+        let values = [
+            o.road_displacement_m,
+            x[StateLayout::X1],
+            x[StateLayout::X2],
+            x[StateLayout::X3],
+            x[StateLayout::X4],
+            o.actuator_force_n,
+            o.desired_force_n,
+            x[StateLayout::PY],
+            x[StateLayout::PZ],
+            o.spool_m,
+            o.flow_y_m3_per_s,
+            o.flow_z_m3_per_s,
+            o.hydraulic_power_w,
+            o.body_acceleration_m_per_s2,
+            o.relative_displacement_m,
+            o.tyre_deflection_m,
+        ];
+        for (c, v) in columns.iter_mut().zip(values) {
+            c.push(v);
+        }
+        time_s.push(t);
+    }
+    let statistics = prop.statistics();
+    let peak = |i: usize| columns[i].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let body = &columns[2];
+    let body_final = *body.last().unwrap_or(&0.0);
+    let band = 0.02 * peak(2);
+    let body_settling_time_s = match body.iter().rposition(|v| (v - body_final).abs() > band) {
+        None => Some(0.0),
+        Some(k) if k + 1 < body.len() => Some(time_s[k + 1]),
+        Some(_) => None,
+    };
+    let pressures = columns[7].iter().chain(&columns[8]);
+    let (min_p, max_p) = pressures.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(*v), hi.max(*v))
+    });
+    let summary = HydraulicSummary {
+        peak_body_m: peak(2),
+        peak_axle_m: peak(1),
+        peak_force_n: peak(5),
+        peak_spool_m: peak(9),
+        time_at_spool_limit_s: saturated as f64 * output_step_s,
+        body_settling_time_s,
+        max_pressure_pa: max_p,
+        min_pressure_pa: min_p,
+        statistics,
+    };
+    Ok(HydraulicSeries {
+        time_s,
+        columns: COLUMNS.iter().copied().zip(columns).collect(),
+        summary,
+        plan,
+    })
+}
+
+/// One frequency of a nonlinear frequency response.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HydraulicPoint {
+    /// Frequency (Hz).
+    pub frequency_hz: f64,
+    /// 20 log10(peak-to-peak x2 / peak-to-peak x0) (dB; thesis eq 5.1).
+    pub body_db: f64,
+    /// 20 log10(peak-to-peak x1 / peak-to-peak x0) (dB).
+    pub axle_db: f64,
+    /// Fraction of the last period's samples with the spool command clamped (1).
+    pub spool_saturated_fraction: f64,
+    /// max |Xsp| over the last period (m).
+    pub peak_spool_m: f64,
+    /// Periods integrated until periodic.
+    pub periods: usize,
+    /// The integrator used.
+    pub plan_kind: IntegratorKind,
+    /// Function evaluations spent.
+    pub function_evaluations: usize,
+}
+
+/// The nonlinear frequency response of the hydraulic actuator with the desired force
+/// `law` on the sine road of amplitude `study.road.amplitude`, one sinusoidal steady
+/// state per frequency, spread over `threads` threads; `progress(done, total)` after each.
+pub fn hydraulic_frequency_response<P>(
+    study: &Study,
+    law: DesiredForce,
+    frequencies_hz: &[f64],
+    settings: &RunSettings,
+    periodic: &PeriodicOptions,
+    threads: usize,
+    progress: P,
+) -> Result<Vec<HydraulicPoint>, AnalysisError>
+where
+    P: FnMut(usize, usize) + Send,
+{
+    study.road.validate("road")?;
+    let amplitude = study.road.amplitude;
+    let Some(&first) = frequencies_hz.first() else {
+        return Ok(Vec::new());
+    };
+    // The model at rest is the same for every frequency (x0(0) = 0): one plan and one
+    // linearisation serve the whole sweep.
+    let road = RoadInput::sine(amplitude, first)?;
+    let model = HydraulicModel::from_study(study, law, study.hydraulic_options, road)?;
+    let rest = model.initial_state_sine();
+    let plan = plan_integrator(&model, &rest, settings)?;
+    // The sine steady state self-centres the mean chamber pressure to about (Ps + Pe)/2
+    // (spec 02 section 2.3); that neutral mode is slow, so start the periodic guess there.
+    let mut centred = rest.clone();
+    let mean = 0.5 * (study.actuator.supply_pressure + study.actuator.return_pressure);
+    centred[StateLayout::PY] = mean;
+    centred[StateLayout::PZ] = mean;
+    let linear = LinearStart::new(&model, &centred, amplitude);
+    let results = parallel_map(
+        frequencies_hz,
+        threads,
+        |_, &f| {
+            let start = linear
+                .as_ref()
+                .and_then(|l| l.state_at(&model, f))
+                .unwrap_or_else(|| rest.clone());
+            sine_point(study, law, amplitude, f, &start, &plan, settings, periodic)
+        },
+        progress,
+    );
+    results.into_iter().collect()
+}
+
+/// The periodic solution of the model linearised about a rest state under
+/// x0 = X0 sin(2π f t): its state at t = 0 is `rest + Im((jωI − A)⁻¹ b X0)`, with A the
+/// analytic Jacobian and b = ∂f/∂x0 by a forward difference in the road height (the model
+/// is affine in x0 away from the clamps). Starting there, the remaining transient is only
+/// the nonlinear model's departure from its linearisation, so the run becomes periodic in
+/// fewer periods than from rest (where the position filter's pole at −0.5 /s must decay).
+/// The steady state reached does not depend on the start.
+struct LinearStart {
+    rest: Vec<f64>,
+    a: nalgebra::DMatrix<f64>,
+    b: Vec<f64>,
+}
+
+impl LinearStart {
+    fn new(model: &HydraulicModel, rest: &[f64], amplitude: f64) -> Option<Self> {
+        use crate::ode::OdeSystem;
+        let lin = model.linearise(0.0, rest).ok()?;
+        let n = rest.len();
+        let eps = 1e-7;
+        let mut flat = model.clone();
+        flat.set_road(RoadInput::flat());
+        let mut lifted = model.clone();
+        lifted.set_road(RoadInput::step(eps, 0.0).ok()?);
+        let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
+        flat.derivative(0.0, rest, &mut f0);
+        lifted.derivative(0.0, rest, &mut f1);
+        let b: Vec<f64> = (0..n).map(|i| (f1[i] - f0[i]) / eps * amplitude).collect();
+        b.iter().all(|v| v.is_finite()).then(|| Self {
+            rest: rest.to_vec(),
+            a: lin.state_matrix,
+            b,
+        })
+    }
+
+    fn state_at(&self, model: &HydraulicModel, f: f64) -> Option<Vec<f64>> {
+        use nalgebra::{Complex, DMatrix, DVector};
+        let n = self.rest.len();
+        let w = 2.0 * std::f64::consts::PI * f;
+        let m = DMatrix::from_fn(n, n, |i, j| {
+            let d = if i == j {
+                Complex::new(0.0, w)
+            } else {
+                Complex::new(0.0, 0.0)
+            };
+            d - Complex::new(self.a[(i, j)], 0.0)
+        });
+        let b = DVector::from_iterator(n, self.b.iter().map(|v| Complex::new(*v, 0.0)));
+        let z = m.lu().solve(&b)?;
+        let x: Vec<f64> = (0..n).map(|i| self.rest[i] + z[i].im).collect();
+        (x.iter().all(|v| v.is_finite()) && model.check_state(0.0, &x).is_ok()).then_some(x)
+    }
+}
+
+/// Outputs evaluated per period for the spool statistics (the fraction's resolution).
+const SPOOL_PROBES_PER_PERIOD: usize = 64;
+
+#[allow(clippy::too_many_arguments)]
+fn sine_point(
+    study: &Study,
+    law: DesiredForce,
+    amplitude: f64,
+    f: f64,
+    x0: &[f64],
+    plan: &IntegratorPlan,
+    settings: &RunSettings,
+    periodic: &PeriodicOptions,
+) -> Result<HydraulicPoint, AnalysisError> {
+    let road = RoadInput::sine(amplitude, f)?;
+    let mut model = HydraulicModel::from_study(study, law, study.hydraulic_options, road)?;
+    let probe = model.clone();
+    let mut prop = ModelPropagator::new(&mut model, plan, settings)?;
+    let signals = [
+        PeriodicSignal {
+            position_index: StateLayout::X1,
+            velocity_index: StateLayout::X3,
+        },
+        PeriodicSignal {
+            position_index: StateLayout::X2,
+            velocity_index: StateLayout::X4,
+        },
+    ];
+    let mut current = usize::MAX;
+    let (mut count, mut saturated, mut peak_spool) = (0usize, 0usize, 0.0_f64);
+    let mut failure: Option<AnalysisError> = None;
+    // With RK4, one sample per step (at least the requested samples per period), so that
+    // no sample interval is split into shorter steps than the plan's.
+    let mut periodic = *periodic;
+    if let Some(h) = plan.rk4_step_s {
+        let per_period = (1.0 / (f * h)).ceil();
+        if per_period.is_finite() && per_period > periodic.samples_per_period as f64 {
+            periodic.samples_per_period = per_period.min(1e7) as usize;
+        }
+    }
+    let stride = (periodic.samples_per_period / SPOOL_PROBES_PER_PERIOD).max(1);
+    let mut sample = 0usize;
+    let r = run_propagator_to_periodic(&mut prop, x0, f, &signals, &periodic, |k, t, x| {
+        if k != current {
+            current = k;
+            count = 0;
+            saturated = 0;
+            peak_spool = 0.0;
+            sample = 0;
+        }
+        sample += 1;
+        if !sample.is_multiple_of(stride) {
+            return;
+        }
+        match probe.outputs(t, x) {
+            Ok(o) => {
+                count += 1;
+                saturated += usize::from(o.spool_saturated);
+                peak_spool = peak_spool.max(o.spool_m.abs());
+            }
+            Err(e) => {
+                if failure.is_none() {
+                    failure = Some(e.into());
+                }
+            }
+        }
+    });
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let r = r?;
+    let scale = 2.0 * amplitude;
+    Ok(HydraulicPoint {
+        frequency_hz: f,
+        axle_db: 20.0 * (r.peak_to_peak[0] / scale).log10(),
+        body_db: 20.0 * (r.peak_to_peak[1] / scale).log10(),
+        spool_saturated_fraction: if count > 0 {
+            saturated as f64 / count as f64
+        } else {
+            0.0
+        },
+        peak_spool_m: peak_spool,
+        periods: r.periods,
+        plan_kind: plan.kind,
+        function_evaluations: prop.statistics().function_evaluations,
+    })
+}

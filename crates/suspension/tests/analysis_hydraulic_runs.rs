@@ -1,0 +1,292 @@
+//! The hydraulic actuator in closed loop: the thesis's behaviours (spec 02 section 2.5),
+//! integrator agreement and order, the small-signal limit, and the step-size guard.
+
+use suspension::analysis::actuator::desired_force;
+use suspension::analysis::frequency::transfer_at;
+use suspension::analysis::hydraulic_runs::{
+    hydraulic_frequency_response, plan_integrator, simulate_hydraulic, IntegratorKind,
+    IntegratorRequest, RunInput, RunSettings,
+};
+use suspension::analysis::periodic::PeriodicOptions;
+use suspension::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
+use suspension::hydraulic::{HydraulicModel, RoadInput};
+use suspension::lqr::design;
+use suspension::params::Study;
+
+fn sub_optimal(study: &Study) -> suspension::hydraulic::DesiredForce {
+    desired_force(Controller::SubOptimal, study, &design(study).unwrap()).unwrap()
+}
+
+#[test]
+fn the_preset_locks_up_near_3_4_hz() {
+    // Spec 02 section 2.5: with Csp·Kf = 3e−9 a sharp single resonance near 3.3–3.4 Hz,
+    // body and axle moving almost together. Grid 2.5–4.5 Hz at 0.1 Hz: the peak of the
+    // body response lies in 3.2–3.5 Hz, well above the ideal law's level there, and the
+    // body and axle responses are within 3 dB of each other at the peak.
+    let study = Study::THESIS_RIG;
+    let law = sub_optimal(&study);
+    let grid: Vec<f64> = (25..=45).map(|k| k as f64 / 10.0).collect();
+    let r = hydraulic_frequency_response(
+        &study,
+        law,
+        &grid,
+        &RunSettings::DEFAULT,
+        &PeriodicOptions::DEFAULT,
+        2,
+        |_, _| {},
+    )
+    .unwrap();
+    let peak = r
+        .iter()
+        .max_by(|a, b| a.body_db.total_cmp(&b.body_db))
+        .unwrap();
+    assert!(
+        (3.2..=3.5).contains(&peak.frequency_hz),
+        "peak at {} Hz",
+        peak.frequency_hz
+    );
+    assert!(
+        (peak.body_db - peak.axle_db).abs() < 3.0,
+        "{} vs {} dB",
+        peak.body_db,
+        peak.axle_db
+    );
+    let ideal =
+        linear_closed_loop(Controller::SubOptimal, &study, &design(&study).unwrap()).unwrap();
+    let ideal_db = 20.0
+        * transfer_at(&ideal, peak.frequency_hz, Output::BodyDisplacement)
+            .unwrap()
+            .norm()
+            .log10();
+    assert!(
+        peak.body_db > ideal_db + 10.0,
+        "lock-up {} dB against ideal {ideal_db} dB",
+        peak.body_db
+    );
+    // The literal constants do not reach the 1 mm spool limit (spec 2.5: peak ≈ 0.47 mm).
+    assert!(r.iter().all(|p| p.spool_saturated_fraction == 0.0));
+    assert!(r.iter().map(|p| p.peak_spool_m).fold(0.0, f64::max) < 1e-3);
+}
+
+#[test]
+fn a_stiff_force_loop_tracks_the_ideal_law_within_0_75_db() {
+    // Spec 02 section 2.5 and the issue: with Csp·Kf = 150e−9 the responses are within
+    // about 0.75 dB of the ideal linear sub-optimal loop from 1 to 15 Hz.
+    let mut study = Study::THESIS_RIG;
+    study.actuator.spool_flow_coefficient = 1.5e-3;
+    let report = design(&study).unwrap();
+    let law = desired_force(Controller::SubOptimal, &study, &report).unwrap();
+    let ideal = linear_closed_loop(Controller::SubOptimal, &study, &report).unwrap();
+    let grid: Vec<f64> = (1..=15).map(f64::from).collect();
+    let r = hydraulic_frequency_response(
+        &study,
+        law,
+        &grid,
+        &RunSettings::DEFAULT,
+        &PeriodicOptions::DEFAULT,
+        2,
+        |_, _| {},
+    )
+    .unwrap();
+    for p in &r {
+        assert_eq!(
+            p.plan_kind,
+            IntegratorKind::Stiff,
+            "auto picks the stiff integrator"
+        );
+        for (o, db) in [
+            (Output::BodyDisplacement, p.body_db),
+            (Output::AxleDisplacement, p.axle_db),
+        ] {
+            let e = 20.0
+                * transfer_at(&ideal, p.frequency_hz, o)
+                    .unwrap()
+                    .norm()
+                    .log10();
+            assert!(
+                (db - e).abs() < 0.75,
+                "{} Hz {o:?}: {db} vs ideal {e} dB",
+                p.frequency_hz
+            );
+        }
+    }
+}
+
+#[test]
+fn integrators_agree_on_the_thesis_step_test() {
+    // The step test (axle 10.6 mm up, released) over 0.5 s: RK4 at a quarter of the
+    // stability limit, Dormand–Prince and RODAS4 at rtol 1e−9 against RK4 at h/8
+    // (error ~ 8⁴ times smaller). Agreement to 1e−6 of the peak displacement.
+    let study = Study::THESIS_RIG;
+    let law = sub_optimal(&study);
+    let input = RunInput::ThesisStep {
+        axle_offset_m: 0.0106,
+        balanced: false,
+    };
+    let run = |integrator, rtol| {
+        let s = RunSettings {
+            integrator,
+            relative_tolerance: rtol,
+            allow_unstable_step: false,
+        };
+        simulate_hydraulic(&study, law, &input, 0.5, 1e-3, &s).unwrap()
+    };
+    let reference = run(
+        IntegratorRequest::Rk4 {
+            step_s: Some(1.25e-5),
+        },
+        1e-9,
+    );
+    let scale = reference.summary.peak_axle_m;
+    for (name, r) in [
+        (
+            "rk4",
+            run(IntegratorRequest::Rk4 { step_s: Some(1e-4) }, 1e-9),
+        ),
+        ("adaptive", run(IntegratorRequest::Adaptive, 1e-9)),
+        ("stiff", run(IntegratorRequest::Stiff, 1e-9)),
+    ] {
+        for c in ["axle_m", "body_m"] {
+            let a = r.column(c).unwrap();
+            let b = reference.column(c).unwrap();
+            let err = a
+                .iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            assert!(err < 1e-6 * scale, "{name} {c}: {err:e} m");
+        }
+    }
+}
+
+#[test]
+fn rk4_converges_with_order_four() {
+    // Errors at h, h/2 against h/16 on the step test; observed order log2(e1/e2) ≈ 4.
+    let study = Study::THESIS_RIG;
+    let law = sub_optimal(&study);
+    let input = RunInput::ThesisStep {
+        axle_offset_m: 0.0106,
+        balanced: false,
+    };
+    let run = |h: f64| {
+        let s = RunSettings {
+            integrator: IntegratorRequest::Rk4 { step_s: Some(h) },
+            ..RunSettings::DEFAULT
+        };
+        simulate_hydraulic(&study, law, &input, 0.2, 2e-3, &s).unwrap()
+    };
+    let h = 4e-4;
+    let fine = run(h / 16.0);
+    let err = |r: &suspension::analysis::hydraulic_runs::HydraulicSeries| {
+        r.column("body_m")
+            .unwrap()
+            .iter()
+            .zip(fine.column("body_m").unwrap())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    let (e1, e2) = (err(&run(h)), err(&run(h / 2.0)));
+    let order = (e1 / e2).log2();
+    assert!(
+        (3.6..=4.4).contains(&order),
+        "observed order {order} ({e1:e}, {e2:e})"
+    );
+}
+
+#[test]
+fn small_signals_follow_the_linearisation() {
+    // With a 1 µm road the model stays within its linear range: the sine steady state
+    // equals the linearisation's transfer function |C (jωI − A)⁻¹ b| to ~1e−3 dB
+    // (the nonlinearity enters at second order in the amplitude).
+    let mut study = Study::THESIS_RIG;
+    study.road.amplitude = 1e-6;
+    let law = sub_optimal(&study);
+    let grid = [2.0, 3.4, 8.0];
+    let r = hydraulic_frequency_response(
+        &study,
+        law,
+        &grid,
+        &RunSettings::DEFAULT,
+        &PeriodicOptions::DEFAULT,
+        1,
+        |_, _| {},
+    )
+    .unwrap();
+    // Independent route: linearise at rest with the pressures centred, b by differencing.
+    use suspension::ode::OdeSystem;
+    let model = HydraulicModel::from_study(&study, law, study.hydraulic_options, RoadInput::flat())
+        .unwrap();
+    let mut rest = model.initial_state_sine();
+    let mean = 0.5 * (study.actuator.supply_pressure + study.actuator.return_pressure);
+    rest[0] = mean;
+    rest[1] = mean;
+    let lin = model.linearise(0.0, &rest).unwrap();
+    let n = rest.len();
+    let mut lifted = model.clone();
+    lifted.set_road(RoadInput::step(1e-6, 0.0).unwrap());
+    let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
+    let mut flat = model.clone();
+    flat.derivative(0.0, &rest, &mut f0);
+    lifted.derivative(0.0, &rest, &mut f1);
+    use suspension::{Complex, DMatrix, DVector};
+    for p in &r {
+        let w = 2.0 * std::f64::consts::PI * p.frequency_hz;
+        let m = DMatrix::from_fn(n, n, |i, j| {
+            Complex::new(if i == j { 0.0 } else { 0.0 }, if i == j { w } else { 0.0 })
+                - Complex::new(lin.state_matrix[(i, j)], 0.0)
+        });
+        let b =
+            DVector::from_iterator(n, (0..n).map(|i| Complex::new((f1[i] - f0[i]) / 1e-6, 0.0)));
+        let z = m.lu().solve(&b).unwrap();
+        let body = 20.0 * z[3].norm().log10();
+        let axle = 20.0 * z[2].norm().log10();
+        assert!(
+            (p.body_db - body).abs() < 1e-3,
+            "{} Hz body {} vs {body}",
+            p.frequency_hz,
+            p.body_db
+        );
+        assert!(
+            (p.axle_db - axle).abs() < 1e-3,
+            "{} Hz axle {} vs {axle}",
+            p.frequency_hz,
+            p.axle_db
+        );
+    }
+}
+
+#[test]
+fn an_rk4_step_beyond_the_stability_limit_is_refused_unless_allowed() {
+    // Spec 02 section 2.6: at Csp·Kf = 150e−9 RK4 needs h < 28 µs.
+    let mut study = Study::THESIS_RIG;
+    study.actuator.spool_flow_coefficient = 1.5e-3;
+    let law = sub_optimal(&study);
+    let model = HydraulicModel::from_study(&study, law, study.hydraulic_options, RoadInput::flat())
+        .unwrap();
+    let x0 = model.initial_state_sine();
+    let ask = |allow| RunSettings {
+        integrator: IntegratorRequest::Rk4 { step_s: Some(1e-4) },
+        allow_unstable_step: allow,
+        ..RunSettings::DEFAULT
+    };
+    match plan_integrator(&model, &x0, &ask(false)) {
+        Err(AnalysisError::UnstableStep { limit_s, .. }) => {
+            assert!((limit_s - 2.8e-5).abs() < 0.2e-5, "{limit_s}")
+        }
+        other => panic!("{other:?}"),
+    }
+    let plan = plan_integrator(&model, &x0, &ask(true)).unwrap();
+    assert!(plan.warning.is_some());
+    let auto = plan_integrator(&model, &x0, &RunSettings::DEFAULT).unwrap();
+    assert_eq!(auto.kind, IntegratorKind::Stiff);
+    let rig = HydraulicModel::from_study(
+        &Study::THESIS_RIG,
+        sub_optimal(&Study::THESIS_RIG),
+        Default::default(),
+        RoadInput::flat(),
+    )
+    .unwrap();
+    let plan = plan_integrator(&rig, &rig.initial_state_sine(), &RunSettings::DEFAULT).unwrap();
+    assert_eq!(plan.kind, IntegratorKind::Rk4);
+    assert!(plan.rk4_stability_limit_s.unwrap() > 1.4e-3);
+}
