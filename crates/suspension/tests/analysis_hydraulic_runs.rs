@@ -232,7 +232,7 @@ fn small_signals_follow_the_linearisation() {
     for p in &r {
         let w = 2.0 * std::f64::consts::PI * p.frequency_hz;
         let m = DMatrix::from_fn(n, n, |i, j| {
-            Complex::new(if i == j { 0.0 } else { 0.0 }, if i == j { w } else { 0.0 })
+            Complex::new(0.0, if i == j { w } else { 0.0 })
                 - Complex::new(lin.state_matrix[(i, j)], 0.0)
         });
         let b =
