@@ -1,16 +1,21 @@
-//! What the analysis commands (`freq`, `step`, `compare`, `road`) share: controller lists,
-//! the design and its loops, the mapping of library errors to exit codes, command-line
-//! number checks, CSV text, and output files.
+//! What the analysis commands (`freq`, `step`, `compare`, `road`, `simulate`, `sweep`,
+//! `force-loop`) share: controller lists, the design and its loops, the mapping of library
+//! errors to exit codes, command-line number checks, the integrator settings of the
+//! hydraulic runs, the progress bar, CSV text, and output files.
 //!
 //! Formatting and IO only: every number comes from the library.
 
+use std::io::IsTerminal;
 use std::path::Path;
 
+use suspension::analysis::hydraulic_runs::{IntegratorRequest, RunSettings};
 use suspension::analysis::{AnalysisError, Controller};
 use suspension::baseline::semi_active::SimulationError;
+use suspension::hydraulic::HydraulicError;
 use suspension::lqr::{design, DesignReport};
 use suspension::road::RoadError;
 
+use crate::cli::{IntegratorArg, IntegratorArgs};
 use crate::config::Config;
 use crate::design_cmd::design_error;
 use crate::error::CliError;
@@ -83,7 +88,7 @@ pub fn parse_controllers(
 
 /// The LQR designs of the configuration (the linear loops need them).
 pub fn design_report(config: &Config) -> Result<DesignReport, CliError> {
-    design(&config.study).map_err(|e| design_error(config, &e))
+    design(config.study()).map_err(|e| design_error(config, &e))
 }
 
 /// The CLI error for an analysis error: what the input explains is an input error
@@ -117,8 +122,189 @@ pub fn analysis_error(config: &Config, e: &AnalysisError) -> CliError {
         ),
         AnalysisError::Road(r) => road_error(r),
         AnalysisError::Simulation(s) => simulation_error(config, s),
+        AnalysisError::UnstableStep { step_s, limit_s } => CliError::input(format!(
+            "the RK4 step {} s exceeds the linearised stability limit {} s of this run",
+            fmt_shortest(*step_s),
+            crate::output::fmt_sig(*limit_s, 4)
+        ))
+        .with_hint(format!(
+            "give --step {} or less (or leave --step out: half the limit), choose --integrator auto, stiff or adaptive, or add --force to run it anyway (beyond the limit the spool clamp keeps the run finite but it is wrong)",
+            crate::output::fmt_sig(*limit_s, 3)
+        )),
+        AnalysisError::NotThroughActuator { .. } => CliError::input(e.to_string()).with_hint(
+            "the hydraulic actuator runs the active laws: --controller optimal, sub-optimal, five-signal, frequency-shaped, passive, skyhook, groundhook or hybrid",
+        ),
+        AnalysisError::NotPeriodic { .. } => CliError::input(e.to_string()).with_hint(
+            "the response does not settle to a periodic one at that frequency: check the configuration (`suspension config`), or leave that frequency out of the grid",
+        ),
+        AnalysisError::Integration(_) => CliError::input(format!(
+            "the hydraulic run could not be integrated: {e}"
+        ))
+        .with_hint(
+            "try --integrator stiff (or auto), a looser --tolerance, or check the [hydraulic] values (`suspension config`)",
+        ),
+        AnalysisError::Hydraulic(h) => hydraulic_error(config, h),
         other => CliError::internal(other.to_string()),
     }
+}
+
+/// The CLI error for a hydraulic-model error: parameters and states the input explains
+/// are input errors (exit 2).
+pub fn hydraulic_error(config: &Config, e: &HydraulicError) -> CliError {
+    match e {
+        HydraulicError::Parameter(p) => {
+            if crate::config::find_key(&p.key).is_some() {
+                config.parameter_error(p)
+            } else {
+                CliError::input(crate::config::parameter_message(p))
+                    .with_hint("check the command-line values; `--help` lists each with its unit")
+            }
+        }
+        HydraulicError::ChamberVolume { .. } | HydraulicError::NegativePressure { .. } => {
+            CliError::input(format!("the hydraulic run left the model's range: {e}")).with_hint(
+                "the motion is too large for the actuator: give a smaller road input, or check the [hydraulic] chamber volumes, pressures and gains (`suspension config`)",
+            )
+        }
+        HydraulicError::InvalidRoad { .. } => CliError::input(e.to_string())
+            .with_hint("check the --input values; `suspension simulate --help` lists the forms"),
+        HydraulicError::LoopFactor { .. } => CliError::input(e.to_string()).with_hint(
+            "choose a controller whose acceleration feedback leaves γ > 0 (--controller), or change the design (`suspension design`)",
+        ),
+        HydraulicError::UnreachableDamping { .. } => CliError::input(e.to_string())
+            .with_hint("give a larger --fraction of the critical damping"),
+        HydraulicError::CannotBalance { .. } => CliError::input(e.to_string()).with_hint(
+            "--balanced needs a law with the thesis's position feedback (sub-optimal, five-signal) and hydraulic.position_filter_gain ≠ 0",
+        ),
+        HydraulicError::UnboundedFlowSlope { .. } => CliError::input(e.to_string())
+            .with_hint("set --set hydraulic.flow_smoothing_pressure=1000 (Pa) or more"),
+        HydraulicError::UnstableLinearisation { .. }
+        | HydraulicError::NonFiniteResult { .. }
+        | HydraulicError::NonFiniteState { .. } => CliError::input(e.to_string()).with_hint(
+            "check the configuration (`suspension config`): the model is outside its range at these values",
+        ),
+        other => CliError::internal(other.to_string()),
+    }
+}
+
+/// The one controller of `text` (`flag` names the option): an active law that the
+/// hydraulic actuator can run when `through_actuator`.
+pub fn parse_controller(
+    text: &str,
+    flag: &str,
+    through_actuator: bool,
+) -> Result<Controller, CliError> {
+    let list = parse_controllers(text, flag, false)?;
+    let [controller] = list.as_slice() else {
+        return Err(CliError::input(format!(
+            "{flag} takes one controller here, got {}",
+            list.len()
+        ))
+        .with_hint(format!(
+            "the controllers are: {}",
+            controller_names(through_actuator)
+        )));
+    };
+    if through_actuator && controller.is_nonlinear() {
+        return Err(CliError::input(format!(
+            "the {} controller commands a damper, not the hydraulic actuator",
+            controller.name()
+        ))
+        .with_hint(format!(
+            "the hydraulic actuator runs the active laws: {}",
+            controller_names(true)
+        )));
+    }
+    Ok(*controller)
+}
+
+/// True when any integrator option is given (they apply only to the hydraulic actuator).
+pub fn integrator_args_given(args: &IntegratorArgs) -> bool {
+    args.integrator.is_some()
+        || args.step.is_some()
+        || args.force
+        || args.tolerance.to_bits() != RunSettings::DEFAULT.relative_tolerance.to_bits()
+}
+
+/// An error when integrator options are given for a run that has no integrator.
+pub fn reject_integrator_args(args: &IntegratorArgs, why: &str) -> Result<(), CliError> {
+    if integrator_args_given(args) {
+        return Err(CliError::input(format!(
+            "--integrator, --step, --force and --tolerance apply to the hydraulic actuator only: {why}"
+        ))
+        .with_hint("leave them out, or give --actuator hydraulic"));
+    }
+    Ok(())
+}
+
+/// The library's run settings of the integrator options.
+pub fn run_settings(args: &IntegratorArgs) -> Result<RunSettings, CliError> {
+    let mut settings = RunSettings::DEFAULT;
+    if let Some(step) = args.step {
+        require_positive("--step", step, "s")?;
+    }
+    settings.integrator = match (args.integrator, args.step) {
+        (None | Some(IntegratorArg::Rk4), Some(step)) => {
+            IntegratorRequest::Rk4 { step_s: Some(step) }
+        }
+        (Some(IntegratorArg::Rk4), None) => IntegratorRequest::Rk4 { step_s: None },
+        (Some(other), Some(_)) => {
+            return Err(CliError::input(format!(
+                "--step is the fixed RK4 step: it does not go with --integrator {}",
+                other.name()
+            ))
+            .with_hint("give --integrator rk4 --step S, or leave --step out"))
+        }
+        (None | Some(IntegratorArg::Auto), None) => IntegratorRequest::Auto,
+        (Some(IntegratorArg::Adaptive), None) => IntegratorRequest::Adaptive,
+        (Some(IntegratorArg::Stiff), None) => IntegratorRequest::Stiff,
+    };
+    let tolerance = args.tolerance;
+    if !(tolerance.is_finite() && tolerance > 0.0 && tolerance < 1.0) {
+        return Err(CliError::input(format!(
+            "--tolerance {} is not accepted: a relative tolerance in (0, 1)",
+            fmt_shortest(tolerance)
+        ))
+        .with_hint("for example --tolerance 1e-6 (faster) or 1e-10 (more accurate)"));
+    }
+    settings.relative_tolerance = tolerance;
+    settings.allow_unstable_step = args.force;
+    Ok(settings)
+}
+
+/// Threads for a parallel run: `--threads N`, or the available parallelism.
+pub fn threads(arg: Option<u32>) -> usize {
+    arg.map_or_else(suspension::analysis::parallel::default_threads, |n| {
+        n.max(1) as usize
+    })
+}
+
+/// A progress callback for the parallel runs: a bar on standard error when it is a
+/// terminal (rewritten in place with a carriage return and cleared when done), nothing
+/// when it is piped or redirected.
+pub fn progress_bar(label: String) -> impl FnMut(usize, usize) + Send {
+    let enabled = std::io::stderr().is_terminal();
+    move |done: usize, total: usize| {
+        if !enabled || total == 0 {
+            return;
+        }
+        const WIDTH: usize = 30;
+        let filled = (done * WIDTH / total).min(WIDTH);
+        let line = format!(
+            "{label} [{}{}] {done}/{total}",
+            "#".repeat(filled),
+            " ".repeat(WIDTH - filled)
+        );
+        if done >= total {
+            eprint!("\r{}\r", " ".repeat(line.chars().count()));
+        } else {
+            eprint!("\r{line}");
+        }
+    }
+}
+
+/// Print a warning line on standard error (`warning: ...`).
+pub fn warn(message: &str) {
+    eprintln!("warning: {message}");
 }
 
 /// The CLI error for a semi-active simulation error.
@@ -313,5 +499,46 @@ mod tests {
         assert!(require_positive("--speed", -1.0, "m/s").is_err());
         assert!(require_positive("--speed", f64::NAN, "m/s").is_err());
         assert!(require_non_negative("--warm-up", 0.0, "s").is_ok());
+    }
+
+    fn integrator(
+        integrator: Option<IntegratorArg>,
+        step: Option<f64>,
+        force: bool,
+    ) -> IntegratorArgs {
+        IntegratorArgs {
+            integrator,
+            step,
+            force,
+            tolerance: RunSettings::DEFAULT.relative_tolerance,
+        }
+    }
+
+    #[test]
+    fn integrator_settings() {
+        let s = run_settings(&integrator(None, None, false)).unwrap();
+        assert_eq!(s, RunSettings::DEFAULT);
+        let s = run_settings(&integrator(None, Some(1e-4), true)).unwrap();
+        assert_eq!(s.integrator, IntegratorRequest::Rk4 { step_s: Some(1e-4) });
+        assert!(s.allow_unstable_step);
+        let s = run_settings(&integrator(Some(IntegratorArg::Rk4), None, false)).unwrap();
+        assert_eq!(s.integrator, IntegratorRequest::Rk4 { step_s: None });
+        let s = run_settings(&integrator(Some(IntegratorArg::Stiff), None, false)).unwrap();
+        assert_eq!(s.integrator, IntegratorRequest::Stiff);
+        assert!(run_settings(&integrator(
+            Some(IntegratorArg::Adaptive),
+            Some(1e-4),
+            false
+        ))
+        .is_err());
+        assert!(run_settings(&integrator(None, Some(0.0), false)).is_err());
+        let mut a = integrator(None, None, false);
+        assert!(!integrator_args_given(&a));
+        a.tolerance = 1.0;
+        assert!(integrator_args_given(&a));
+        assert!(run_settings(&a).is_err());
+        assert!(reject_integrator_args(&a, "x").is_err());
+        assert_eq!(threads(Some(3)), 3);
+        assert!(threads(None) >= 1);
     }
 }

@@ -4,10 +4,14 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use suspension::analysis::compare::SimulationSettings;
+use suspension::analysis::hydraulic_runs::RunSettings;
 use suspension::riccati::CareOptions;
 
 /// The library's simulation defaults of `compare`.
 const SIMULATION: SimulationSettings = SimulationSettings::DEFAULT;
+
+/// The library's defaults of the hydraulic runs.
+const RUN: RunSettings = RunSettings::DEFAULT;
 
 const ABOUT: &str = "Active vehicle suspension with hydraulic control: LQR designs of the \
 quarter car, their frequency and step responses, ride comparisons on ISO 8608 roads, and a \
@@ -19,24 +23,31 @@ thesis \"A model analysis of an active vehicle suspension system using hydraulic
 their analysis beside passive, skyhook, groundhook, hybrid and semi-active baselines, and a
 continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnostics.
 
-  design    the LQR designs (gains, poles, performance index) beside the thesis's values
-  freq      frequency responses 20 log10 |Y/X0| (dB) to the road, with the invariant points
-  step      responses to a road step: time series and step characteristics
-  compare   RMS ride metrics of every controller on an ISO 8608 random road
-  road      a seeded ISO 8608 road profile as a time series, and its spectrum
-  riccati   solve any CARE given as JSON
-  config    the effective configuration, or the list of keys with their units
+  design      the LQR designs (gains, poles, performance index) beside the thesis's values
+  freq        frequency responses 20 log10 |Y/X0| (dB) to the road, with the invariant
+              points; --actuator hydraulic through the nonlinear actuator model
+  step        responses to a road step: time series and step characteristics
+  simulate    one run of a controller through the hydraulic actuator (or an ideal one):
+              the thesis's step test, a road step, a sine or an ISO road
+  sweep       repeat a hydraulic run for several values of any configuration key
+  force-loop  the linearised force loop: flow gain, equivalent damping, lock-up
+  compare     RMS ride metrics of every controller on an ISO 8608 random road
+  road        a seeded ISO 8608 road profile as a time series, and its spectrum
+  riccati     solve any CARE given as JSON
+  config      the effective configuration, or the list of keys with their units
 
 Every quantity is SI: masses in kg, stiffnesses in N/m, forces in N, poles in rad/s,
 frequencies in Hz, speeds in m/s.
 
-Configuration (design, freq, step, compare, config): the preset `thesis-rig` sets every
-key; a TOML file given with --config overrides it key by key; each --set KEY=VALUE
-overrides both, in order. `suspension config --list` lists every key with its unit.
+Configuration (design, freq, step, compare, simulate, sweep, force-loop, config): the
+preset `thesis-rig` sets every key; a TOML file given with --config overrides it key by
+key; each --set KEY=VALUE overrides both, in order. `suspension config --list` lists every
+key with its unit.
 
 Exit status: 0 success, 2 bad input (unknown key, command-line value out of range, unknown
 controller or road class, unreadable or malformed file, unwritable output file, a Riccati
-equation without a stabilising solution), 1 internal failure.";
+equation without a stabilising solution, an RK4 step beyond the stability limit without
+--force, a hydraulic run that leaves the model's range), 1 internal failure.";
 
 const MAIN_EXAMPLES: &str = "\
 Examples:
@@ -50,6 +61,13 @@ Examples:
   suspension compare --road C --speed 20     ride metrics of every controller
   suspension road --class C --speed 20 --duration 60 --csv road.csv
                                              a random ISO 8608 class C road
+  suspension simulate --input step:thesis --plot step.svg
+                                             the thesis's step test through the actuator
+  suspension freq --actuator hydraulic --plot hyd.svg
+                                             the nonlinear frequency response (lock-up)
+  suspension sweep --vary hydraulic.flow_coefficient=3e-5,1.5e-4,1.5e-3
+                                             the servo-gain study of thesis Fig 5.12/5.13
+  suspension force-loop                      why the rig locks up, and the gain that cures it
   suspension riccati --input care.json       solve Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q = 0
   suspension config --list                   every configuration key with its unit";
 
@@ -99,9 +117,94 @@ pub enum Command {
     #[command(long_about = RICCATI_LONG_ABOUT, after_help = RICCATI_EXAMPLES)]
     Riccati(RiccatiArgs),
 
+    /// One run of a controller through the hydraulic actuator model (or an ideal
+    /// actuator): time series, peaks, the integrator used.
+    #[command(long_about = SIMULATE_LONG_ABOUT, after_help = SIMULATE_EXAMPLES)]
+    Simulate(SimulateArgs),
+
+    /// Repeat a hydraulic frequency response or step run for several values of one
+    /// configuration key.
+    #[command(long_about = SWEEP_LONG_ABOUT, after_help = SWEEP_EXAMPLES)]
+    Sweep(SweepArgs),
+
+    /// The linearised force loop of the hydraulic actuator: flow gain, equivalent series
+    /// damping against the body's critical damping, and the gain that avoids lock-up.
+    #[command(name = "force-loop", long_about = FORCE_LOOP_LONG_ABOUT, after_help = FORCE_LOOP_EXAMPLES)]
+    ForceLoop(ForceLoopArgs),
+
     /// Print the effective configuration as TOML, or list the keys with their units.
     #[command(long_about = CONFIG_LONG_ABOUT, after_help = CONFIG_EXAMPLES)]
     Config(ConfigCmdArgs),
+}
+
+/// Which actuator produces the controller's force.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ActuatorArg {
+    /// The force is exactly the law's (the linear closed loop, computed exactly).
+    Ideal,
+    /// The rig's electro-hydraulic actuator (the nonlinear model, integrated).
+    Hydraulic,
+}
+
+impl ActuatorArg {
+    /// The name used on the command line and in the output.
+    pub fn name(self) -> &'static str {
+        match self {
+            ActuatorArg::Ideal => "ideal",
+            ActuatorArg::Hydraulic => "hydraulic",
+        }
+    }
+}
+
+/// The integrator of the hydraulic model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorArg {
+    /// Chosen from the model linearised at the start: stiff when the RK4 stability limit
+    /// is below 0.2 ms, otherwise RK4 at half the limit (adaptive when there is no limit).
+    Auto,
+    /// Classical fixed-step RK4 (as the thesis), step --step.
+    Rk4,
+    /// Dormand–Prince 5(4) with error control.
+    Adaptive,
+    /// RODAS4 (Rosenbrock) with the model's analytic Jacobian, for stiff runs.
+    Stiff,
+}
+
+impl IntegratorArg {
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            IntegratorArg::Auto => "auto",
+            IntegratorArg::Rk4 => "rk4",
+            IntegratorArg::Adaptive => "adaptive",
+            IntegratorArg::Stiff => "stiff",
+        }
+    }
+}
+
+/// How the hydraulic model is integrated (simulate, freq --actuator hydraulic, sweep).
+#[derive(Debug, Args, Clone)]
+pub struct IntegratorArgs {
+    /// Integrator of the hydraulic model [default: auto]: auto chooses from the model
+    /// linearised at the start (stiff RODAS4 when the RK4 stability limit is below 0.2 ms,
+    /// otherwise RK4 at half the limit; adaptive Dormand–Prince when there is no limit).
+    #[arg(long, value_enum, value_name = "KIND")]
+    pub integrator: Option<IntegratorArg>,
+
+    /// RK4 integration step (s, > 0); implies --integrator rk4. Without it RK4 takes half
+    /// the linearised stability limit. A step beyond the limit is refused unless --force.
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    pub step: Option<f64>,
+
+    /// Run an RK4 step beyond the linearised stability limit, with a warning, instead of
+    /// refusing it (the spool clamp keeps such a run finite, but it is wrong).
+    #[arg(long)]
+    pub force: bool,
+
+    /// Relative tolerance of the adaptive and stiff integrators, in (0, 1).
+    #[arg(long, value_name = "REL", default_value_t = RUN.relative_tolerance,
+          allow_hyphen_values = true)]
+    pub tolerance: f64,
 }
 
 /// Where the configuration comes from: preset, file, overrides.
@@ -310,7 +413,25 @@ the predicted and the computed value.
 
 Controllers (linear only; the semi-active laws have no transfer function, use `step` or
 `compare`): optimal, sub-optimal, five-signal, frequency-shaped, passive, skyhook,
-groundhook, hybrid. Several, comma separated, are overlaid in the plot.
+groundhook, hybrid. Several, comma separated, are overlaid in the plot. Default: optimal
+(ideal actuator), sub-optimal (hydraulic actuator, the law of the thesis's rig).
+
+--actuator hydraulic: the same controllers through the rig's electro-hydraulic actuator
+(thesis chapter 4.2, the nonlinear model). At each frequency the model runs on the road
+x0 = X0 sin(2π f t) (X0 = road.amplitude, the thesis's 4.1 mm) until the response is
+periodic (the cycle-to-cycle change of the peak-to-peak values, plus the change still to
+come, below 1e-5 dB), and the magnitudes are 20 log10 of the peak-to-peak body and axle
+displacement over the road's (thesis eq 5.1). The frequencies run in parallel (--threads);
+a progress bar goes to standard error when it is a terminal. Each row also has the
+fraction of the last period with the spool command clamped (spool_saturated_fraction,
+0–1), the peak spool position (m), the periods integrated and the integrator, and the
+ideal actuator's exact body and axle dB for comparison (ideal_body_db, ideal_axle_db).
+The invariant points are those of the ideal (linear) responses. --plot overlays the
+hydraulic and the ideal body and axle magnitudes, with the spool saturation below.
+--json prints {\"controller\", \"actuator\": \"hydraulic\", \"road_amplitude_m\", \"points\":
+[{\"freq_hz\", \"body_db\", \"axle_db\", \"spool_saturated_fraction\", \"peak_spool_m\",
+\"periods\", \"integrator\", \"ideal_body_db\", \"ideal_axle_db\"}], \"ideal_invariant_points\"};
+--csv has those columns.
 
 Output: a table of the magnitudes over the whole grid, then the invariant points; --json
 prints {\"controller\", \"points\": [{\"freq_hz\", \"body_db\", \"body_phase_deg\", ..}],
@@ -326,7 +447,10 @@ Examples:
   suspension freq --controller optimal,passive,skyhook --plot bode.svg
   suspension freq --from 0.1 --to 100 --points 400 --log --csv bode.csv
   suspension freq --json | jq '.invariant_points[0]'
-  suspension freq --controller passive --set baseline.passive_damping=1500";
+  suspension freq --controller passive --set baseline.passive_damping=1500
+  suspension freq --actuator hydraulic --points 15 --plot hydraulic.svg
+                                                    the rig's lock-up near 3.3 Hz (Fig 5.2)
+  suspension freq --actuator hydraulic --set hydraulic.flow_coefficient=1.5e-3 --json";
 
 /// Arguments of `suspension freq`.
 #[derive(Debug, Args)]
@@ -336,9 +460,23 @@ pub struct FreqArgs {
     pub config: ConfigArgs,
 
     /// Controller(s), comma separated: optimal, sub-optimal, five-signal,
-    /// frequency-shaped, passive, skyhook, groundhook, hybrid.
-    #[arg(long, value_name = "NAME[,NAME..]", default_value = "optimal")]
-    pub controller: String,
+    /// frequency-shaped, passive, skyhook, groundhook, hybrid [default: optimal, or
+    /// sub-optimal with --actuator hydraulic].
+    #[arg(long, value_name = "NAME[,NAME..]")]
+    pub controller: Option<String>,
+
+    /// The actuator: ideal (the exact linear responses) or hydraulic (the rig's nonlinear
+    /// actuator model, simulated to the sinusoidal steady state).
+    #[arg(long, value_enum, default_value_t = ActuatorArg::Ideal)]
+    pub actuator: ActuatorArg,
+
+    /// Hydraulic only: threads over the frequencies [default: the available parallelism].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub threads: Option<u32>,
+
+    /// Hydraulic only: the integrator.
+    #[command(flatten)]
+    pub integrator: IntegratorArgs,
 
     /// First frequency of the grid (Hz, > 0).
     #[arg(
@@ -677,4 +815,299 @@ pub struct RoadArgs {
     /// Write an SVG plot of the profile's PSD against the ISO class to FILE.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+}
+
+// -------------------------------------------------------------------------- simulate
+
+const SIMULATE_LONG_ABOUT: &str = "\
+One run of a controller through the rig's electro-hydraulic actuator (thesis chapter 4.2:
+the nonlinear 8-state model with the options of the [hydraulic] keys), or through an ideal
+actuator that delivers the law's force exactly (--actuator ideal: the linear closed loop,
+computed exactly by the matrix exponential).
+
+Inputs (--input):
+  step:thesis       the thesis's step test (sections 4.2.2, 5.2): the axle held 10.6 mm up
+                    and released at t = 0 on a flat road, the body at rest, the chamber
+                    pressures balancing the body spring. --balanced also pre-loads the
+                    position filter so that the valve error is zero at t = 0 (hydraulic).
+  step:M            a road step of M metres at t = 0, from rest (e.g. step:0.01)
+  sine:HZ           the road x0 = X0 sin(2π HZ t), X0 = road.amplitude (4.1 mm), from the
+                    thesis's start (zero state, both chambers at initial_chamber_pressure)
+  road:CLASS:SPEED  a seeded ISO 8608 road of class A–H at SPEED m/s (sum of sinusoids,
+                    the `road` command's default; --seed), sampled every --output-step
+
+Defaults: --duration 3 s for a step, 5 periods for a sine, 10 s for a road; samples every
+--output-step (1 ms). The integrator (--integrator) is chosen from the model linearised at
+the start unless given: stiff (RODAS4 with the analytic Jacobian) when the RK4 stability
+limit is below 0.2 ms (high servo gain), otherwise fixed-step RK4 at half the limit
+(adaptive Dormand–Prince 5(4) when the linearisation has no limit). --step S is the fixed
+RK4 step (it implies --integrator rk4); a step beyond the limit stops with exit status 2
+naming the limit, unless --force (then a warning). --tolerance is the relative tolerance
+of the adaptive and stiff integrators.
+The plan (integrator, reason, stability limit, fastest eigenvalue, stiffness ratio) is
+printed, and is in the JSON.
+
+Output: a summary (peak body and axle displacement, peak force, peak spool position, time
+the spool command is clamped, the body's 2 % settling time, the pressure range). --csv
+writes one row per sample: time_s, road_m, axle_m, body_m, axle_velocity_m_per_s,
+body_velocity_m_per_s, force_n, and for the hydraulic actuator desired_force_n,
+pressure_y_pa, pressure_z_pa, spool_m, flow_y_m3_per_s, flow_z_m3_per_s, hydraulic_power_w;
+then body_acceleration_m_per_s2, travel_m (x1 − x2), tyre_m (x1 − x0). force_n is the
+actuator's force between the masses (beyond the body springs). --json prints
+{\"actuator\", \"controller\", \"input\", \"duration_s\", \"output_step_s\", \"samples\",
+\"integrator\": {..}, \"summary\": {..}, \"series\": {\"time_s\": [..], \"road_m\": [..], ..}}.
+--plot writes an SVG of the body and axle displacement and the force (and for the
+hydraulic actuator the spool position and the chamber pressures) against time.
+
+Controllers: optimal, sub-optimal (default, the thesis's rig law), five-signal,
+frequency-shaped, passive, skyhook, groundhook, hybrid. The semi-active laws command a
+damper, not this actuator.";
+
+const SIMULATE_EXAMPLES: &str = "\
+Examples:
+  suspension simulate                                the thesis's step test, 3 s
+  suspension simulate --input step:thesis --balanced --plot step.svg
+  suspension simulate --actuator ideal --csv ideal.csv
+  suspension simulate --input sine:3.3 --duration 4 --json | jq .summary
+  suspension simulate --input road:C:20 --seed 7 --duration 10 --csv road-run.csv
+  suspension simulate --set hydraulic.flow_coefficient=1.5e-3 --integrator stiff
+  suspension simulate --integrator rk4 --step 2e-5";
+
+/// Arguments of `suspension simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// The actuator: hydraulic (the rig's nonlinear model) or ideal (exact linear loop).
+    #[arg(long, value_enum, default_value_t = ActuatorArg::Hydraulic)]
+    pub actuator: ActuatorArg,
+
+    /// Controller: optimal, sub-optimal, five-signal, frequency-shaped, passive,
+    /// skyhook, groundhook, hybrid.
+    #[arg(long, value_name = "NAME", default_value = "sub-optimal")]
+    pub controller: String,
+
+    /// What drives the run: step:thesis, step:M (m), sine:HZ, road:CLASS:SPEED (m/s).
+    #[arg(long, value_name = "FORM", default_value = "step:thesis")]
+    pub input: String,
+
+    /// With step:thesis and the hydraulic actuator: pre-load the position filter so
+    /// that the valve error is zero at t = 0.
+    #[arg(long)]
+    pub balanced: bool,
+
+    /// Length of the run (s, > 0) [default: 3 for a step, 5 periods for a sine, 10 for
+    /// a road].
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    pub duration: Option<f64>,
+
+    /// Sample interval of the output (and of a road:CLASS:SPEED profile) (s, > 0).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1e-3,
+        allow_hyphen_values = true
+    )]
+    pub output_step: f64,
+
+    /// Seed of the road:CLASS:SPEED profile (the same seed gives the same road).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+
+    /// The integrator.
+    #[command(flatten)]
+    pub integrator: IntegratorArgs,
+
+    /// Write one JSON object (the plan, the summary and every series).
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+
+    /// Write the time series as CSV to FILE (`-`: standard output).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<String>,
+
+    /// Write an SVG plot of the run against time (s) to FILE.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+}
+
+// ----------------------------------------------------------------------------- sweep
+
+const SWEEP_LONG_ABOUT: &str = "\
+Repeat a run of the hydraulic actuator model for several values of one configuration key
+(any key of `suspension config --list`: a number, or a choice by name), everything else as
+configured: the servo-gain study of thesis Figures 5.12/5.13 (--vary
+hydraulic.flow_coefficient=...) or any other parameter. Each value is validated with the
+rest of the configuration; a value that is not accepted stops the sweep with exit status
+2 naming it.
+
+Runs:
+  --freq (default)  the nonlinear frequency response over --from/--to/--points/--log
+                    (default 1–15 Hz, 15 points), as `freq --actuator hydraulic`; the
+                    frequencies run in parallel (--threads)
+  --input FORM      a time run as `simulate --input FORM` (step:thesis, step:M, sine:HZ,
+                    road:CLASS:SPEED) and its summary
+
+Output: a table (frequency rows × one column of body dB and one of axle dB per value, or
+one row of step characteristics per value); --json prints an array with one object per
+value ({\"key\", \"value\", \"controller\", \"points\": [..]} like `freq --actuator hydraulic`,
+or {\"key\", \"value\", \"controller\", \"integrator\", \"summary\"} for a time run). --plot
+overlays the values: body and axle dB against frequency (with the ideal actuator of the
+configuration as given, dashed), or body and axle displacement, force and spool position
+against time.";
+
+const SWEEP_EXAMPLES: &str = "\
+Examples:
+  suspension sweep --vary hydraulic.flow_coefficient=3e-5,6e-5,1.5e-4,1.5e-3 --plot fig512.svg
+  suspension sweep --vary hydraulic.spool_gain=1e-4,5e-4 --from 1 --to 10 --points 10 --json
+  suspension sweep --vary hydraulic.flow_coefficient=3e-5,1.5e-3 --input step:thesis
+  suspension sweep --vary hydraulic.supply=constant,accumulator --input sine:3 --duration 3";
+
+/// Arguments of `suspension sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Configuration (the base that each value of --vary changes).
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// The key and its values: KEY=V1,V2,.. (numbers in the key's unit, or choice names).
+    #[arg(long, value_name = "KEY=V1,V2,..")]
+    pub vary: String,
+
+    /// Controller: optimal, sub-optimal, five-signal, frequency-shaped, passive,
+    /// skyhook, groundhook, hybrid.
+    #[arg(long, value_name = "NAME", default_value = "sub-optimal")]
+    pub controller: String,
+
+    /// Run a frequency response for each value (the default).
+    #[arg(long, conflicts_with = "input")]
+    pub freq: bool,
+
+    /// Run a time run for each value instead: step:thesis, step:M, sine:HZ,
+    /// road:CLASS:SPEED.
+    #[arg(long, value_name = "FORM")]
+    pub input: Option<String>,
+
+    /// First frequency of the grid (Hz, > 0).
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
+    pub from: f64,
+
+    /// Last frequency of the grid (Hz, > --from).
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 15.0,
+        allow_hyphen_values = true
+    )]
+    pub to: f64,
+
+    /// Number of grid points, from 2.
+    #[arg(long, value_name = "N", default_value_t = 15)]
+    pub points: usize,
+
+    /// Space the grid logarithmically.
+    #[arg(long)]
+    pub log: bool,
+
+    /// Time runs: pre-balanced thesis step (see `simulate --help`).
+    #[arg(long)]
+    pub balanced: bool,
+
+    /// Time runs: length (s, > 0) [default: as `simulate`].
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    pub duration: Option<f64>,
+
+    /// Time runs: sample interval (s, > 0).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1e-3,
+        allow_hyphen_values = true
+    )]
+    pub output_step: f64,
+
+    /// Time runs: seed of a road:CLASS:SPEED profile.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+
+    /// Frequency responses: threads over the frequencies [default: the available
+    /// parallelism].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub threads: Option<u32>,
+
+    /// The integrator.
+    #[command(flatten)]
+    pub integrator: IntegratorArgs,
+
+    /// Write one JSON array (one object per value) instead of the table.
+    #[arg(long)]
+    pub json: bool,
+
+    /// Write an SVG plot overlaying the values to FILE.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+}
+
+// ------------------------------------------------------------------------ force-loop
+
+const FORCE_LOOP_LONG_ABOUT: &str = "\
+The force loop of the hydraulic actuator linearised at null (spec 03 section 3.6; thesis
+section 5.4; Merritt 1967):
+
+  F(s) = [A Kq Kf Klc Fd(s) − A² s X_rel(s)] / [(Vt/(4β)) s + Kce + γ A Kq Kf Klc]
+
+  Kq = Csp sqrt((Ps − Pe)/2)     flow gain at null (m²/s)
+  Kce                            flow–pressure coefficient (leakage; m³/s/Pa)
+  k_h = β (Ay²/Vy0 + Az²/Vz0)    hydraulic stiffness (N/m), with its natural frequencies
+  c_eq = A²/(Kce + γ A Kq Kf Klc)  the damper the closed force loop puts in series between
+                                 the masses (N·s/m)
+  ω_F = k_h/c_eq                 force-tracking bandwidth with the load blocked
+
+γ is the loop factor of the controller's acceleration feedback, 1 − g_a2/M2 + g_a1/M1
+(1.748 for the sub-optimal law of the rig). When c_eq is comparable to the body's critical
+damping 2 sqrt(ks M2), the axle locks to the body (the thesis's lock-up near 3.3 Hz). The
+factor by which the loop gain (Csp·Kf) must grow to bring c_eq to --fraction of critical
+damping is printed with the servo gain it implies; the thesis's \"about 50-fold\" is the
+increase from Csp·Kf = 3e-9 to 150e-9 (c_eq ≈ 0.022 of critical).
+
+--json prints every quantity with snake_case keys that end in their unit.";
+
+const FORCE_LOOP_EXAMPLES: &str = "\
+Examples:
+  suspension force-loop
+  suspension force-loop --fraction 0.02 --json | jq .gain_factor
+  suspension force-loop --set hydraulic.flow_coefficient=1.5e-3
+  suspension force-loop --controller five-signal";
+
+/// Arguments of `suspension force-loop`.
+#[derive(Debug, Args)]
+pub struct ForceLoopArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// The controller whose acceleration feedback sets the loop factor γ: optimal,
+    /// sub-optimal, five-signal, frequency-shaped, passive, skyhook, groundhook, hybrid.
+    #[arg(long, value_name = "NAME", default_value = "sub-optimal")]
+    pub controller: String,
+
+    /// The target c_eq as a fraction of the body's critical damping (finite, > 0).
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 0.1,
+        allow_hyphen_values = true
+    )]
+    pub fraction: f64,
+
+    /// Write one JSON object instead of the report.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -151,7 +151,7 @@ pub fn run(args: &CompareArgs) -> Result<String, CliError> {
         simulate_linear: args.simulate_linear,
     };
     let report = design_report(&config)?;
-    let rows = compare(&config.study, &report, &controllers, &settings)
+    let rows = compare(config.study(), &report, &controllers, &settings)
         .map_err(|e| compare_error(&config, &e))?;
     let info = RoadInfo {
         class,

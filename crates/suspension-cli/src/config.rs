@@ -7,32 +7,55 @@
 //! 2. the file given by `--config FILE`, which may set any subset of the keys;
 //! 3. every `--set KEY=VALUE`, in the order given.
 //!
-//! The effective [`Study`] is then checked with [`Study::validate`] before anything is
+//! The effective [`Settings`] (a [`Study`] plus the values of the hydraulic options that
+//! are switched off) are then checked with [`validate_settings`] before anything is
 //! computed. Every key, its unit and its description live in [`KEYS`]; the key list of
 //! `suspension config --list`, the README table and the error messages all come from it.
+//!
+//! Most keys are numbers. A few are named choices ([`KeyKind::Choice`]): their TOML value
+//! is a string (`supply = "accumulator"`) and `--set` takes the name
+//! (`--set hydraulic.supply=accumulator`). The registry stores a choice as its index in
+//! the list of names, so every key reads and writes an `f64`.
 
 use std::path::Path;
 
+use suspension::hydraulic::{
+    DesiredForce, HydraulicModel, HydraulicOptions, LeakageForm, RoadInput, SupplyPressure,
+    VelocityEstimation,
+};
 use suspension::params::{ParameterError, Study};
 
 use crate::error::CliError;
 use crate::output::{fmt_shortest, toml_float};
 
+/// What values a key takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeyKind {
+    /// A number in the key's unit.
+    Number,
+    /// A number in the key's unit where 0 means "none" (the option is off).
+    NumberOrNone,
+    /// One of the named choices (name, meaning); the value is the index of the name.
+    Choice(&'static [(&'static str, &'static str)]),
+}
+
 /// One configuration key: its dotted name, its unit, what it means, where the thesis
-/// gives it, and how to read and write it in a [`Study`].
+/// gives it, and how to read and write it in the [`Settings`].
 pub struct Key {
     /// Dotted name, `section.name`.
     pub key: &'static str,
-    /// SI unit; empty for a dimensionless value.
+    /// SI unit; empty for a dimensionless value or a choice.
     pub unit: &'static str,
     /// What the value is.
     pub description: &'static str,
     /// Where the thesis gives the preset value.
     pub source: &'static str,
-    /// Read the value from a study.
-    pub get: fn(&Study) -> f64,
-    /// Write the value into a study.
-    pub set: fn(&mut Study, f64),
+    /// Number or named choice.
+    pub kind: KeyKind,
+    /// Read the value (a choice: the index of its name).
+    pub get: fn(&Settings) -> f64,
+    /// Write the value (a choice: the index of its name).
+    pub set: fn(&mut Settings, f64),
 }
 
 impl Key {
@@ -46,9 +69,67 @@ impl Key {
         self.key.split_once('.').map_or(self.key, |(_, n)| n)
     }
 
-    /// The unit for people: `dimensionless` when there is none.
+    /// The unit for people: `dimensionless` when there is none, `choice` for a choice.
     pub fn unit_label(&self) -> &'static str {
-        unit_label(self.unit)
+        match self.kind {
+            KeyKind::Choice(_) => "choice",
+            _ => unit_label(self.unit),
+        }
+    }
+
+    /// The named choices, if the key is a choice.
+    pub fn choices(&self) -> Option<&'static [(&'static str, &'static str)]> {
+        match self.kind {
+            KeyKind::Choice(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// The choice names, `|`-separated, quoted (`"constant" | "accumulator"`).
+    pub fn choice_list(&self) -> String {
+        self.choices()
+            .unwrap_or(&[])
+            .iter()
+            .map(|(n, _)| format!("\"{n}\""))
+            .collect::<Vec<_>>()
+            .join(" | ")
+    }
+
+    /// The name of choice `index`, if the key is a choice and the index is one of its.
+    pub fn choice_name(&self, index: f64) -> Option<&'static str> {
+        let choices = self.choices()?;
+        (index >= 0.0 && index.fract() == 0.0)
+            .then(|| choices.get(index as usize).map(|(n, _)| *n))
+            .flatten()
+    }
+
+    /// The index of the choice called `name` (case-insensitive), if there is one.
+    pub fn choice_index(&self, name: &str) -> Option<f64> {
+        self.choices()?
+            .iter()
+            .position(|(n, _)| n.eq_ignore_ascii_case(name.trim()))
+            .map(|i| i as f64)
+    }
+
+    /// A value for people: the shortest decimal, or the choice's name.
+    pub fn display(&self, value: f64) -> String {
+        match self.choice_name(value) {
+            Some(name) => name.to_string(),
+            None => fmt_shortest(value),
+        }
+    }
+
+    /// A value as a TOML literal: a float, or the choice's name as a string.
+    pub fn toml_value(&self, value: f64) -> String {
+        match self.choice_name(value) {
+            Some(name) => format!("\"{name}\""),
+            None => toml_float(value),
+        }
+    }
+
+    /// The value of this key in the preset study.
+    pub fn preset_value(&self) -> f64 {
+        (self.get)(&Settings::THESIS_RIG)
     }
 }
 
@@ -62,6 +143,90 @@ pub fn unit_label(unit: &str) -> &str {
     }
 }
 
+/// Everything the configuration sets: the [`Study`], plus the parameters of the hydraulic
+/// options whose variant is switched off (the band-pass velocity estimation, the
+/// accumulator cycle). Those are kept here so that a file may set them in any order with
+/// the choice, and so that switching the option on uses them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// The study every command computes with.
+    pub study: Study,
+    /// K, α (rad/s), β (rad²/s²) of the band-pass velocity estimation.
+    pub velocity_filter: [f64; 3],
+    /// Minimum (Pa), maximum (Pa) and period (s) of the accumulator cycle.
+    pub accumulator: [f64; 3],
+}
+
+const THESIS_VELOCITY_FILTER: [f64; 3] = match VelocityEstimation::THESIS_FIGURE_3_5 {
+    VelocityEstimation::BandPass {
+        gain,
+        damping_rate_alpha,
+        beta,
+    } => [gain, damping_rate_alpha, beta],
+    VelocityEstimation::Ideal => [1.0, 0.5, 0.0625],
+};
+
+const THESIS_ACCUMULATOR: [f64; 3] = match SupplyPressure::THESIS_ACCUMULATOR {
+    SupplyPressure::AccumulatorCycle {
+        min_pa,
+        max_pa,
+        period_s,
+    } => [min_pa, max_pa, period_s],
+    SupplyPressure::Constant => [9.3e6, 10.5e6, 7.3],
+};
+
+impl Settings {
+    /// The thesis rig, with the thesis's band-pass integrator (Figure 3.5) and accumulator
+    /// cycle (9.3–10.5 MPa, 7.3 s) as the values of those options, which are off.
+    pub const THESIS_RIG: Self = Self {
+        study: Study::THESIS_RIG,
+        velocity_filter: THESIS_VELOCITY_FILTER,
+        accumulator: THESIS_ACCUMULATOR,
+    };
+
+    /// The band-pass velocity estimation with the stored parameters.
+    fn band_pass(&self) -> VelocityEstimation {
+        let [gain, damping_rate_alpha, beta] = self.velocity_filter;
+        VelocityEstimation::BandPass {
+            gain,
+            damping_rate_alpha,
+            beta,
+        }
+    }
+
+    /// The accumulator cycle with the stored parameters.
+    fn accumulator_cycle(&self) -> SupplyPressure {
+        let [min_pa, max_pa, period_s] = self.accumulator;
+        SupplyPressure::AccumulatorCycle {
+            min_pa,
+            max_pa,
+            period_s,
+        }
+    }
+
+    /// Write the stored option parameters into the variants that are switched on.
+    fn sync(&mut self) {
+        let band_pass = self.band_pass();
+        let accumulator = self.accumulator_cycle();
+        let o = &mut self.study.hydraulic_options;
+        if matches!(o.velocity_estimation, VelocityEstimation::BandPass { .. }) {
+            o.velocity_estimation = band_pass;
+        }
+        if matches!(o.supply, SupplyPressure::AccumulatorCycle { .. }) {
+            o.supply = accumulator;
+        }
+    }
+
+    /// The hydraulic options with every option that has parameters switched on, so that
+    /// the library checks the parameters of the options that are off too.
+    fn every_option_on(&self) -> HydraulicOptions {
+        let mut o = self.study.hydraulic_options;
+        o.velocity_estimation = self.band_pass();
+        o.supply = self.accumulator_cycle();
+        o
+    }
+}
+
 macro_rules! key {
     ($key:literal, $unit:literal, $description:literal, $source:literal, $($field:ident).+) => {
         Key {
@@ -69,11 +234,77 @@ macro_rules! key {
             unit: $unit,
             description: $description,
             source: $source,
-            get: |s: &Study| s.$($field).+,
-            set: |s: &mut Study, v: f64| s.$($field).+ = v,
+            kind: KeyKind::Number,
+            get: |s: &Settings| s.study.$($field).+,
+            set: |s: &mut Settings, v: f64| s.study.$($field).+ = v,
         }
     };
 }
+
+/// A number of the hydraulic options where 0 means none (`Option<f64>` in the library).
+macro_rules! optional_key {
+    ($key:literal, $unit:literal, $description:literal, $source:literal, $field:ident) => {
+        Key {
+            key: $key,
+            unit: $unit,
+            description: $description,
+            source: $source,
+            kind: KeyKind::NumberOrNone,
+            get: |s: &Settings| s.study.hydraulic_options.$field.unwrap_or(0.0),
+            set: |s: &mut Settings, v: f64| {
+                s.study.hydraulic_options.$field = (v != 0.0).then_some(v)
+            },
+        }
+    };
+}
+
+/// A parameter of an option kept in [`Settings`] (`$store[$index]`).
+macro_rules! stored_key {
+    ($key:literal, $unit:literal, $description:literal, $source:literal, $store:ident, $index:literal) => {
+        Key {
+            key: $key,
+            unit: $unit,
+            description: $description,
+            source: $source,
+            kind: KeyKind::Number,
+            get: |s: &Settings| s.$store[$index],
+            set: |s: &mut Settings, v: f64| {
+                s.$store[$index] = v;
+                s.sync();
+            },
+        }
+    };
+}
+
+/// The names of `hydraulic.leakage_form`.
+pub const LEAKAGE_FORMS: &[(&str, &str)] = &[
+    (
+        "mass-conserving",
+        "Ql = Cp (Py − Pz) leaves chamber y and enters chamber z",
+    ),
+    (
+        "thesis-figure-5.11",
+        "as the thesis's Figure 5.11 code: Ql added to both chambers (creates fluid)",
+    ),
+];
+
+/// The names of `hydraulic.velocity_estimation`.
+pub const VELOCITY_ESTIMATIONS: &[(&str, &str)] = &[
+    ("ideal", "the true velocities x3, x4"),
+    (
+        "band-pass",
+        "each velocity is the measured acceleration through K s/(s² + α s + β)",
+    ),
+];
+
+/// The names of `hydraulic.supply`.
+pub const SUPPLIES: &[(&str, &str)] = &[
+    ("constant", "Ps = hydraulic.supply_pressure at all times"),
+    (
+        "accumulator",
+        "Ps cycles between the accumulator minimum and maximum (triangle wave)",
+    ),
+];
 
 /// Every configuration key, in the order of the configuration file.
 pub static KEYS: &[Key] = &[
@@ -301,6 +532,157 @@ pub static KEYS: &[Key] = &[
         "Figure 4.1 b",
         actuator.position_filter_a2
     ),
+    Key {
+        key: "hydraulic.leakage_form",
+        unit: "",
+        description: "Ql form: how the piston leakage enters the pressure equations",
+        source: "spec 02 section 2.2; Figure 5.11 (the thesis's own form, labelled)",
+        kind: KeyKind::Choice(LEAKAGE_FORMS),
+        get: |s: &Settings| match s.study.hydraulic_options.leakage_form {
+            LeakageForm::MassConserving => 0.0,
+            LeakageForm::ThesisFigure511 => 1.0,
+        },
+        set: |s: &mut Settings, v: f64| {
+            s.study.hydraulic_options.leakage_form = if v == 1.0 {
+                LeakageForm::ThesisFigure511
+            } else {
+                LeakageForm::MassConserving
+            }
+        },
+    },
+    key!(
+        "hydraulic.valve_time_constant",
+        "s",
+        "τ, first-order servo-valve lag (0 = none)",
+        "section 4.2.2 (tried, found negligible; off)",
+        hydraulic_options.valve_time_constant_s
+    ),
+    key!(
+        "hydraulic.spool_lap",
+        "m",
+        "u, equal lap of the spool lands (> 0 overlap, < 0 underlap, 0 critically centred)",
+        "spec 02 section 2.5 (0: critically centred, as the thesis)",
+        hydraulic_options.spool_lap_m
+    ),
+    optional_key!(
+        "hydraulic.drive_filter_cutoff",
+        "Hz",
+        "fc, cut-off of the third-order Butterworth low-pass in the valve drive (0 = none)",
+        "spec 02 section 2.5 (the thesis's −42 dB at 50 Hz implies 10 Hz); off in the model",
+        drive_filter_cutoff_hz
+    ),
+    Key {
+        key: "hydraulic.velocity_estimation",
+        unit: "",
+        description: "Velocities of the desired force: ideal sensors or band-pass integrators",
+        source: "Figure 3.5, eq 3.3 (ideal in the thesis model, section 4.2.2)",
+        kind: KeyKind::Choice(VELOCITY_ESTIMATIONS),
+        get: |s: &Settings| match s.study.hydraulic_options.velocity_estimation {
+            VelocityEstimation::Ideal => 0.0,
+            VelocityEstimation::BandPass { .. } => 1.0,
+        },
+        set: |s: &mut Settings, v: f64| {
+            s.study.hydraulic_options.velocity_estimation = if v == 1.0 {
+                s.band_pass()
+            } else {
+                VelocityEstimation::Ideal
+            }
+        },
+    },
+    stored_key!(
+        "hydraulic.velocity_filter_gain",
+        "",
+        "K, gain of the band-pass integrator K s/(s² + α s + β) (1: calibrated)",
+        "Figure 3.5",
+        velocity_filter,
+        0
+    ),
+    stored_key!(
+        "hydraulic.velocity_filter_alpha",
+        "rad/s",
+        "α, damping coefficient of the band-pass integrator",
+        "Figure 3.5 (R = 2 MΩ, C = 2 µF)",
+        velocity_filter,
+        1
+    ),
+    stored_key!(
+        "hydraulic.velocity_filter_beta",
+        "rad²/s²",
+        "β, constant coefficient of the band-pass integrator (√β = 0.25 rad/s, 0.04 Hz)",
+        "Figure 3.5 (R = 2 MΩ, C = 2 µF)",
+        velocity_filter,
+        2
+    ),
+    Key {
+        key: "hydraulic.supply",
+        unit: "",
+        description: "Ps(t): constant, or the accumulator's charging cycle",
+        source: "sections 3.2, 5.2 (constant in the thesis model)",
+        kind: KeyKind::Choice(SUPPLIES),
+        get: |s: &Settings| match s.study.hydraulic_options.supply {
+            SupplyPressure::Constant => 0.0,
+            SupplyPressure::AccumulatorCycle { .. } => 1.0,
+        },
+        set: |s: &mut Settings, v: f64| {
+            s.study.hydraulic_options.supply = if v == 1.0 {
+                s.accumulator_cycle()
+            } else {
+                SupplyPressure::Constant
+            }
+        },
+    },
+    stored_key!(
+        "hydraulic.accumulator_min_pressure",
+        "Pa",
+        "Ps,min, lowest supply pressure of the accumulator cycle",
+        "sections 3.2, 5.2 (9.3 MPa)",
+        accumulator,
+        0
+    ),
+    stored_key!(
+        "hydraulic.accumulator_max_pressure",
+        "Pa",
+        "Ps,max, highest supply pressure of the accumulator cycle",
+        "sections 3.2, 5.2 (10.5 MPa)",
+        accumulator,
+        1
+    ),
+    stored_key!(
+        "hydraulic.accumulator_period",
+        "s",
+        "T_acc, period of the accumulator cycle",
+        "section 5.2 (about 7.3 s)",
+        accumulator,
+        2
+    ),
+    optional_key!(
+        "hydraulic.drive_limit",
+        "m",
+        "Xcmd, limit of the spool command Kf·Vdrive before the spool clamp (0 = none)",
+        "spec 02 section 2.5 (drive-current limit; none in the thesis)",
+        drive_limit_m
+    ),
+    key!(
+        "hydraulic.coulomb_friction",
+        "N",
+        "Fc, Coulomb friction between piston and cylinder (0 = none)",
+        "spec 02 section 2.5 (hydrostatic bearings: too low to measure, under 5 N); 0 in the model",
+        hydraulic_options.coulomb_friction_n
+    ),
+    key!(
+        "hydraulic.friction_velocity_scale",
+        "m/s",
+        "v_ε, velocity scale of the friction regularisation Fc·tanh(v/v_ε)",
+        "toolkit option (not in the thesis)",
+        hydraulic_options.friction_velocity_scale_m_per_s
+    ),
+    key!(
+        "hydraulic.flow_smoothing_pressure",
+        "Pa",
+        "p_ε, smoothing of the sgnsqrt flow law (0 = the exact thesis law)",
+        "toolkit option (0: eq 4.19–4.21 exactly, as the thesis)",
+        hydraulic_options.flow_smoothing_pressure_pa
+    ),
     key!(
         "baseline.passive_damping",
         "N·s/m",
@@ -383,13 +765,15 @@ pub enum Origin {
     File(String),
     /// A `--set` argument (as given).
     Set(String),
+    /// One value of a `sweep --vary KEY=V1,V2,..` (the key and that value, `KEY=V`).
+    Vary(String),
 }
 
 /// The effective configuration.
 #[derive(Debug, Clone)]
 pub struct Config {
-    /// The study every command computes with.
-    pub study: Study,
+    /// The study, and the parameters of the options that are off.
+    pub settings: Settings,
     /// The preset used as the base.
     pub preset: &'static str,
     /// The configuration file, if any.
@@ -503,10 +887,10 @@ fn toml_type(value: &toml::Value) -> &'static str {
     }
 }
 
-/// Apply a TOML document onto `study`, recording `origin` for each key it sets.
+/// Apply a TOML document onto `settings`, recording `origin` for each key it sets.
 /// Returns which keys it set. `label` names the document in messages.
 fn apply_toml(
-    study: &mut Study,
+    settings: &mut Settings,
     origins: &mut [Origin],
     text: &str,
     label: &str,
@@ -566,10 +950,34 @@ fn apply_toml(
             let Some((index, key)) = find_key(&dotted) else {
                 return Err(unknown_key_error(&dotted, &place));
             };
-            let number = match value {
-                toml::Value::Float(f) => *f,
-                toml::Value::Integer(i) => *i as f64,
-                other => {
+            let number = match (key.kind, value) {
+                (KeyKind::Choice(_), toml::Value::String(text)) => {
+                    key.choice_index(text).ok_or_else(|| {
+                        CliError::input(format!(
+                            "{dotted}{place}: '{text}' is not one of {}",
+                            key.choice_list()
+                        ))
+                        .with_hint(format!(
+                            "write it as {name} = {} ({})",
+                            key.toml_value(key.preset_value()),
+                            choice_meanings(key)
+                        ))
+                    })?
+                }
+                (KeyKind::Choice(_), other) => {
+                    return Err(CliError::input(format!(
+                        "{dotted}{place} must be one of {} (a string), found {}",
+                        key.choice_list(),
+                        toml_type(other)
+                    ))
+                    .with_hint(format!(
+                        "write it as {name} = {} (with the quotes)",
+                        key.toml_value(key.preset_value())
+                    )));
+                }
+                (_, toml::Value::Float(f)) => *f,
+                (_, toml::Value::Integer(i)) => *i as f64,
+                (_, other) => {
                     return Err(CliError::input(format!(
                         "{dotted}{place} must be a number in {}, found {}",
                         key.unit_label(),
@@ -577,16 +985,59 @@ fn apply_toml(
                     ))
                     .with_hint(format!(
                         "write it as {name} = {} (a number, without quotes)",
-                        toml_float((key.get)(&Study::THESIS_RIG))
+                        toml_float(key.preset_value())
                     )));
                 }
             };
-            (key.set)(study, number);
+            (key.set)(settings, number);
             origins[index] = origin.clone();
             set[index] = true;
         }
     }
     Ok(set)
+}
+
+/// The choices of a key with their meanings, for a hint: `constant: …; accumulator: …`.
+fn choice_meanings(key: &Key) -> String {
+    key.choices()
+        .unwrap_or(&[])
+        .iter()
+        .map(|(n, m)| format!("{n}: {m}"))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Parse the value of `key` as `--set` (and `sweep --vary`) accept it: a number, or for
+/// a choice one of its names. `flag` names the argument in messages (`--set KEY=VALUE`).
+pub fn parse_key_value(key: &Key, text: &str, flag: &str) -> Result<f64, CliError> {
+    if key.choices().is_some() {
+        return key.choice_index(text).ok_or_else(|| {
+            CliError::input(format!(
+                "{flag}: '{}' is not a choice of {} ({})",
+                text.trim(),
+                key.key,
+                key.description
+            ))
+            .with_hint(format!(
+                "give one of {} ({})",
+                key.choice_list(),
+                choice_meanings(key)
+            ))
+        });
+    }
+    parse_number(text).ok_or_else(|| {
+        CliError::input(format!(
+            "{flag}: '{}' is not a number ({} in {})",
+            text.trim(),
+            key.description,
+            key.unit_label()
+        ))
+        .with_hint(format!(
+            "give a decimal number such as {}={}",
+            key.key,
+            fmt_shortest(key.preset_value())
+        ))
+    })
 }
 
 /// The preset called `name`: its name (with the static lifetime) and its TOML text.
@@ -605,13 +1056,13 @@ pub fn find_preset(name: &str) -> Result<(&'static str, &'static str), CliError>
         })
 }
 
-/// The study a preset defines. Every key must be set by it.
-pub fn preset_study(name: &str) -> Result<Study, CliError> {
+/// The settings a preset defines. Every key must be set by it.
+pub fn preset_settings(name: &str) -> Result<Settings, CliError> {
     let (name, text) = find_preset(name)?;
-    let mut study = Study::THESIS_RIG;
+    let mut settings = Settings::THESIS_RIG;
     let mut origins = vec![Origin::Preset(name); KEYS.len()];
     let set = apply_toml(
-        &mut study,
+        &mut settings,
         &mut origins,
         text,
         &format!("preset '{name}'"),
@@ -624,7 +1075,7 @@ pub fn preset_study(name: &str) -> Result<Study, CliError> {
             missing.key
         )));
     }
-    Ok(study)
+    Ok(settings)
 }
 
 /// The one-line message of a parameter error, with the unit written for people.
@@ -642,6 +1093,44 @@ pub fn parameter_message(e: &ParameterError) -> String {
     )
 }
 
+/// Check the settings: the study ([`Study::validate`]), the parameters of the options
+/// that are off, the checks of the hydraulic model that combine the options with the
+/// actuator (spool lap below the spool limit, accumulator above the return pressure),
+/// the "0 = none" keys, then finiteness of every key.
+pub fn validate_settings(settings: &Settings) -> Result<(), ParameterError> {
+    for key in KEYS {
+        let v = (key.get)(settings);
+        if key.kind == KeyKind::NumberOrNone && !(v == 0.0 || (v.is_finite() && v > 0.0)) {
+            return Err(ParameterError::new(
+                key.key,
+                v,
+                key.unit,
+                "0 (none) or a finite number > 0",
+            ));
+        }
+    }
+    let study = &settings.study;
+    study.validate()?;
+    settings.every_option_on().validate("hydraulic")?;
+    // The model's own combined checks, with the options as they are.
+    if let Err(suspension::hydraulic::HydraulicError::Parameter(p)) = HydraulicModel::new(
+        study.actuator,
+        study.vehicle,
+        DesiredForce::ZERO,
+        study.hydraulic_options,
+        RoadInput::flat(),
+    ) {
+        return Err(p);
+    }
+    for key in KEYS {
+        let v = (key.get)(settings);
+        if !v.is_finite() {
+            return Err(ParameterError::new(key.key, v, key.unit, "a finite number"));
+        }
+    }
+    Ok(())
+}
+
 impl Config {
     /// Build the effective configuration from a preset, an optional file and `--set`
     /// arguments, and validate it.
@@ -651,7 +1140,7 @@ impl Config {
         sets: &[String],
     ) -> Result<Self, CliError> {
         let (preset, _) = find_preset(preset.unwrap_or(DEFAULT_PRESET))?;
-        let mut study = preset_study(preset)?;
+        let mut settings = preset_settings(preset)?;
         let mut origins = vec![Origin::Preset(preset); KEYS.len()];
 
         let file_label = file.map(|p| p.display().to_string());
@@ -662,7 +1151,7 @@ impl Config {
                 )
             })?;
             apply_toml(
-                &mut study,
+                &mut settings,
                 &mut origins,
                 &text,
                 &format!("config file '{label}'"),
@@ -682,29 +1171,35 @@ impl Config {
             let Some((index, key)) = find_key(dotted) else {
                 return Err(unknown_key_error(dotted, " in --set"));
             };
-            let Some(number) = parse_number(value) else {
-                return Err(CliError::input(format!(
-                    "--set {dotted}={value}: '{}' is not a number ({} in {})",
-                    value.trim(),
-                    key.description,
-                    key.unit_label()
-                ))
-                .with_hint(format!(
-                    "give a decimal number such as --set {dotted}={}",
-                    fmt_shortest((key.get)(&Study::THESIS_RIG))
-                )));
-            };
-            (key.set)(&mut study, number);
+            let number = parse_key_value(key, value, &format!("--set {dotted}={value}"))?;
+            (key.set)(&mut settings, number);
             origins[index] = Origin::Set(arg.clone());
         }
 
         let config = Self {
-            study,
+            settings,
             preset,
             file: file_label,
             sets: sets.to_vec(),
             origins,
         };
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// The study every command computes with.
+    pub fn study(&self) -> &Study {
+        &self.settings.study
+    }
+
+    /// This configuration with `key` set to `value` (a number, or a choice's index), its
+    /// origin recorded as `--vary KEY=TEXT`, validated.
+    pub fn with_value(&self, key: &Key, value: f64, text: &str) -> Result<Self, CliError> {
+        let mut config = self.clone();
+        (key.set)(&mut config.settings, value);
+        if let Some((index, _)) = find_key(key.key) {
+            config.origins[index] = Origin::Vary(format!("{}={}", key.key, text.trim()));
+        }
         config.validate()?;
         Ok(config)
     }
@@ -724,6 +1219,7 @@ impl Config {
         };
         match self.origin(dotted) {
             Some(Origin::Set(arg)) => format!("change --set {arg}: give {want}"),
+            Some(Origin::Vary(arg)) => format!("change the value {arg} of --vary: give {want}"),
             Some(Origin::File(path)) => {
                 format!("change {dotted} in {path} (or override it with --set {dotted}=VALUE): give {want}")
             }
@@ -739,19 +1235,9 @@ impl Config {
         CliError::input(parameter_message(e)).with_hint(self.fix_hint(&e.key, &e.accepted))
     }
 
-    /// Check the study ([`Study::validate`], then finiteness of every key).
+    /// Check the settings ([`validate_settings`]).
     pub fn validate(&self) -> Result<(), CliError> {
-        self.study
-            .validate()
-            .map_err(|e| self.parameter_error(&e))?;
-        for key in KEYS {
-            let v = (key.get)(&self.study);
-            if !v.is_finite() {
-                let e = ParameterError::new(key.key, v, key.unit, "a finite number");
-                return Err(self.parameter_error(&e));
-            }
-        }
-        Ok(())
+        validate_settings(&self.settings).map_err(|e| self.parameter_error(&e))
     }
 
     /// A one-line description of the layers, e.g. `preset thesis-rig + file my.toml + 2 --set`.
@@ -769,7 +1255,7 @@ impl Config {
     /// The effective configuration as a complete TOML file, every key commented with its
     /// unit and meaning, and marked when it differs from the preset.
     pub fn to_toml(&self) -> String {
-        let base = preset_study(self.preset).unwrap_or(Study::THESIS_RIG);
+        let base = preset_settings(self.preset).unwrap_or(Settings::THESIS_RIG);
         let mut out = String::new();
         out.push_str("# Effective configuration of `suspension` (");
         out.push_str(&self.describe_sources());
@@ -780,24 +1266,28 @@ impl Config {
                 current = key.section();
                 out.push_str(&format!("\n[{current}]\n"));
             }
-            let value = (key.get)(&self.study);
+            let value = (key.get)(&self.settings);
             let changed = match origin {
                 Origin::Preset(_) => String::new(),
                 Origin::File(path) => format!(" Set in {path}"),
                 Origin::Set(arg) => format!(" Set by --set {arg}"),
+                Origin::Vary(arg) => format!(" Set by --vary {arg}"),
             };
             let differs = if value.to_bits() != (key.get)(&base).to_bits() {
-                format!(" (preset: {})", fmt_shortest((key.get)(&base)))
+                format!(" (preset: {})", key.display((key.get)(&base)))
             } else {
                 String::new()
             };
+            let unit = match key.kind {
+                KeyKind::Choice(_) => format!("one of {}", key.choice_list()),
+                _ => key.unit_label().to_string(),
+            };
             out.push_str(&format!(
-                "# {}, {}. Thesis: {}.{changed}{differs}\n{} = {}\n",
+                "# {}, {unit}. Thesis: {}.{changed}{differs}\n{} = {}\n",
                 key.description,
-                key.unit_label(),
                 key.source,
                 key.name(),
-                toml_float(value)
+                key.toml_value(value)
             ));
         }
         out
@@ -808,11 +1298,17 @@ impl Config {
         let rows: Vec<[String; 4]> = KEYS
             .iter()
             .map(|k| {
+                let description = match k.kind {
+                    KeyKind::Choice(_) => {
+                        format!("{} ({})", k.description, k.choice_list().replace('"', ""))
+                    }
+                    _ => k.description.to_string(),
+                };
                 [
                     k.key.to_string(),
                     k.unit_label().to_string(),
-                    fmt_shortest((k.get)(&self.study)),
-                    k.description.to_string(),
+                    k.display((k.get)(&self.settings)),
+                    description,
                 ]
             })
             .collect();
@@ -843,20 +1339,30 @@ impl Config {
 }
 
 /// The keys as a Markdown table (key, unit, `thesis-rig` value, meaning, thesis source),
-/// the table of the README.
+/// the table of the README. A choice's unit column lists its names.
 pub fn markdown_table() -> String {
-    let base = preset_study(DEFAULT_PRESET).unwrap_or(Study::THESIS_RIG);
+    let base = preset_settings(DEFAULT_PRESET).unwrap_or(Settings::THESIS_RIG);
     let mut out = String::from(
         "| key | unit | thesis-rig | meaning | thesis source |\n|---|---|---|---|---|\n",
     );
     for k in KEYS {
+        let (unit, value) = match k.kind {
+            KeyKind::Choice(choices) => (
+                format!(
+                    "choice: {}",
+                    choices
+                        .iter()
+                        .map(|(n, _)| format!("`{n}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                format!("`{}`", k.display((k.get)(&base))),
+            ),
+            _ => (k.unit_label().to_string(), k.display((k.get)(&base))),
+        };
         out.push_str(&format!(
-            "| `{}` | {} | {} | {} | {} |\n",
-            k.key,
-            k.unit_label(),
-            fmt_shortest((k.get)(&base)),
-            k.description,
-            k.source
+            "| `{}` | {unit} | {value} | {} | {} |\n",
+            k.key, k.description, k.source
         ));
     }
     out
@@ -868,15 +1374,24 @@ mod tests {
 
     #[test]
     fn preset_is_the_thesis_rig_exactly() {
-        let study = preset_study("thesis-rig").unwrap();
-        assert_eq!(study, Study::THESIS_RIG);
+        let settings = preset_settings("thesis-rig").unwrap();
+        assert_eq!(settings, Settings::THESIS_RIG);
+        assert_eq!(settings.study, Study::THESIS_RIG);
         for key in KEYS {
             assert_eq!(
-                (key.get)(&study).to_bits(),
-                (key.get)(&Study::THESIS_RIG).to_bits(),
+                (key.get)(&settings).to_bits(),
+                key.preset_value().to_bits(),
                 "{}",
                 key.key
             );
+        }
+    }
+
+    /// A value of `key` different from the preset's (for a choice, another choice).
+    fn other_value(key: &Key) -> f64 {
+        match key.kind {
+            KeyKind::Choice(_) => 1.0 - key.preset_value(),
+            _ => 12345.5,
         }
     }
 
@@ -884,10 +1399,11 @@ mod tests {
     fn every_key_reaches_its_own_field() {
         // Setting a key changes that key only.
         for (i, key) in KEYS.iter().enumerate() {
-            let mut s = Study::THESIS_RIG;
-            (key.set)(&mut s, 12345.5);
+            let mut s = Settings::THESIS_RIG;
+            (key.set)(&mut s, other_value(key));
+            assert_eq!((key.get)(&s), other_value(key), "{}", key.key);
             for (j, other) in KEYS.iter().enumerate() {
-                let changed = (other.get)(&s) != (other.get)(&Study::THESIS_RIG);
+                let changed = (other.get)(&s) != other.preset_value();
                 assert_eq!(changed, i == j, "{} vs {}", key.key, other.key);
             }
         }
@@ -898,12 +1414,50 @@ mod tests {
     }
 
     #[test]
+    fn option_parameters_reach_the_study_when_on() {
+        let mut s = Settings::THESIS_RIG;
+        let (_, gain) = find_key("hydraulic.velocity_filter_gain").unwrap();
+        let (_, estimation) = find_key("hydraulic.velocity_estimation").unwrap();
+        // The parameter first, then the choice, and the other way round.
+        (gain.set)(&mut s, 1.04);
+        assert_eq!(
+            s.study.hydraulic_options.velocity_estimation,
+            VelocityEstimation::Ideal
+        );
+        (estimation.set)(&mut s, 1.0);
+        assert_eq!(
+            s.study.hydraulic_options.velocity_estimation,
+            VelocityEstimation::THESIS_MEASURED_GAIN
+        );
+        (gain.set)(&mut s, 1.0);
+        assert_eq!(
+            s.study.hydraulic_options.velocity_estimation,
+            VelocityEstimation::THESIS_FIGURE_3_5
+        );
+        let (_, supply) = find_key("hydraulic.supply").unwrap();
+        (supply.set)(&mut s, 1.0);
+        assert_eq!(
+            s.study.hydraulic_options.supply,
+            SupplyPressure::THESIS_ACCUMULATOR
+        );
+        let (_, cutoff) = find_key("hydraulic.drive_filter_cutoff").unwrap();
+        (cutoff.set)(&mut s, 10.0);
+        assert_eq!(s.study.hydraulic_options.drive_filter_cutoff_hz, Some(10.0));
+        (cutoff.set)(&mut s, 0.0);
+        assert_eq!(s.study.hydraulic_options.drive_filter_cutoff_hz, None);
+    }
+
+    #[test]
     fn units_match_the_library_validation() {
-        // A non-finite value of each key is rejected naming that key and our unit.
+        // A non-finite value of each numeric key is rejected naming that key and our unit
+        // (also for the parameters of an option that is off).
         for key in KEYS {
-            let mut s = Study::THESIS_RIG;
+            if key.choices().is_some() {
+                continue;
+            }
+            let mut s = Settings::THESIS_RIG;
             (key.set)(&mut s, f64::NAN);
-            let e = s.validate().expect_err(key.key);
+            let e = validate_settings(&s).expect_err(key.key);
             assert_eq!(e.key, key.key);
             // The library writes a pure number's unit as "" or "1".
             assert_eq!(unit_label(e.unit), key.unit_label(), "{}", key.key);
@@ -915,12 +1469,15 @@ mod tests {
         let sets = vec![
             "weights.r=2e-8".to_string(),
             "vehicle.axle_mass=12.25".to_string(),
+            "hydraulic.supply=accumulator".to_string(),
+            "hydraulic.accumulator_period=5".to_string(),
+            "hydraulic.drive_filter_cutoff=10".to_string(),
         ];
         let config = Config::load(None, None, &sets).unwrap();
-        let mut study = Study::THESIS_RIG;
+        let mut settings = Settings::THESIS_RIG;
         let mut origins = vec![Origin::Preset("x"); KEYS.len()];
         let set = apply_toml(
-            &mut study,
+            &mut settings,
             &mut origins,
             &config.to_toml(),
             "t",
@@ -928,8 +1485,30 @@ mod tests {
         )
         .unwrap();
         assert!(set.iter().all(|s| *s));
-        assert_eq!(study, config.study);
-        assert_eq!(study.weights.control, 2e-8);
+        assert_eq!(settings, config.settings);
+        assert_eq!(settings.study.weights.control, 2e-8);
+        assert_eq!(
+            settings.study.hydraulic_options.supply,
+            SupplyPressure::AccumulatorCycle {
+                min_pa: 9.3e6,
+                max_pa: 10.5e6,
+                period_s: 5.0
+            }
+        );
+    }
+
+    #[test]
+    fn choices_parse_by_name() {
+        let (_, key) = find_key("hydraulic.leakage_form").unwrap();
+        assert_eq!(key.choice_index("thesis-figure-5.11"), Some(1.0));
+        assert_eq!(key.choice_index(" Mass-Conserving "), Some(0.0));
+        assert_eq!(key.choice_index("1"), None);
+        assert!(parse_key_value(key, "bogus", "--set").is_err());
+        assert_eq!(key.display(1.0), "thesis-figure-5.11");
+        assert_eq!(key.toml_value(0.0), "\"mass-conserving\"");
+        let (_, number) = find_key("hydraulic.spool_lap").unwrap();
+        assert!(parse_key_value(number, "thesis", "--set").is_err());
+        assert_eq!(parse_key_value(number, "1e-5", "--set").unwrap(), 1e-5);
     }
 
     #[test]

@@ -20,7 +20,7 @@ use crate::output::{fmt_shortest, fmt_sig, json_text, matrix_json, num, vector_j
 /// Run `suspension design` and return the text to print.
 pub fn run(args: &DesignArgs) -> Result<String, CliError> {
     let config = load(&args.config)?;
-    let report = design(&config.study).map_err(|e| design_error(&config, &e))?;
+    let report = design(config.study()).map_err(|e| design_error(&config, &e))?;
     Ok(if args.json {
         json_text(&report_json(&config, &report))
     } else {
@@ -149,7 +149,7 @@ pub fn report_json(config: &Config, r: &DesignReport) -> Value {
             "preset": config.preset,
             "file": config.file,
             "set": config.sets,
-            "is_thesis_rig": config.study == Study::THESIS_RIG,
+            "is_thesis_rig": *config.study() == Study::THESIS_RIG,
         },
         "vehicle": {
             "axle_mass": num(v.axle_mass),
@@ -348,7 +348,7 @@ pub fn report_text(config: &Config, r: &DesignReport) -> String {
         "LQR designs of the quarter car ({}).\n",
         config.describe_sources()
     ));
-    if config.study != Study::THESIS_RIG {
+    if *config.study() != Study::THESIS_RIG {
         out.push_str(
             "Note: the configuration differs from the thesis rig; the thesis column is the thesis's rig.\n",
         );

@@ -1,20 +1,29 @@
 //! `suspension freq`: frequency responses of the linear closed loops to the road
-//! displacement, with the invariant points, as a table, JSON, CSV or an SVG plot.
+//! displacement, with the invariant points, as a table, JSON, CSV or an SVG plot; with
+//! `--actuator hydraulic` the nonlinear responses through the rig's actuator beside the
+//! ideal (linear) ones.
 //!
-//! Every number comes from `suspension::analysis::frequency`; this module only formats.
+//! Every number comes from `suspension::analysis::frequency` and
+//! `suspension::analysis::hydraulic_runs`; this module only formats.
 
 use serde_json::{json, Map, Value};
+use suspension::analysis::actuator::desired_force;
 use suspension::analysis::frequency::{
     frequency_response, invariant_points, magnitude_db, phase_deg, FrequencyGrid,
     FrequencyResponse, InvariantPoint, Spacing,
 };
+use suspension::analysis::hydraulic_runs::{
+    hydraulic_frequency_response, HydraulicPoint, RunSettings,
+};
+use suspension::analysis::periodic::PeriodicOptions;
 use suspension::analysis::{linear_closed_loop, Controller, Output};
+use suspension::lqr::DesignReport;
 
 use crate::analysis_io::{
-    analysis_error, csv_field, csv_number, design_report, is_stdout, parse_controllers, table,
-    write_file,
+    analysis_error, csv_field, csv_number, design_report, is_stdout, parse_controllers,
+    progress_bar, reject_integrator_args, run_settings, table, threads, write_file,
 };
-use crate::cli::FreqArgs;
+use crate::cli::{ActuatorArg, FreqArgs};
 use crate::config::Config;
 use crate::config_cmd::load;
 use crate::error::CliError;
@@ -31,22 +40,49 @@ pub struct ControllerResponse {
     pub invariant_points: Vec<InvariantPoint>,
 }
 
-/// Run `suspension freq` and return the text to print.
-pub fn run(args: &FreqArgs) -> Result<String, CliError> {
-    let config = load(&args.config)?;
-    let controllers = parse_controllers(&args.controller, "--controller", true)?;
-    let spacing = if args.log {
+/// The frequency grid of `--from`, `--to`, `--points`, `--log`.
+pub fn grid_of(
+    config: &Config,
+    from: f64,
+    to: f64,
+    points: usize,
+    log: bool,
+) -> Result<FrequencyGrid, CliError> {
+    let spacing = if log {
         Spacing::Logarithmic
     } else {
         Spacing::Linear
     };
-    let grid = FrequencyGrid::new(args.from, args.to, args.points, spacing)
-        .map_err(|e| analysis_error(&config, &e))?;
+    FrequencyGrid::new(from, to, points, spacing).map_err(|e| analysis_error(config, &e))
+}
+
+/// Run `suspension freq` and return the text to print.
+pub fn run(args: &FreqArgs) -> Result<String, CliError> {
+    let config = load(&args.config)?;
+    if args.actuator == ActuatorArg::Hydraulic {
+        return run_hydraulic(&config, args);
+    }
+    reject_integrator_args(
+        &args.integrator,
+        "the ideal actuator's responses are exact (no integrator)",
+    )?;
+    if args.threads.is_some() {
+        return Err(CliError::input(
+            "--threads applies to --actuator hydraulic only: the exact responses are immediate",
+        )
+        .with_hint("leave --threads out, or give --actuator hydraulic"));
+    }
+    let controllers = parse_controllers(
+        args.controller.as_deref().unwrap_or("optimal"),
+        "--controller",
+        true,
+    )?;
+    let grid = grid_of(&config, args.from, args.to, args.points, args.log)?;
     let frequencies = grid.frequencies_hz();
     let report = design_report(&config)?;
     let mut responses = Vec::with_capacity(controllers.len());
     for controller in controllers {
-        let closed_loop = linear_closed_loop(controller, &config.study, &report)
+        let closed_loop = linear_closed_loop(controller, config.study(), &report)
             .map_err(|e| analysis_error(&config, &e))?;
         let response = frequency_response(&closed_loop, &frequencies, &Output::ALL)
             .map_err(|e| analysis_error(&config, &e))?;
@@ -204,7 +240,7 @@ pub fn csv_text(responses: &[ControllerResponse]) -> String {
 // -------------------------------------------------------------------------------- text
 
 /// A magnitude for the table: two decimals, `—` for a zero response (−∞ dB).
-fn db_cell(db: f64) -> String {
+pub fn db_cell(db: f64) -> String {
     if db.is_finite() {
         format!("{db:.2}")
     } else {
@@ -212,7 +248,7 @@ fn db_cell(db: f64) -> String {
     }
 }
 
-fn grid_line(grid: &FrequencyGrid) -> String {
+pub fn grid_line(grid: &FrequencyGrid) -> String {
     format!(
         "Grid: {} points from {} to {} Hz, {} spacing.",
         grid.points,
@@ -323,6 +359,318 @@ fn summary_text(config: &Config, responses: &[ControllerResponse], grid: &Freque
     for c in responses {
         out.push_str(&format!("\n{}: ", c.controller.name()));
         out.push_str(&invariant_text(&c.invariant_points));
+    }
+    out
+}
+
+// ------------------------------------------------------------------------- hydraulic
+
+/// One controller through the hydraulic actuator, beside its ideal (linear) response.
+pub struct HydraulicResponse {
+    /// The controller.
+    pub controller: Controller,
+    /// The nonlinear response, one point per frequency.
+    pub points: Vec<HydraulicPoint>,
+    /// The ideal actuator's exact body and axle response on the same grid.
+    pub ideal: FrequencyResponse,
+    /// The invariant points of the ideal response.
+    pub invariant_points: Vec<InvariantPoint>,
+}
+
+/// The nonlinear frequency response of `controller` through the hydraulic actuator, on
+/// `threads` threads, with a progress bar labelled `label` on a terminal.
+pub fn hydraulic_points(
+    config: &Config,
+    report: &DesignReport,
+    controller: Controller,
+    frequencies: &[f64],
+    settings: &RunSettings,
+    threads: usize,
+    label: String,
+) -> Result<Vec<HydraulicPoint>, CliError> {
+    let error = |e| analysis_error(config, &e);
+    let law = desired_force(controller, config.study(), report).map_err(error)?;
+    hydraulic_frequency_response(
+        config.study(),
+        law,
+        frequencies,
+        settings,
+        &PeriodicOptions::DEFAULT,
+        threads,
+        progress_bar(label),
+    )
+    .map_err(error)
+}
+
+/// The ideal actuator's body and axle response of `controller`, with its invariant points.
+pub fn ideal_response(
+    config: &Config,
+    report: &DesignReport,
+    controller: Controller,
+    frequencies: &[f64],
+) -> Result<(FrequencyResponse, Vec<InvariantPoint>), CliError> {
+    let error = |e| analysis_error(config, &e);
+    let closed_loop = linear_closed_loop(controller, config.study(), report).map_err(error)?;
+    let response = frequency_response(
+        &closed_loop,
+        frequencies,
+        &[Output::BodyDisplacement, Output::AxleDisplacement],
+    )
+    .map_err(error)?;
+    let invariants = invariant_points(&closed_loop).map_err(error)?;
+    Ok((response, invariants))
+}
+
+/// The ideal dB of `output` at grid point `i`.
+pub fn ideal_db(response: &FrequencyResponse, output: Output, i: usize) -> f64 {
+    response
+        .of(output)
+        .and_then(|v| v.get(i))
+        .map_or(f64::NAN, |h| magnitude_db(*h))
+}
+
+fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
+    let controllers = parse_controllers(
+        args.controller.as_deref().unwrap_or("sub-optimal"),
+        "--controller",
+        false,
+    )?;
+    let settings = run_settings(&args.integrator)?;
+    let grid = grid_of(config, args.from, args.to, args.points, args.log)?;
+    let frequencies = grid.frequencies_hz();
+    let report = design_report(config)?;
+    let threads = threads(args.threads);
+    let mut responses = Vec::with_capacity(controllers.len());
+    for &controller in &controllers {
+        let label = format!("freq {} (hydraulic)", controller.name());
+        let points = hydraulic_points(
+            config,
+            &report,
+            controller,
+            &frequencies,
+            &settings,
+            threads,
+            label,
+        )?;
+        let (ideal, invariant_points) = ideal_response(config, &report, controller, &frequencies)?;
+        responses.push(HydraulicResponse {
+            controller,
+            points,
+            ideal,
+            invariant_points,
+        });
+    }
+
+    let mut notes = Vec::new();
+    if let Some(path) = &args.plot {
+        let svg = plots::hydraulic_frequency_svg(&responses, &grid, config.study().road.amplitude)?;
+        write_file(path, &svg, "plot")?;
+        notes.push(format!("Plot written to {}.", path.display()));
+    }
+    if let Some(destination) = &args.csv {
+        let text = hydraulic_csv_text(&responses);
+        if is_stdout(destination) {
+            return Ok(text);
+        }
+        write_file(std::path::Path::new(destination), &text, "CSV")?;
+        notes.push(format!(
+            "CSV written to {destination} ({} rows).",
+            responses.len() * grid.points
+        ));
+    }
+    if args.json {
+        let amplitude = config.study().road.amplitude;
+        return Ok(json_text(&match responses.as_slice() {
+            [one] => hydraulic_json(one, amplitude),
+            many => json!({
+                "responses": many.iter().map(|r| hydraulic_json(r, amplitude)).collect::<Vec<_>>(),
+            }),
+        }));
+    }
+    let mut out = hydraulic_text(config, &responses, &grid, threads);
+    for note in notes {
+        out.push_str(&note);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+/// One point of a nonlinear response as a JSON object (with the ideal dB at the same
+/// frequency when `ideal` is given).
+pub fn hydraulic_point_json(
+    p: &HydraulicPoint,
+    ideal: Option<(&FrequencyResponse, usize)>,
+) -> Value {
+    let mut point = Map::new();
+    point.insert("freq_hz".into(), num(p.frequency_hz));
+    point.insert("body_db".into(), num(p.body_db));
+    point.insert("axle_db".into(), num(p.axle_db));
+    point.insert(
+        "spool_saturated_fraction".into(),
+        num(p.spool_saturated_fraction),
+    );
+    point.insert("peak_spool_m".into(), num(p.peak_spool_m));
+    point.insert("periods".into(), json!(p.periods));
+    point.insert("integrator".into(), json!(p.plan_kind.name()));
+    if let Some((r, i)) = ideal {
+        point.insert(
+            "ideal_body_db".into(),
+            num(ideal_db(r, Output::BodyDisplacement, i)),
+        );
+        point.insert(
+            "ideal_axle_db".into(),
+            num(ideal_db(r, Output::AxleDisplacement, i)),
+        );
+    }
+    Value::Object(point)
+}
+
+fn hydraulic_json(r: &HydraulicResponse, amplitude_m: f64) -> Value {
+    json!({
+        "controller": r.controller.name(),
+        "actuator": "hydraulic",
+        "road_amplitude_m": num(amplitude_m),
+        "points": r
+            .points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| hydraulic_point_json(p, Some((&r.ideal, i))))
+            .collect::<Vec<_>>(),
+        "ideal_invariant_points": r.invariant_points.iter().map(invariant_json).collect::<Vec<_>>(),
+    })
+}
+
+/// The CSV columns of a nonlinear response.
+const HYDRAULIC_COLUMNS: [&str; 9] = [
+    "freq_hz",
+    "body_db",
+    "axle_db",
+    "spool_saturated_fraction",
+    "peak_spool_m",
+    "periods",
+    "integrator",
+    "ideal_body_db",
+    "ideal_axle_db",
+];
+
+fn hydraulic_csv_text(responses: &[HydraulicResponse]) -> String {
+    let several = responses.len() > 1;
+    let mut header: Vec<&str> = Vec::new();
+    if several {
+        header.push("controller");
+    }
+    header.extend(HYDRAULIC_COLUMNS);
+    let mut out = header.join(",");
+    out.push('\n');
+    for r in responses {
+        for (i, p) in r.points.iter().enumerate() {
+            let mut row: Vec<String> = Vec::with_capacity(header.len());
+            if several {
+                row.push(csv_field(r.controller.name()));
+            }
+            row.push(fmt_shortest(p.frequency_hz));
+            row.push(csv_number(Some(p.body_db)));
+            row.push(csv_number(Some(p.axle_db)));
+            row.push(csv_number(Some(p.spool_saturated_fraction)));
+            row.push(csv_number(Some(p.peak_spool_m)));
+            row.push(p.periods.to_string());
+            row.push(p.plan_kind.name().to_string());
+            row.push(csv_number(Some(ideal_db(
+                &r.ideal,
+                Output::BodyDisplacement,
+                i,
+            ))));
+            row.push(csv_number(Some(ideal_db(
+                &r.ideal,
+                Output::AxleDisplacement,
+                i,
+            ))));
+            out.push_str(&row.join(","));
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn hydraulic_text(
+    config: &Config,
+    responses: &[HydraulicResponse],
+    grid: &FrequencyGrid,
+    threads: usize,
+) -> String {
+    let mut out = String::new();
+    for (k, r) in responses.iter().enumerate() {
+        if k > 0 {
+            out.push('\n');
+        }
+        out.push_str(&format!(
+            "Frequency response of the {} controller through the hydraulic actuator: 20 log10 of peak-to-peak output over peak-to-peak road (dB, thesis eq 5.1), road amplitude {} m (configuration: {}).\n",
+            r.controller.name(),
+            fmt_shortest(config.study().road.amplitude),
+            config.describe_sources()
+        ));
+        out.push_str(&grid_line(grid));
+        out.push_str(&format!(
+            " Each point is the periodic steady state ({threads} thread{}).\n\n",
+            if threads == 1 { "" } else { "s" }
+        ));
+        let header = vec![
+            vec![
+                "freq".to_string(),
+                "body".into(),
+                "axle".into(),
+                "ideal body".into(),
+                "ideal axle".into(),
+                "spool saturated".into(),
+                "peak spool".into(),
+                "periods".into(),
+                "integrator".into(),
+            ],
+            vec![
+                "Hz".to_string(),
+                "dB".into(),
+                "dB".into(),
+                "dB".into(),
+                "dB".into(),
+                "% of period".into(),
+                "mm".into(),
+                String::new(),
+                String::new(),
+            ],
+        ];
+        let rows: Vec<Vec<String>> = r
+            .points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                vec![
+                    fmt_sig(p.frequency_hz, 5),
+                    db_cell(p.body_db),
+                    db_cell(p.axle_db),
+                    db_cell(ideal_db(&r.ideal, Output::BodyDisplacement, i)),
+                    db_cell(ideal_db(&r.ideal, Output::AxleDisplacement, i)),
+                    format!("{:.1}", 100.0 * p.spool_saturated_fraction),
+                    format!("{:.3}", 1e3 * p.peak_spool_m),
+                    p.periods.to_string(),
+                    p.plan_kind.name().to_string(),
+                ]
+            })
+            .collect();
+        out.push_str(&table(&header, &rows, &[8], "  "));
+        if let Some(peak) = r
+            .points
+            .iter()
+            .filter(|p| p.body_db.is_finite())
+            .max_by(|a, b| a.body_db.total_cmp(&b.body_db))
+        {
+            out.push_str(&format!(
+                "\nLargest body response on the grid: {} dB at {} Hz.\n",
+                db_cell(peak.body_db),
+                fmt_sig(peak.frequency_hz, 4)
+            ));
+        }
+        out.push_str("\n(Ideal actuator) ");
+        out.push_str(&invariant_text(&r.invariant_points));
     }
     out
 }

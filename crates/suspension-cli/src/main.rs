@@ -11,12 +11,15 @@ mod config;
 mod config_cmd;
 mod design_cmd;
 mod error;
+mod force_loop_cmd;
 mod freq_cmd;
 mod output;
 mod plots;
 mod riccati_cmd;
 mod road_cmd;
+mod simulate_cmd;
 mod step_cmd;
+mod sweep_cmd;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -33,6 +36,9 @@ fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Step(args) => step_cmd::run(args),
         Command::Compare(args) => compare_cmd::run(args),
         Command::Road(args) => road_cmd::run(args),
+        Command::Simulate(args) => simulate_cmd::run(args),
+        Command::Sweep(args) => sweep_cmd::run(args),
+        Command::ForceLoop(args) => force_loop_cmd::run(args),
         Command::Riccati(args) => riccati_cmd::run(args),
         Command::Config(args) => config_cmd::run(args),
     }

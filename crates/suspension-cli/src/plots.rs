@@ -1,20 +1,23 @@
-//! The SVG plots of `freq`, `step` and `road`, drawn by `suspension-plot`.
+//! The SVG plots of `freq`, `step`, `road`, `simulate` and `sweep`, drawn by
+//! `suspension-plot`.
 //!
 //! Each function only arranges library results into charts: labelled axes with units, one
 //! series per controller (overlays), the invariant points as markers, the thesis's 1–15 Hz
 //! range, the road class band.
 
-use suspension::analysis::frequency::{magnitude_db, FrequencyGrid, Spacing};
+use suspension::analysis::frequency::{magnitude_db, FrequencyGrid, FrequencyResponse, Spacing};
+use suspension::analysis::hydraulic_runs::HydraulicPoint;
 use suspension::analysis::time::TimeResponse;
 use suspension::analysis::{Controller, Output};
 use suspension_plot::{
-    render_figure_svg, render_svg, Axis, Band, Chart, Figure, Marker, Panel, PlotError, Reference,
-    Series,
+    render_figure_svg, render_svg, Axis, Band, Chart, Figure, LineStyle, Marker, Panel, PlotError,
+    Reference, Series, PALETTE,
 };
 
 use crate::error::CliError;
-use crate::freq_cmd::ControllerResponse;
+use crate::freq_cmd::{ControllerResponse, HydraulicResponse};
 use crate::output::{fmt_shortest, fmt_sig};
+use crate::simulate_cmd::SimRun;
 
 /// The frequency range the thesis plots (Hz).
 pub const THESIS_RANGE_HZ: (f64, f64) = (1.0, 15.0);
@@ -220,4 +223,305 @@ pub fn road_psd_svg(plot: &RoadPsdPlot<'_>) -> Result<String, CliError> {
     chart.width_px = 900;
     chart.height_px = 600;
     render_svg(&chart).map_err(|e| plot_error(&e))
+}
+
+// ------------------------------------------------------------------- hydraulic plots
+
+/// The frequency axis of a grid (linear or log as the grid is spaced).
+fn frequency_axis(grid: &FrequencyGrid) -> Axis {
+    match grid.spacing {
+        Spacing::Linear => Axis::linear("frequency (Hz)"),
+        Spacing::Logarithmic => Axis::log10("frequency (Hz)"),
+    }
+    .with_range(grid.from_hz, grid.to_hz)
+}
+
+/// The (f, dB) points of an ideal response's `output`.
+fn ideal_points(response: &FrequencyResponse, output: Output) -> Vec<(f64, f64)> {
+    response
+        .of(output)
+        .map(|values| {
+            response
+                .frequency_hz
+                .iter()
+                .zip(values)
+                .map(|(&f, &h)| (f, magnitude_db(h)))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The (f, value) points of a nonlinear response.
+fn hydraulic_curve(
+    points: &[HydraulicPoint],
+    value: fn(&HydraulicPoint) -> f64,
+) -> Vec<(f64, f64)> {
+    points.iter().map(|p| (p.frequency_hz, value(p))).collect()
+}
+
+/// Body and axle magnitudes (dB) through the hydraulic actuator, each beside the ideal
+/// actuator's (dashed), and the spool saturation, against frequency.
+pub fn hydraulic_frequency_svg(
+    responses: &[HydraulicResponse],
+    grid: &FrequencyGrid,
+    amplitude_m: f64,
+) -> Result<String, CliError> {
+    let mut figure = Figure::new(
+        format!(
+            "Hydraulic and ideal actuator, road amplitude {} m",
+            fmt_shortest(amplitude_m)
+        ),
+        frequency_axis(grid),
+    );
+    let panels = [
+        (
+            Output::BodyDisplacement,
+            (|p: &HydraulicPoint| p.body_db) as fn(&HydraulicPoint) -> f64,
+        ),
+        (Output::AxleDisplacement, |p: &HydraulicPoint| p.axle_db),
+    ];
+    for (output, value) in panels {
+        let mut panel = Panel::new(
+            format!(
+                "{} (peak to peak over road peak to peak)",
+                output.description()
+            ),
+            Axis::linear(magnitude_label(output)),
+        );
+        for r in responses {
+            let name = r.controller.name();
+            panel.series.push(
+                Series::new(
+                    format!("{name}, hydraulic"),
+                    hydraulic_curve(&r.points, value),
+                )
+                .with_style(LineStyle::Solid),
+            );
+            panel.series.push(
+                Series::new(
+                    format!("{name}, ideal actuator"),
+                    ideal_points(&r.ideal, output),
+                )
+                .with_style(LineStyle::Dashed),
+            );
+        }
+        if let Some(p) = responses
+            .first()
+            .and_then(|r| r.invariant_points.iter().find(|p| p.output == output))
+        {
+            panel.markers.push(Marker::new(
+                p.frequency_hz,
+                p.predicted_db(),
+                format!(
+                    "invariant point (ideal) {} Hz, {:.2} dB",
+                    fmt_sig(p.frequency_hz, 4),
+                    p.predicted_db()
+                ),
+            ));
+        }
+        figure.panels.push(panel);
+    }
+    let mut spool = Panel::new(
+        "spool command clamped (fraction of the period)",
+        Axis::linear("spool saturated (fraction)").with_range(-0.05, 1.05),
+    );
+    for r in responses {
+        spool.series.push(
+            Series::new(
+                format!("{}, hydraulic", r.controller.name()),
+                hydraulic_curve(&r.points, |p| p.spool_saturated_fraction),
+            )
+            .with_style(LineStyle::Solid),
+        );
+    }
+    figure.panels.push(spool);
+    figure.width_px = 900;
+    figure.height_px = 1000;
+    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+}
+
+/// One value of a sweep's frequency responses, for [`sweep_frequency_svg`].
+pub struct SweepCurve<'a> {
+    /// Legend text (`KEY = VALUE`).
+    pub label: String,
+    /// The response.
+    pub points: &'a [HydraulicPoint],
+}
+
+/// Body and axle magnitudes (dB) against frequency, one series per value of the swept
+/// key, with the ideal actuator's responses (label, response) dashed.
+pub fn sweep_frequency_svg(
+    title: &str,
+    curves: &[SweepCurve<'_>],
+    ideal: &[(&str, &FrequencyResponse)],
+    grid: &FrequencyGrid,
+) -> Result<String, CliError> {
+    let mut figure = Figure::new(title, frequency_axis(grid));
+    let panels = [
+        (
+            Output::BodyDisplacement,
+            (|p: &HydraulicPoint| p.body_db) as fn(&HydraulicPoint) -> f64,
+        ),
+        (Output::AxleDisplacement, |p: &HydraulicPoint| p.axle_db),
+    ];
+    for (output, value) in panels {
+        let mut panel = Panel::new(output.description(), Axis::linear(magnitude_label(output)));
+        for c in curves {
+            panel.series.push(
+                Series::new(c.label.clone(), hydraulic_curve(c.points, value))
+                    .with_style(LineStyle::Solid),
+            );
+        }
+        for (label, response) in ideal {
+            panel.series.push(
+                Series::new(*label, ideal_points(response, output)).with_style(LineStyle::Dashed),
+            );
+        }
+        figure.panels.push(panel);
+    }
+    let mut spool = Panel::new(
+        "spool command clamped (fraction of the period)",
+        Axis::linear("spool saturated (fraction)").with_range(-0.05, 1.05),
+    );
+    for c in curves {
+        spool.series.push(
+            Series::new(
+                c.label.clone(),
+                hydraulic_curve(c.points, |p| p.spool_saturated_fraction),
+            )
+            .with_style(LineStyle::Solid),
+        );
+    }
+    figure.panels.push(spool);
+    figure.width_px = 900;
+    figure.height_px = 1000;
+    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+}
+
+/// The (t, value) points of a run's column.
+fn time_curve(run: &SimRun, column: &str) -> Option<Vec<(f64, f64)>> {
+    run.column(column).map(|values| {
+        run.time_s
+            .iter()
+            .zip(values)
+            .map(|(&t, &v)| (t, v))
+            .collect()
+    })
+}
+
+/// The time axis of runs.
+fn time_axis<'a>(runs: impl IntoIterator<Item = &'a SimRun>) -> Axis {
+    let duration = runs
+        .into_iter()
+        .filter_map(|r| r.time_s.last().copied())
+        .fold(0.0_f64, f64::max);
+    let x = Axis::linear("time (s)");
+    if duration > 0.0 {
+        x.with_range(0.0, duration)
+    } else {
+        x
+    }
+}
+
+/// One run against time: the body and axle displacement with the road, the actuator
+/// force (with the desired force of a hydraulic run), and for the hydraulic actuator the
+/// spool position (with the travel limit) and the two chamber pressures.
+pub fn simulate_svg(run: &SimRun, title: &str, spool_limit_m: f64) -> Result<String, CliError> {
+    let mut figure = Figure::new(title, time_axis([run]));
+    // One legend serves every panel: give each signal its own colour, solid.
+    let mut next = 0usize;
+    let mut series = |label: &str, points: Vec<(f64, f64)>| {
+        let color = PALETTE[next % PALETTE.len()];
+        next += 1;
+        Series::new(label, points)
+            .with_style(LineStyle::Solid)
+            .with_color(color)
+    };
+    let mut displacement = Panel::new("displacements", Axis::linear("displacement (m)"));
+    for (column, label) in [
+        ("body_m", "body x2"),
+        ("axle_m", "axle x1"),
+        ("road_m", "road x0"),
+    ] {
+        if let Some(points) = time_curve(run, column) {
+            displacement.series.push(series(label, points));
+        }
+    }
+    figure.panels.push(displacement);
+    let mut force = Panel::new("actuator force", Axis::linear("force (N)"));
+    for (column, label) in [
+        ("force_n", "actuator force F"),
+        ("desired_force_n", "desired force Fd"),
+    ] {
+        if let Some(points) = time_curve(run, column) {
+            force.series.push(series(label, points));
+        }
+    }
+    figure.panels.push(force);
+    if let Some(points) = time_curve(run, "spool_m") {
+        let mut spool = Panel::new("spool position", Axis::linear("spool Xsp (m)"));
+        spool.series.push(series("spool Xsp", points));
+        spool.references.push(Reference::YLine {
+            y: spool_limit_m,
+            label: format!("spool limit ±{} m", fmt_shortest(spool_limit_m)),
+        });
+        spool.references.push(Reference::YLine {
+            y: -spool_limit_m,
+            label: String::new(),
+        });
+        figure.panels.push(spool);
+    }
+    if let (Some(py), Some(pz)) = (
+        time_curve(run, "pressure_y_pa"),
+        time_curve(run, "pressure_z_pa"),
+    ) {
+        let mut pressure = Panel::new("chamber pressures", Axis::linear("pressure (Pa)"));
+        pressure.series.push(series("pressure Py", py));
+        pressure.series.push(series("pressure Pz", pz));
+        figure.panels.push(pressure);
+    }
+    figure.width_px = 900;
+    figure.height_px = 280 * figure.panels.len() as u32 + 120;
+    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+}
+
+/// Time runs of a sweep, one series per value: body and axle displacement, actuator
+/// force and spool position against time.
+pub fn sweep_time_svg(
+    title: &str,
+    runs: &[(String, &SimRun)],
+    spool_limit_m: f64,
+) -> Result<String, CliError> {
+    let mut figure = Figure::new(title, time_axis(runs.iter().map(|(_, r)| *r)));
+    for (column, panel_title, label) in [
+        ("body_m", "body displacement x2", "x2 (m)"),
+        ("axle_m", "axle displacement x1", "x1 (m)"),
+        ("force_n", "actuator force", "force (N)"),
+        ("spool_m", "spool position", "spool Xsp (m)"),
+    ] {
+        let mut panel = Panel::new(panel_title, Axis::linear(label));
+        for (name, run) in runs {
+            if let Some(points) = time_curve(run, column) {
+                panel
+                    .series
+                    .push(Series::new(name.clone(), points).with_style(LineStyle::Solid));
+            }
+        }
+        if column == "spool_m" {
+            panel.references.push(Reference::YLine {
+                y: spool_limit_m,
+                label: format!("spool limit ±{} m", fmt_shortest(spool_limit_m)),
+            });
+            panel.references.push(Reference::YLine {
+                y: -spool_limit_m,
+                label: String::new(),
+            });
+        }
+        if !panel.series.is_empty() {
+            figure.panels.push(panel);
+        }
+    }
+    figure.width_px = 900;
+    figure.height_px = 280 * figure.panels.len() as u32 + 120;
+    render_figure_svg(&figure).map_err(|e| plot_error(&e))
 }

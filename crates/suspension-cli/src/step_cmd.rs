@@ -118,7 +118,7 @@ fn step_response(
     controller: Controller,
     args: &StepArgs,
 ) -> Result<StepResult, CliError> {
-    let study = &config.study;
+    let study = config.study();
     let error = |e| analysis_error(config, &e);
     if controller.is_nonlinear() {
         let response = semi_active_step(config, controller, args)?;
@@ -169,11 +169,11 @@ fn semi_active_step(
     }
     let samples = steps as usize + 1;
     let road = vec![args.amplitude; samples];
-    let law = semi_active_law(controller, &config.study).ok_or_else(|| {
+    let law = semi_active_law(controller, config.study()).ok_or_else(|| {
         CliError::internal(format!("{} has no semi-active law", controller.name()))
     })?;
     semi_active_time_response(
-        &config.study,
+        config.study(),
         &law,
         &road,
         args.time_step,

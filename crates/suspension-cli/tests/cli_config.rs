@@ -4,6 +4,7 @@
 mod common;
 
 use common::{arg, assert_input_error, ok, run, temp_file};
+use suspension::hydraulic::{SupplyPressure, VelocityEstimation};
 use suspension::params::Study;
 
 const PRESET: &str = include_str!("../presets/thesis-rig.toml");
@@ -21,6 +22,26 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
     let a = &s.actuator;
     let f = &s.frequency_shaped;
     let b = &s.baselines;
+    let o = &s.hydraulic_options;
+    // The thesis's values of the options that are off in the rig (Figure 3.5, section 5.2).
+    let VelocityEstimation::BandPass {
+        gain,
+        damping_rate_alpha,
+        beta,
+    } = VelocityEstimation::THESIS_FIGURE_3_5
+    else {
+        unreachable!("the thesis's integrator is a band-pass")
+    };
+    let band_pass = [gain, damping_rate_alpha, beta];
+    let SupplyPressure::AccumulatorCycle {
+        min_pa,
+        max_pa,
+        period_s,
+    } = SupplyPressure::THESIS_ACCUMULATOR
+    else {
+        unreachable!("the thesis's accumulator cycles")
+    };
+    let accumulator = [min_pa, max_pa, period_s];
     vec![
         ("vehicle", "axle_mass", s.vehicle.axle_mass),
         ("vehicle", "body_mass", s.vehicle.body_mass),
@@ -49,11 +70,7 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
             "initial_chamber_pressure",
             a.initial_chamber_pressure,
         ),
-        (
-            "hydraulic",
-            "flow_coefficient",
-            a.spool_flow_coefficient,
-        ),
+        ("hydraulic", "flow_coefficient", a.spool_flow_coefficient),
         ("hydraulic", "spool_gain", a.spool_gain),
         ("hydraulic", "spool_limit", a.spool_limit),
         ("hydraulic", "piston_area_y", a.piston_area_y),
@@ -66,6 +83,31 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
         ("hydraulic", "position_filter_gain", a.position_filter_gain),
         ("hydraulic", "position_filter_a1", a.position_filter_a1),
         ("hydraulic", "position_filter_a2", a.position_filter_a2),
+        ("hydraulic", "valve_time_constant", o.valve_time_constant_s),
+        ("hydraulic", "spool_lap", o.spool_lap_m),
+        (
+            "hydraulic",
+            "drive_filter_cutoff",
+            o.drive_filter_cutoff_hz.unwrap_or(0.0),
+        ),
+        ("hydraulic", "velocity_filter_gain", band_pass[0]),
+        ("hydraulic", "velocity_filter_alpha", band_pass[1]),
+        ("hydraulic", "velocity_filter_beta", band_pass[2]),
+        ("hydraulic", "accumulator_min_pressure", accumulator[0]),
+        ("hydraulic", "accumulator_max_pressure", accumulator[1]),
+        ("hydraulic", "accumulator_period", accumulator[2]),
+        ("hydraulic", "drive_limit", o.drive_limit_m.unwrap_or(0.0)),
+        ("hydraulic", "coulomb_friction", o.coulomb_friction_n),
+        (
+            "hydraulic",
+            "friction_velocity_scale",
+            o.friction_velocity_scale_m_per_s,
+        ),
+        (
+            "hydraulic",
+            "flow_smoothing_pressure",
+            o.flow_smoothing_pressure_pa,
+        ),
         ("baseline", "passive_damping", b.passive_damping),
         ("baseline", "sky_damping", b.sky_damping),
         ("baseline", "ground_damping", b.ground_damping),
@@ -84,6 +126,20 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
     ]
 }
 
+/// The named-choice keys and their thesis-rig values (every option off).
+const CHOICE_KEYS: [(&str, &str, &str); 3] = [
+    ("hydraulic", "leakage_form", "mass-conserving"),
+    ("hydraulic", "velocity_estimation", "ideal"),
+    ("hydraulic", "supply", "constant"),
+];
+
+fn choice(table: &toml::Table, section: &str, key: &str) -> String {
+    match table.get(section).and_then(|s| s.get(key)) {
+        Some(toml::Value::String(s)) => s.clone(),
+        other => panic!("{section}.{key}: {other:?}"),
+    }
+}
+
 fn key_count(table: &toml::Table) -> usize {
     table
         .values()
@@ -97,7 +153,7 @@ fn preset_file_is_exactly_the_thesis_rig() {
     let keys = study_keys(&Study::THESIS_RIG);
     assert_eq!(
         key_count(&table),
-        keys.len(),
+        keys.len() + CHOICE_KEYS.len(),
         "the preset sets every key once"
     );
     for (section, key, expected) in keys {
@@ -107,6 +163,9 @@ fn preset_file_is_exactly_the_thesis_rig() {
             expected.to_bits(),
             "{section}.{key}: {got} vs {expected}"
         );
+    }
+    for (section, key, expected) in CHOICE_KEYS {
+        assert_eq!(choice(&table, section, key), expected, "{section}.{key}");
     }
 }
 
@@ -136,6 +195,9 @@ fn effective_configuration_of_the_preset_is_the_preset() {
             expected.to_bits(),
             "{section}.{key}"
         );
+    }
+    for (section, key, expected) in CHOICE_KEYS {
+        assert_eq!(choice(&table, section, key), expected, "{section}.{key}");
     }
     assert_eq!(ok(&["config", "--preset", "thesis-rig"]), out);
 }
@@ -207,10 +269,14 @@ fn list_shows_every_key_with_its_unit() {
     let keys = study_keys(&Study::THESIS_RIG);
     assert_eq!(
         out.lines().count(),
-        keys.len() + 1,
+        keys.len() + CHOICE_KEYS.len() + 1,
         "header and one line per key"
     );
-    for (section, key, _) in keys {
+    let names = keys
+        .iter()
+        .map(|(s, k, _)| (*s, *k))
+        .chain(CHOICE_KEYS.iter().map(|(s, k, _)| (*s, *k)));
+    for (section, key) in names {
         let dotted = format!("{section}.{key}");
         assert!(
             out.lines()
@@ -411,6 +477,136 @@ fn cross_key_constraints_are_reported() {
         &[
             "hydraulic.return_pressure = 1e8 Pa",
             "hydraulic.supply_pressure",
+        ],
+    );
+}
+
+// ------------------------------------------------------------- hydraulic options
+
+#[test]
+fn hydraulic_options_are_set_by_name_and_number() {
+    let out = ok(&[
+        "config",
+        "--set",
+        "hydraulic.supply=accumulator",
+        "--set",
+        "hydraulic.velocity_estimation=Band-Pass",
+        "--set",
+        "hydraulic.leakage_form=thesis-figure-5.11",
+        "--set",
+        "hydraulic.drive_filter_cutoff=10",
+        "--set",
+        "hydraulic.valve_time_constant=2e-3",
+    ]);
+    let table: toml::Table = out.parse().unwrap();
+    assert_eq!(choice(&table, "hydraulic", "supply"), "accumulator");
+    assert_eq!(
+        choice(&table, "hydraulic", "velocity_estimation"),
+        "band-pass"
+    );
+    assert_eq!(
+        choice(&table, "hydraulic", "leakage_form"),
+        "thesis-figure-5.11"
+    );
+    assert_eq!(value(&table, "hydraulic", "drive_filter_cutoff"), 10.0);
+    assert_eq!(value(&table, "hydraulic", "valve_time_constant"), 2e-3);
+    // The effective file reads back, in any key order.
+    let file = temp_file("options.toml", &out);
+    let again: toml::Table = ok(&["config", "--config", arg(&file)]).parse().unwrap();
+    assert_eq!(again, table);
+    let file = temp_file(
+        "options-order.toml",
+        "[hydraulic]\nvelocity_filter_gain = 1.04\nvelocity_estimation = \"band-pass\"\naccumulator_period = 5.0\nsupply = \"accumulator\"\n",
+    );
+    let table: toml::Table = ok(&["config", "--config", arg(&file)]).parse().unwrap();
+    assert_eq!(value(&table, "hydraulic", "velocity_filter_gain"), 1.04);
+    assert_eq!(value(&table, "hydraulic", "accumulator_period"), 5.0);
+    let list = ok(&["config", "--list", "--set", "hydraulic.supply=accumulator"]);
+    let line = list
+        .lines()
+        .find(|l| l.starts_with("hydraulic.supply "))
+        .unwrap();
+    assert!(
+        line.contains("choice") && line.contains("accumulator"),
+        "{line}"
+    );
+}
+
+#[test]
+fn bad_hydraulic_options_are_rejected() {
+    let r = run(&["config", "--set", "hydraulic.supply=battery"]);
+    assert_input_error(&r, &["'battery' is not a choice of hydraulic.supply"]);
+    assert!(r.stderr.contains("\"accumulator\""), "{}", r.stderr);
+    let file = temp_file("choice-number.toml", "[hydraulic]\nsupply = 1\n");
+    assert_input_error(
+        &run(&["config", "--config", arg(&file)]),
+        &["hydraulic.supply", "must be one of", "an integer"],
+    );
+    let file = temp_file(
+        "choice-unknown.toml",
+        "[hydraulic]\nleakage_form = \"leaky\"\n",
+    );
+    assert_input_error(
+        &run(&["config", "--config", arg(&file)]),
+        &["hydraulic.leakage_form", "'leaky' is not one of"],
+    );
+    for (set, needles) in [
+        (
+            "hydraulic.drive_limit=-1e-3",
+            vec!["hydraulic.drive_limit = -0.001 m", "0 (none) or"],
+        ),
+        (
+            "hydraulic.drive_filter_cutoff=-10",
+            vec!["hydraulic.drive_filter_cutoff = -10 Hz"],
+        ),
+        (
+            "hydraulic.valve_time_constant=-1",
+            vec!["hydraulic.valve_time_constant = -1 s", "≥ 0"],
+        ),
+        (
+            "hydraulic.spool_lap=2e-3",
+            vec!["hydraulic.spool_lap = 0.002 m", "hydraulic.spool_limit"],
+        ),
+        (
+            "hydraulic.coulomb_friction=-5",
+            vec!["hydraulic.coulomb_friction = -5 N"],
+        ),
+        // The parameters of an option that is off are checked too.
+        (
+            "hydraulic.velocity_filter_beta=-1",
+            vec!["hydraulic.velocity_filter_beta = -1 rad²/s²"],
+        ),
+        (
+            "hydraulic.accumulator_max_pressure=9e6",
+            vec![
+                "hydraulic.accumulator_max_pressure = 9e6 Pa",
+                "accumulator_min_pressure",
+            ],
+        ),
+        (
+            "hydraulic.chamber_volume_y=0",
+            vec!["hydraulic.chamber_volume_y = 0 m³", "> 0"],
+        ),
+        (
+            "hydraulic.bulk_modulus=-1.5e9",
+            vec!["hydraulic.bulk_modulus = -1.5e9 Pa", "> 0"],
+        ),
+    ] {
+        assert_input_error(&run(&["config", "--set", set]), &needles);
+    }
+    // The accumulator must stay above the return pressure when it is on.
+    let r = run(&[
+        "config",
+        "--set",
+        "hydraulic.supply=accumulator",
+        "--set",
+        "hydraulic.accumulator_min_pressure=5e4",
+    ]);
+    assert_input_error(
+        &r,
+        &[
+            "hydraulic.accumulator_min_pressure = 50000 Pa",
+            "hydraulic.return_pressure",
         ],
     );
 }

@@ -391,3 +391,167 @@ fn unwritable_outputs_are_input_errors() {
     let r = run(&["freq", "--json", "--csv", "-"]);
     assert_eq!(r.code, 2);
 }
+
+// ----------------------------------------------------------- --actuator hydraulic
+
+/// 1.6, 3.3 and 5.0 Hz: the rig's lock-up peak (thesis Figure 5.2) is at 3.3 Hz.
+const LOCK_UP_GRID: [&str; 6] = ["--from", "1.6", "--to", "5", "--points", "3"];
+
+fn hydraulic_json(extra: &[&str]) -> Value {
+    let mut args = vec!["freq", "--actuator", "hydraulic", "--json"];
+    args.extend_from_slice(&LOCK_UP_GRID);
+    args.extend_from_slice(extra);
+    json(&ok(&args))
+}
+
+#[test]
+fn hydraulic_json_rows_and_the_lock_up_peak() {
+    let v = hydraulic_json(&[]);
+    assert_eq!(v["controller"], "sub-optimal", "the rig's law by default");
+    assert_eq!(v["actuator"], "hydraulic");
+    assert_eq!(number(&v, "/road_amplitude_m"), 0.0041);
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    let f: Vec<f64> = points
+        .iter()
+        .map(|p| p["freq_hz"].as_f64().unwrap())
+        .collect();
+    assert_close(f[1], 3.3, 1e-12, "middle frequency");
+    for p in points {
+        let saturated = p["spool_saturated_fraction"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&saturated), "{saturated}");
+        for key in [
+            "body_db",
+            "axle_db",
+            "ideal_body_db",
+            "ideal_axle_db",
+            "peak_spool_m",
+        ] {
+            assert!(p[key].as_f64().unwrap().is_finite(), "{key}");
+        }
+        assert!(p["periods"].as_u64().unwrap() >= 2);
+        assert!(p["integrator"].is_string());
+    }
+    let body: Vec<f64> = points
+        .iter()
+        .map(|p| p["body_db"].as_f64().unwrap())
+        .collect();
+    assert!(
+        body[1] > body[0] && body[1] > body[2],
+        "peak at 3.3 Hz: {body:?}"
+    );
+    // Locked up: the body responds far more than with an ideal actuator at 3.3 Hz.
+    assert!(body[1] > points[1]["ideal_body_db"].as_f64().unwrap() + 6.0);
+    // The invariant points are the ideal (linear) responses'.
+    let invariants = v["ideal_invariant_points"].as_array().unwrap();
+    assert_eq!(invariants.len(), 3);
+    assert!(v.get("invariant_points").is_none());
+}
+
+#[test]
+fn hydraulic_runs_do_not_depend_on_the_threads_and_show_no_progress_when_piped() {
+    let mut args = vec!["freq", "--actuator", "hydraulic", "--csv", "-"];
+    args.extend_from_slice(&LOCK_UP_GRID);
+    let mut one = args.clone();
+    one.extend(["--threads", "1"]);
+    let mut four = args.clone();
+    four.extend(["--threads", "4"]);
+    let r = run(&four);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.is_empty(),
+        "no progress bar on a pipe: {:?}",
+        r.stderr
+    );
+    assert_eq!(ok(&one), r.stdout);
+    let (header, rows) = csv(&r.stdout);
+    assert_eq!(
+        header,
+        [
+            "freq_hz",
+            "body_db",
+            "axle_db",
+            "spool_saturated_fraction",
+            "peak_spool_m",
+            "periods",
+            "integrator",
+            "ideal_body_db",
+            "ideal_axle_db"
+        ]
+    );
+    assert_eq!(rows.len(), 3);
+    // The ideal columns are the linear `freq` of the same controller.
+    let linear = freq_json(&[
+        "--controller",
+        "sub-optimal",
+        "--from",
+        "1.6",
+        "--to",
+        "5",
+        "--points",
+        "3",
+    ]);
+    for (i, row) in rows.iter().enumerate() {
+        let ideal: f64 = row[7].parse().unwrap();
+        assert_close(
+            ideal,
+            number(&linear, &format!("/points/{i}/body_db")),
+            1e-12,
+            "ideal body dB",
+        );
+    }
+}
+
+#[test]
+fn hydraulic_responses_with_a_fast_valve_follow_the_ideal_actuator() {
+    let v = hydraulic_json(&["--set", "hydraulic.flow_coefficient=1.5e-3"]);
+    for p in v["points"].as_array().unwrap() {
+        let body = p["body_db"].as_f64().unwrap();
+        let ideal = p["ideal_body_db"].as_f64().unwrap();
+        assert!((body - ideal).abs() < 1.0, "{body} vs {ideal} dB");
+    }
+}
+
+#[test]
+fn hydraulic_plot_and_text() {
+    let path = temp_path("freq-hydraulic.svg");
+    let mut args = vec!["freq", "--actuator", "hydraulic", "--plot", arg(&path)];
+    args.extend_from_slice(&LOCK_UP_GRID);
+    let out = ok(&args);
+    for needle in [
+        "spool saturated",
+        "ideal body",
+        "Invariant points",
+        "Plot written to",
+    ] {
+        assert!(out.contains(needle), "{needle:?} not in:\n{out}");
+    }
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert_well_formed_svg(&svg);
+    assert!(svg.contains("sub-optimal, hydraulic") && svg.contains("sub-optimal, ideal actuator"));
+}
+
+#[test]
+fn hydraulic_option_errors() {
+    assert_input_error(
+        &run(&["freq", "--integrator", "stiff"]),
+        &["hydraulic actuator only"],
+    );
+    assert_input_error(&run(&["freq", "--threads", "2"]), &["--threads"]);
+    let mut args = vec![
+        "freq",
+        "--actuator",
+        "hydraulic",
+        "--controller",
+        "semi-active-clipped",
+    ];
+    args.extend_from_slice(&LOCK_UP_GRID);
+    assert_input_error(&run(&args), &["semi-active-clipped", "damper"]);
+    let mut args = vec!["freq", "--actuator", "hydraulic", "--step", "0.01"];
+    args.extend_from_slice(&LOCK_UP_GRID);
+    assert_input_error(&run(&args), &["stability limit"]);
+    assert_input_error(
+        &run(&["freq", "--actuator", "hydraulic", "--from", "0"]),
+        &["from = 0 Hz"],
+    );
+}

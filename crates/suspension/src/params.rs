@@ -243,11 +243,7 @@ impl HydraulicActuator {
         require_positive(&k("piston_area_z"), self.piston_area_z, "m²")?;
         require_positive(&k("chamber_volume_y"), self.chamber_volume_y, "m³")?;
         require_positive(&k("chamber_volume_z"), self.chamber_volume_z, "m³")?;
-        require_non_negative(
-            &k("leakage"),
-            self.leakage_coefficient,
-            "m³/s/Pa",
-        )?;
+        require_non_negative(&k("leakage"), self.leakage_coefficient, "m³/s/Pa")?;
         require_positive(&k("load_cell_gain"), self.load_cell_gain, "V/N")?;
         require_finite(&k("position_gain"), self.position_gain, "V/m")?;
         require_finite(&k("position_filter_gain"), self.position_filter_gain, "")?;

@@ -1,0 +1,242 @@
+//! `suspension force-loop`: the force loop of the hydraulic actuator linearised at null
+//! (spec 03 section 3.6): flow gain, hydraulic stiffness, the equivalent series damper
+//! c_eq against the body's critical damping (the lock-up diagnosis), the force bandwidth,
+//! and the gain increase that brings c_eq to a chosen fraction of critical damping.
+//!
+//! Every number comes from `suspension::hydraulic::force_loop_diagnosis`; this module
+//! formats.
+
+use serde_json::{json, Value};
+use suspension::analysis::actuator::desired_force;
+use suspension::analysis::Controller;
+use suspension::hydraulic::{force_loop_diagnosis, ForceLoopDiagnosis};
+
+use crate::analysis_io::{analysis_error, design_report, hydraulic_error, parse_controller, table};
+use crate::cli::ForceLoopArgs;
+use crate::config::Config;
+use crate::config_cmd::load;
+use crate::error::CliError;
+use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+
+/// The thesis's gain increase (section 5.4): Csp·Kf from 3e−9 to 150e−9.
+pub const THESIS_GAIN_FACTOR: f64 = 50.0;
+
+/// What `force-loop` computes.
+struct Diagnosis {
+    controller: Controller,
+    loop_: ForceLoopDiagnosis,
+    /// Csp·Kf of the configuration (m³/(s·V·√Pa)).
+    servo_gain: f64,
+    fraction: f64,
+    gain_factor: f64,
+    damping_at_thesis_factor: f64,
+}
+
+/// Run `suspension force-loop` and return the text to print.
+pub fn run(args: &ForceLoopArgs) -> Result<String, CliError> {
+    let config = load(&args.config)?;
+    let controller = parse_controller(&args.controller, "--controller", true)?;
+    if !(args.fraction.is_finite() && args.fraction > 0.0) {
+        return Err(CliError::input(format!(
+            "--fraction {} is not accepted: a finite fraction > 0 of the body's critical damping",
+            fmt_shortest(args.fraction)
+        ))
+        .with_hint("for example --fraction 0.1 (c_eq at a tenth of critical damping)"));
+    }
+    let report = design_report(&config)?;
+    let study = config.study();
+    let law = desired_force(controller, study, &report).map_err(|e| analysis_error(&config, &e))?;
+    let gamma = law.loop_factor(&study.vehicle);
+    let loop_ = force_loop_diagnosis(&study.actuator, &study.vehicle, gamma)
+        .map_err(|e| hydraulic_error(&config, &e))?;
+    let gain_factor = loop_
+        .gain_factor_to_reach(args.fraction)
+        .map_err(|e| hydraulic_error(&config, &e))?;
+    let d = Diagnosis {
+        controller,
+        loop_,
+        servo_gain: study.actuator.spool_flow_coefficient * study.actuator.spool_gain,
+        fraction: args.fraction,
+        gain_factor,
+        damping_at_thesis_factor: loop_.equivalent_damping_at_gain_factor(THESIS_GAIN_FACTOR),
+    };
+    Ok(if args.json {
+        json_text(&diagnosis_json(&config, &d))
+    } else {
+        report_text(&config, &d)
+    })
+}
+
+fn diagnosis_json(config: &Config, d: &Diagnosis) -> Value {
+    let l = &d.loop_;
+    let csp = config.study().actuator.spool_flow_coefficient;
+    json!({
+        "controller": d.controller.name(),
+        "loop_factor_gamma": num(l.loop_factor_gamma),
+        "piston_area_m2": num(l.piston_area_m2),
+        "total_volume_m3": num(l.total_volume_m3),
+        "valve_drop_root_sqrt_pa": num(l.valve_drop_root_sqrt_pa),
+        "flow_gain_kq_m2_per_s": num(l.flow_gain_kq),
+        "flow_pressure_coefficient_kce_m3_per_s_per_pa": num(l.flow_pressure_coefficient_kce),
+        "loop_flow_gain_m3_per_s_per_n": num(l.loop_flow_gain_m3_per_s_per_n),
+        "servo_gain_csp_kf_m3_per_s_per_v_per_sqrt_pa": num(d.servo_gain),
+        "hydraulic_stiffness_n_per_m": num(l.hydraulic_stiffness_n_per_m),
+        "hydraulic_natural_frequency_body_hz": num(l.hydraulic_natural_frequency_body_hz),
+        "hydraulic_natural_frequency_axle_hz": num(l.hydraulic_natural_frequency_axle_hz),
+        "hydraulic_natural_frequency_relative_hz": num(l.hydraulic_natural_frequency_relative_hz),
+        "equivalent_damping_n_s_per_m": num(l.equivalent_damping_n_s_per_m),
+        "body_critical_damping_n_s_per_m": num(l.body_critical_damping_n_s_per_m),
+        "damping_ratio_to_critical": num(l.damping_ratio_to_critical),
+        "force_bandwidth_hz": num(l.force_bandwidth_hz),
+        "force_time_constant_s": num(l.force_time_constant_s),
+        "fraction_of_critical": num(d.fraction),
+        "gain_factor": num(d.gain_factor),
+        "required_servo_gain_csp_kf_m3_per_s_per_v_per_sqrt_pa": num(d.gain_factor * d.servo_gain),
+        "required_flow_coefficient_m3_per_s_per_m_per_sqrt_pa": num(d.gain_factor * csp),
+        "thesis_gain_factor": num(THESIS_GAIN_FACTOR),
+        "equivalent_damping_at_thesis_gain_factor_n_s_per_m": num(d.damping_at_thesis_factor),
+        "damping_ratio_at_thesis_gain_factor": num(
+            d.damping_at_thesis_factor / l.body_critical_damping_n_s_per_m
+        ),
+    })
+}
+
+fn report_text(config: &Config, d: &Diagnosis) -> String {
+    let l = &d.loop_;
+    let study = config.study();
+    let mut out = format!(
+        "Force loop of the hydraulic actuator linearised at null (spec 03 section 3.6, thesis section 5.4; configuration: {}).\n",
+        config.describe_sources()
+    );
+    out.push_str(&format!(
+        "Loop factor γ = 1 − g_a2/M2 + g_a1/M1 = {} (dimensionless), from the acceleration feedback of the {} controller.\n\n",
+        fmt_sig(l.loop_factor_gamma, 5),
+        d.controller.name()
+    ));
+    let row = |quantity: &str, symbol: &str, unit: &str, value: f64| {
+        vec![
+            quantity.to_string(),
+            symbol.to_string(),
+            unit.to_string(),
+            fmt_sig(value, 5),
+        ]
+    };
+    let rows = vec![
+        row("piston area (Ay + Az)/2", "A", "m²", l.piston_area_m2),
+        row(
+            "total chamber volume Vy0 + Vz0",
+            "Vt",
+            "m³",
+            l.total_volume_m3,
+        ),
+        row(
+            "root of the edge drop at null, sqrt((Ps − Pe)/2)",
+            "d",
+            "√Pa",
+            l.valve_drop_root_sqrt_pa,
+        ),
+        row("servo gain Csp·Kf", "Csp·Kf", "m³/(s·V·√Pa)", d.servo_gain),
+        row("flow gain at null Csp·d", "Kq", "m²/s", l.flow_gain_kq),
+        row(
+            "flow–pressure coefficient (leakage)",
+            "Kce",
+            "m³/s/Pa",
+            l.flow_pressure_coefficient_kce,
+        ),
+        row(
+            "force-loop flow gain Kq·Kf·Klc",
+            "",
+            "m³/s/N",
+            l.loop_flow_gain_m3_per_s_per_n,
+        ),
+        row(
+            "hydraulic stiffness β (Ay²/Vy0 + Az²/Vz0)",
+            "k_h",
+            "N/m",
+            l.hydraulic_stiffness_n_per_m,
+        ),
+        row(
+            "hydraulic frequency with the body, sqrt(k_h/M2)/2π",
+            "",
+            "Hz",
+            l.hydraulic_natural_frequency_body_hz,
+        ),
+        row(
+            "hydraulic frequency with the axle, sqrt(k_h/M1)/2π",
+            "",
+            "Hz",
+            l.hydraulic_natural_frequency_axle_hz,
+        ),
+        row(
+            "relative hydraulic mode, sqrt(k_h (1/M1 + 1/M2))/2π",
+            "",
+            "Hz",
+            l.hydraulic_natural_frequency_relative_hz,
+        ),
+        row(
+            "equivalent series damping A²/(Kce + γ A Kq Kf Klc)",
+            "c_eq",
+            "N·s/m",
+            l.equivalent_damping_n_s_per_m,
+        ),
+        row(
+            "body critical damping 2 sqrt(ks M2)",
+            "c_crit",
+            "N·s/m",
+            l.body_critical_damping_n_s_per_m,
+        ),
+        row(
+            "c_eq / c_crit",
+            "",
+            "dimensionless",
+            l.damping_ratio_to_critical,
+        ),
+        row(
+            "force bandwidth, load blocked, k_h/c_eq/2π",
+            "f_F",
+            "Hz",
+            l.force_bandwidth_hz,
+        ),
+        row(
+            "force time constant, load blocked, c_eq/k_h",
+            "τ_F",
+            "s",
+            l.force_time_constant_s,
+        ),
+    ];
+    let header = vec![vec![
+        "quantity".to_string(),
+        "symbol".into(),
+        "unit".into(),
+        "value".into(),
+    ]];
+    out.push_str(&table(&header, &rows, &[0, 1, 2], "  "));
+    let ratio = l.damping_ratio_to_critical;
+    let verdict = if ratio >= 0.5 {
+        "comparable to it, so the actuator acts as a stiff damper that locks the axle to the body (the thesis's lock-up, Figure 5.2)"
+    } else if ratio >= 0.1 {
+        "a large part of it: the lock-up is only partly cured"
+    } else {
+        "small against it: no lock-up"
+    };
+    out.push_str(&format!(
+        "\nc_eq = {} × the body's critical damping: {verdict}.\n",
+        fmt_sig(ratio, 3)
+    ));
+    out.push_str(&format!(
+        "To bring c_eq to {} of critical ({} N·s/m), multiply the loop gain Csp·Kf by {}: Csp·Kf = {} (e.g. hydraulic.flow_coefficient = {} at hydraulic.spool_gain = {}).\n",
+        fmt_shortest(d.fraction),
+        fmt_sig(d.fraction * l.body_critical_damping_n_s_per_m, 4),
+        fmt_sig(d.gain_factor, 4),
+        fmt_sig(d.gain_factor * d.servo_gain, 3),
+        fmt_sig(d.gain_factor * study.actuator.spool_flow_coefficient, 3),
+        fmt_shortest(study.actuator.spool_gain)
+    ));
+    out.push_str(&format!(
+        "The thesis's {}-fold increase (Csp·Kf from 3e-9 to 150e-9 on the rig) gives c_eq = {} N·s/m, {} of critical.\n",
+        fmt_shortest(THESIS_GAIN_FACTOR),
+        fmt_sig(d.damping_at_thesis_factor, 4),
+        fmt_sig(d.damping_at_thesis_factor / l.body_critical_damping_n_s_per_m, 3)
+    ));
+    out
+}

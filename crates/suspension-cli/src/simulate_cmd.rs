@@ -1,0 +1,824 @@
+//! `suspension simulate`: one run of a controller through the hydraulic actuator model
+//! (`suspension::analysis::hydraulic_runs::simulate_hydraulic`) or through an ideal
+//! actuator (the exact linear loop of `suspension::analysis::time`), as a summary, CSV,
+//! JSON or an SVG plot.
+//!
+//! The input forms (`--input`) and the run functions are shared with `sweep`. Every number
+//! comes from the library; this module parses, chooses and formats.
+
+use serde_json::{json, Map, Value};
+use suspension::analysis::actuator::desired_force;
+use suspension::analysis::hydraulic_runs::{
+    simulate_hydraulic, HydraulicSeries, IntegratorKind, IntegratorPlan, RunInput, RunSettings,
+};
+use suspension::analysis::time::{step_metrics, time_response, Interpolation, RoadInput};
+use suspension::analysis::{linear_closed_loop, Controller, LinearClosedLoop, Output};
+use suspension::hydraulic::HydraulicModel;
+use suspension::lqr::DesignReport;
+use suspension::nalgebra::RowDVector;
+use suspension::ode::IntegrationStatistics;
+use suspension::road::{synthesize, IsoRoad, RoadClass, SynthesisMethod, SynthesisSettings};
+
+use crate::analysis_io::{
+    analysis_error, csv_number, design_report, is_stdout, parse_controller, reject_integrator_args,
+    require_positive, road_error, run_settings, table, warn, write_file,
+};
+use crate::cli::{ActuatorArg, SimulateArgs};
+use crate::config::Config;
+use crate::config_cmd::load;
+use crate::error::CliError;
+use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::plots;
+
+/// The accepted `--input` forms, for messages.
+pub const INPUT_FORMS: &str =
+    "step:thesis, step:M (a road step of M m), sine:HZ, road:CLASS:SPEED (ISO 8608 class A–H, m/s)";
+
+/// What drives a run (`--input`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InputForm {
+    /// The thesis's step test: the axle held 10.6 mm up and released on a flat road.
+    ThesisStep,
+    /// A road step of this height (m) at t = 0.
+    RoadStep(f64),
+    /// The road x0 = X0 sin(2π f t) of this frequency (Hz), X0 = road.amplitude.
+    Sine(f64),
+    /// A seeded ISO 8608 road of this class at this speed (m/s).
+    Road(RoadClass, f64),
+}
+
+fn input_error(text: &str, why: &str) -> CliError {
+    CliError::input(format!("--input {text}: {why}")).with_hint(format!(
+        "the forms are {INPUT_FORMS}; e.g. --input step:thesis or --input sine:3.3"
+    ))
+}
+
+/// Parse `--input`.
+pub fn parse_input(text: &str) -> Result<InputForm, CliError> {
+    let t = text.trim();
+    let parts: Vec<&str> = t.split(':').map(str::trim).collect();
+    let number = |s: &str| crate::config::parse_number(s).filter(|v| v.is_finite());
+    match parts.as_slice() {
+        [kind, value] if kind.eq_ignore_ascii_case("step") => {
+            if value.eq_ignore_ascii_case("thesis") {
+                return Ok(InputForm::ThesisStep);
+            }
+            match number(value) {
+                Some(h) if h != 0.0 => Ok(InputForm::RoadStep(h)),
+                Some(_) => Err(input_error(t, "a road step of 0 m does nothing")),
+                None => Err(input_error(
+                    t,
+                    &format!("'{value}' is neither `thesis` nor a step height in m"),
+                )),
+            }
+        }
+        [kind, value] if kind.eq_ignore_ascii_case("sine") => match number(value) {
+            Some(f) if f > 0.0 => Ok(InputForm::Sine(f)),
+            _ => Err(input_error(
+                t,
+                &format!("'{value}' is not a frequency in Hz > 0"),
+            )),
+        },
+        [kind, class, speed] if kind.eq_ignore_ascii_case("road") => {
+            let class: RoadClass = class.parse().map_err(|e| road_error(&e))?;
+            match number(speed) {
+                Some(v) if v > 0.0 => Ok(InputForm::Road(class, v)),
+                _ => Err(input_error(
+                    t,
+                    &format!("'{speed}' is not a speed in m/s > 0"),
+                )),
+            }
+        }
+        _ => Err(input_error(t, "unknown form")),
+    }
+}
+
+impl InputForm {
+    /// The default length of a run (s): 3 s for a step, 5 periods for a sine, 10 s for a
+    /// road.
+    pub fn default_duration_s(self) -> f64 {
+        match self {
+            InputForm::ThesisStep | InputForm::RoadStep(_) => 3.0,
+            InputForm::Sine(f) => 5.0 / f,
+            InputForm::Road(..) => 10.0,
+        }
+    }
+
+    /// The input in a few words, for plot titles.
+    pub fn short(self) -> String {
+        match self {
+            InputForm::ThesisStep => "thesis step test (axle released from 10.6 mm)".to_string(),
+            InputForm::RoadStep(h) => format!("{} m road step", fmt_shortest(h)),
+            InputForm::Sine(f) => format!("{} Hz sine road", fmt_shortest(f)),
+            InputForm::Road(class, v) => {
+                format!(
+                    "ISO class {} road at {} m/s",
+                    class.letter(),
+                    fmt_shortest(v)
+                )
+            }
+        }
+    }
+
+    /// The input in words.
+    pub fn describe(self, config: &Config) -> String {
+        match self {
+            InputForm::ThesisStep => format!(
+                "the thesis's step test: the axle held {} m up and released at t = 0 on a flat road",
+                fmt_shortest(HydraulicModel::THESIS_STEP_AXLE_OFFSET_M)
+            ),
+            InputForm::RoadStep(h) => format!("a {} m road step at t = 0, from rest", fmt_shortest(h)),
+            InputForm::Sine(f) => format!(
+                "the road x0 = {} m · sin(2π · {} Hz · t) (road.amplitude)",
+                fmt_shortest(config.study().road.amplitude),
+                fmt_shortest(f)
+            ),
+            InputForm::Road(class, v) => format!(
+                "a seeded ISO 8608 class {} road at {} m/s (sum of sinusoids)",
+                class.letter(),
+                fmt_shortest(v)
+            ),
+        }
+    }
+}
+
+/// A time run's input, duration and sampling.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSpec {
+    /// The input.
+    pub form: InputForm,
+    /// The thesis step with the position filter pre-loaded.
+    pub balanced: bool,
+    /// Length (s).
+    pub duration_s: f64,
+    /// Sample interval (s).
+    pub output_step_s: f64,
+    /// Seed of a road profile.
+    pub seed: u64,
+}
+
+impl RunSpec {
+    /// Check the arguments of a time run.
+    pub fn new(
+        input: &str,
+        balanced: bool,
+        duration: Option<f64>,
+        output_step: f64,
+        seed: u64,
+    ) -> Result<Self, CliError> {
+        let form = parse_input(input)?;
+        if balanced && form != InputForm::ThesisStep {
+            return Err(CliError::input(
+                "--balanced applies to the thesis's step test only (--input step:thesis)",
+            )
+            .with_hint("leave --balanced out, or give --input step:thesis"));
+        }
+        let duration_s = duration.unwrap_or_else(|| form.default_duration_s());
+        require_positive("--duration", duration_s, "s")?;
+        require_positive("--output-step", output_step, "s")?;
+        if output_step > duration_s {
+            return Err(CliError::input(format!(
+                "--output-step {} s is longer than the run ({} s)",
+                fmt_shortest(output_step),
+                fmt_shortest(duration_s)
+            ))
+            .with_hint("give a shorter --output-step or a longer --duration"));
+        }
+        Ok(Self {
+            form,
+            balanced,
+            duration_s,
+            output_step_s: output_step,
+            seed,
+        })
+    }
+
+    /// The input as a JSON object.
+    pub fn input_json(&self, config: &Config) -> Value {
+        match self.form {
+            InputForm::ThesisStep => json!({
+                "kind": "thesis-step",
+                "axle_offset_m": HydraulicModel::THESIS_STEP_AXLE_OFFSET_M,
+                "balanced": self.balanced,
+            }),
+            InputForm::RoadStep(h) => json!({ "kind": "road-step", "height_m": num(h) }),
+            InputForm::Sine(f) => json!({
+                "kind": "sine",
+                "frequency_hz": num(f),
+                "amplitude_m": num(config.study().road.amplitude),
+            }),
+            InputForm::Road(class, v) => json!({
+                "kind": "road",
+                "class": class.letter().to_string(),
+                "speed_m_per_s": num(v),
+                "seed": self.seed,
+            }),
+        }
+    }
+
+    /// The library's run input (a road profile is synthesised here, by the library).
+    pub fn run_input(&self, config: &Config) -> Result<RunInput, CliError> {
+        Ok(match self.form {
+            InputForm::ThesisStep => RunInput::ThesisStep {
+                axle_offset_m: HydraulicModel::THESIS_STEP_AXLE_OFFSET_M,
+                balanced: self.balanced,
+            },
+            InputForm::RoadStep(h) => RunInput::RoadStep { height_m: h },
+            InputForm::Sine(f) => RunInput::Sine {
+                frequency_hz: f,
+                amplitude_m: config.study().road.amplitude,
+            },
+            InputForm::Road(class, speed) => {
+                let settings = SynthesisSettings {
+                    speed_m_per_s: speed,
+                    duration_s: self.duration_s,
+                    time_step_s: self.output_step_s,
+                    seed: self.seed,
+                };
+                let series = synthesize(
+                    &IsoRoad::from_class(class),
+                    &SynthesisMethod::sines(),
+                    &settings,
+                )
+                .map_err(|e| road_error(&e))?;
+                RunInput::Road {
+                    time_step_s: self.output_step_s,
+                    displacement_m: series.displacement_m,
+                }
+            }
+        })
+    }
+}
+
+/// Peaks and times of a run (what the actuator does not have is `None`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// max |x2| (m).
+    pub peak_body_m: f64,
+    /// max |x1| (m).
+    pub peak_axle_m: f64,
+    /// max |F| (N).
+    pub peak_force_n: f64,
+    /// max |Xsp| (m).
+    pub peak_spool_m: Option<f64>,
+    /// Time with the spool command clamped (s).
+    pub time_at_spool_limit_s: Option<f64>,
+    /// The body's 2 % settling time (s); `None` when it ends outside the band.
+    pub body_settling_time_s: Option<f64>,
+    /// Largest chamber pressure (Pa).
+    pub max_pressure_pa: Option<f64>,
+    /// Smallest chamber pressure (Pa).
+    pub min_pressure_pa: Option<f64>,
+    /// Integrator work.
+    pub statistics: Option<IntegrationStatistics>,
+}
+
+/// One run, ideal or hydraulic.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimRun {
+    /// The actuator.
+    pub actuator: ActuatorArg,
+    /// The controller.
+    pub controller: Controller,
+    /// Sample times (s).
+    pub time_s: Vec<f64>,
+    /// Named columns (with their unit), one value per sample, in CSV order.
+    pub columns: Vec<(&'static str, Vec<f64>)>,
+    /// Peaks and times.
+    pub summary: Summary,
+    /// The integrator of a hydraulic run.
+    pub plan: Option<IntegratorPlan>,
+}
+
+impl SimRun {
+    /// The column `name`, if present.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+}
+
+/// Run `controller` through the hydraulic actuator.
+pub fn hydraulic_run(
+    config: &Config,
+    report: &DesignReport,
+    controller: Controller,
+    spec: &RunSpec,
+    settings: &RunSettings,
+) -> Result<SimRun, CliError> {
+    let error = |e| analysis_error(config, &e);
+    let law = desired_force(controller, config.study(), report).map_err(error)?;
+    let input = spec.run_input(config)?;
+    let series: HydraulicSeries = simulate_hydraulic(
+        config.study(),
+        law,
+        &input,
+        spec.duration_s,
+        spec.output_step_s,
+        settings,
+    )
+    .map_err(error)?;
+    let s = &series.summary;
+    let summary = Summary {
+        peak_body_m: s.peak_body_m,
+        peak_axle_m: s.peak_axle_m,
+        peak_force_n: s.peak_force_n,
+        peak_spool_m: Some(s.peak_spool_m),
+        time_at_spool_limit_s: Some(s.time_at_spool_limit_s),
+        body_settling_time_s: s.body_settling_time_s,
+        max_pressure_pa: Some(s.max_pressure_pa),
+        min_pressure_pa: Some(s.min_pressure_pa),
+        statistics: Some(s.statistics),
+    };
+    Ok(SimRun {
+        actuator: ActuatorArg::Hydraulic,
+        controller,
+        time_s: series.time_s,
+        columns: series.columns,
+        summary,
+        plan: Some(series.plan),
+    })
+}
+
+/// The outputs of an ideal run, with their CSV columns, in CSV order around the
+/// velocities.
+const IDEAL_OUTPUTS: [(Output, &str); 6] = [
+    (Output::AxleDisplacement, "axle_m"),
+    (Output::BodyDisplacement, "body_m"),
+    (Output::ActuatorForce, "force_n"),
+    (Output::BodyAcceleration, "body_acceleration_m_per_s2"),
+    (Output::SuspensionTravel, "travel_m"),
+    (Output::TyreDeflection, "tyre_m"),
+];
+
+/// The loop `closed_loop` with its force read-out replaced by state `index` (and no
+/// passive spring or damper), so that its `ActuatorForce` output is that state. The
+/// dynamics (A, g) are untouched, so the response is the loop's own state, exactly.
+/// (`analysis::Output` has no absolute velocities; this reads x3 = z[2] and x4 = z[3].)
+fn state_readout(closed_loop: &LinearClosedLoop, index: usize) -> LinearClosedLoop {
+    let mut probe = closed_loop.clone();
+    let mut k = RowDVector::zeros(probe.order());
+    k[index] = 1.0;
+    probe.force_gain = k;
+    probe.passive_spring_stiffness = 0.0;
+    probe.passive_damping = 0.0;
+    probe
+}
+
+/// Run `controller` through an ideal actuator: the linear loop, exactly.
+pub fn ideal_run(
+    config: &Config,
+    report: &DesignReport,
+    controller: Controller,
+    spec: &RunSpec,
+) -> Result<SimRun, CliError> {
+    let error = |e| analysis_error(config, &e);
+    let closed_loop = linear_closed_loop(controller, config.study(), report).map_err(error)?;
+    let input = spec.run_input(config)?;
+    let mut initial = None;
+    let road = match &input {
+        RunInput::ThesisStep { axle_offset_m, .. } => {
+            // z = [x1 − x0, x2 − x0, x3, x4, ..] with the axle up, the body at rest.
+            let mut z = vec![0.0; closed_loop.order()];
+            z[0] = *axle_offset_m;
+            initial = Some(z);
+            RoadInput::Flat
+        }
+        RunInput::RoadStep { height_m } => RoadInput::Step {
+            amplitude_m: *height_m,
+        },
+        RunInput::Sine {
+            frequency_hz,
+            amplitude_m,
+        } => RoadInput::Sine {
+            amplitude_m: *amplitude_m,
+            frequency_hz: *frequency_hz,
+        },
+        RunInput::Road { displacement_m, .. } => RoadInput::Sampled {
+            displacement_m,
+            interpolation: Interpolation::Linear,
+        },
+    };
+    let outputs: Vec<Output> = IDEAL_OUTPUTS.iter().map(|(o, _)| *o).collect();
+    let respond = |l: &LinearClosedLoop, outputs: &[Output]| {
+        time_response(
+            l,
+            &road,
+            spec.output_step_s,
+            spec.duration_s,
+            initial.as_deref(),
+            outputs,
+        )
+        .map_err(error)
+    };
+    let response = respond(&closed_loop, &outputs)?;
+    let velocity = |index: usize| -> Result<Vec<f64>, CliError> {
+        let r = respond(
+            &state_readout(&closed_loop, index),
+            &[Output::ActuatorForce],
+        )?;
+        Ok(r.values.into_iter().next().unwrap_or_default())
+    };
+    let axle_velocity = velocity(2)?;
+    let body_velocity = velocity(3)?;
+    let of = |o: Output| response.of(o).map(<[f64]>::to_vec).unwrap_or_default();
+    let mut columns: Vec<(&'static str, Vec<f64>)> = vec![("road_m", response.road_m.clone())];
+    columns.push(("axle_m", of(Output::AxleDisplacement)));
+    columns.push(("body_m", of(Output::BodyDisplacement)));
+    columns.push(("axle_velocity_m_per_s", axle_velocity));
+    columns.push(("body_velocity_m_per_s", body_velocity));
+    for (o, name) in &IDEAL_OUTPUTS[2..] {
+        columns.push((name, of(*o)));
+    }
+    // The final value the step characteristics measure settling against.
+    let final_height = match spec.form {
+        InputForm::RoadStep(h) => h,
+        _ => 0.0,
+    };
+    let metrics = step_metrics(&response, final_height);
+    let metric = |o: Output| metrics.iter().find(|m| m.output == o);
+    let peak = |o: Output| metric(o).map_or(f64::NAN, |m| m.peak_value.abs());
+    let summary = Summary {
+        peak_body_m: peak(Output::BodyDisplacement),
+        peak_axle_m: peak(Output::AxleDisplacement),
+        peak_force_n: peak(Output::ActuatorForce),
+        peak_spool_m: None,
+        time_at_spool_limit_s: None,
+        body_settling_time_s: metric(Output::BodyDisplacement).and_then(|m| m.settling_time_s),
+        max_pressure_pa: None,
+        min_pressure_pa: None,
+        statistics: None,
+    };
+    Ok(SimRun {
+        actuator: ActuatorArg::Ideal,
+        controller,
+        time_s: response.time_s,
+        columns,
+        summary,
+        plan: None,
+    })
+}
+
+/// Run `suspension simulate` and return the text to print.
+pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
+    let config = load(&args.config)?;
+    let hydraulic = args.actuator == ActuatorArg::Hydraulic;
+    let controller = parse_controller(&args.controller, "--controller", hydraulic)?;
+    let spec = RunSpec::new(
+        &args.input,
+        args.balanced,
+        args.duration,
+        args.output_step,
+        args.seed,
+    )?;
+    if !hydraulic && spec.balanced {
+        return Err(CliError::input(
+            "--balanced pre-loads the hydraulic actuator's position filter: it does not apply to --actuator ideal",
+        )
+        .with_hint("leave --balanced out, or give --actuator hydraulic"));
+    }
+    let settings = if hydraulic {
+        Some(run_settings(&args.integrator)?)
+    } else {
+        reject_integrator_args(
+            &args.integrator,
+            "the ideal actuator's run is exact (no integrator)",
+        )?;
+        None
+    };
+    let report = design_report(&config)?;
+    let sim = match &settings {
+        Some(settings) => hydraulic_run(&config, &report, controller, &spec, settings)?,
+        None => ideal_run(&config, &report, controller, &spec)?,
+    };
+    if let Some(warning) = sim.plan.as_ref().and_then(|p| p.warning.as_deref()) {
+        warn(warning);
+    }
+
+    let mut notes = Vec::new();
+    if let Some(path) = &args.plot {
+        let title = format!(
+            "{}, {} actuator: {}",
+            controller.name(),
+            sim.actuator.name(),
+            spec.form.short()
+        );
+        let svg = plots::simulate_svg(&sim, &title, config.study().actuator.spool_limit)?;
+        write_file(path, &svg, "plot")?;
+        notes.push(format!("Plot written to {}.", path.display()));
+    }
+    if let Some(destination) = &args.csv {
+        let text = csv_text(&sim);
+        if is_stdout(destination) {
+            return Ok(text);
+        }
+        write_file(std::path::Path::new(destination), &text, "CSV")?;
+        notes.push(format!(
+            "CSV written to {destination} ({} rows).",
+            sim.time_s.len()
+        ));
+    }
+    if args.json {
+        return Ok(json_text(&run_json(
+            &config,
+            &sim,
+            &spec,
+            settings.as_ref(),
+        )));
+    }
+    let hint = args.csv.is_none() && args.plot.is_none();
+    let mut out = report_text(&config, &sim, &spec, settings.as_ref(), hint);
+    for note in notes {
+        out.push_str(&note);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+// --------------------------------------------------------------------------------- CSV
+
+/// The time series: `time_s`, then every column.
+pub fn csv_text(sim: &SimRun) -> String {
+    let mut header = vec!["time_s"];
+    header.extend(sim.columns.iter().map(|(n, _)| *n));
+    let mut out = header.join(",");
+    out.push('\n');
+    for (k, t) in sim.time_s.iter().enumerate() {
+        let mut row = Vec::with_capacity(header.len());
+        row.push(fmt_shortest(*t));
+        for (_, values) in &sim.columns {
+            row.push(csv_number(values.get(k).copied()));
+        }
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+// -------------------------------------------------------------------------------- JSON
+
+fn opt(v: Option<f64>) -> Value {
+    v.map_or(Value::Null, num)
+}
+
+/// The integrator of a run as JSON: the plan of a hydraulic run, `exact` for an ideal one.
+pub fn plan_json(sim: &SimRun, settings: Option<&RunSettings>) -> Value {
+    let Some(plan) = &sim.plan else {
+        return json!({
+            "kind": "exact",
+            "reason": "the ideal actuator's loop is linear: exact discretisation by the matrix exponential",
+        });
+    };
+    let stats = sim.summary.statistics;
+    json!({
+        "kind": plan.kind.name(),
+        "rk4_step_s": opt(plan.rk4_step_s),
+        "rk4_stability_limit_s": opt(plan.rk4_stability_limit_s),
+        "fastest_eigenvalue_per_s": num(plan.fastest_eigenvalue_per_s),
+        "stiffness_ratio": opt(plan.stiffness_ratio),
+        "relative_tolerance": match plan.kind {
+            IntegratorKind::Rk4 => Value::Null,
+            _ => settings.map_or(Value::Null, |s| num(s.relative_tolerance)),
+        },
+        "reason": plan.reason,
+        "warning": plan.warning,
+        "accepted_steps": stats.map(|s| s.accepted_steps),
+        "rejected_steps": stats.map(|s| s.rejected_steps),
+        "function_evaluations": stats.map(|s| s.function_evaluations),
+    })
+}
+
+/// The summary of a run as JSON.
+pub fn summary_json(s: &Summary) -> Value {
+    json!({
+        "peak_body_m": num(s.peak_body_m),
+        "peak_axle_m": num(s.peak_axle_m),
+        "peak_force_n": num(s.peak_force_n),
+        "peak_spool_m": opt(s.peak_spool_m),
+        "time_at_spool_limit_s": opt(s.time_at_spool_limit_s),
+        "body_settling_time_s": opt(s.body_settling_time_s),
+        "max_pressure_pa": opt(s.max_pressure_pa),
+        "min_pressure_pa": opt(s.min_pressure_pa),
+    })
+}
+
+fn run_json(
+    config: &Config,
+    sim: &SimRun,
+    spec: &RunSpec,
+    settings: Option<&RunSettings>,
+) -> Value {
+    let mut series = Map::new();
+    series.insert(
+        "time_s".into(),
+        Value::Array(sim.time_s.iter().map(|t| num(*t)).collect()),
+    );
+    for (name, values) in &sim.columns {
+        series.insert(
+            (*name).into(),
+            Value::Array(values.iter().map(|v| num(*v)).collect()),
+        );
+    }
+    json!({
+        "actuator": sim.actuator.name(),
+        "controller": sim.controller.name(),
+        "input": spec.input_json(config),
+        "duration_s": num(sim.time_s.last().copied().unwrap_or(0.0)),
+        "output_step_s": num(spec.output_step_s),
+        "samples": sim.time_s.len(),
+        "integrator": plan_json(sim, settings),
+        "summary": summary_json(&sim.summary),
+        "series": Value::Object(series),
+    })
+}
+
+// -------------------------------------------------------------------------------- text
+
+/// The integrator in words: kind, reason, limit, eigenvalue, work.
+pub fn plan_text(sim: &SimRun, settings: Option<&RunSettings>) -> String {
+    let Some(plan) = &sim.plan else {
+        return "Exact: the ideal actuator's loop is linear (discretisation by the matrix exponential).\n"
+            .to_string();
+    };
+    let name = match plan.kind {
+        IntegratorKind::Rk4 => format!(
+            "fixed-step RK4, step {} s",
+            plan.rk4_step_s.map_or("—".into(), |h| fmt_sig(h, 4))
+        ),
+        IntegratorKind::Adaptive => "adaptive Dormand–Prince 5(4)".to_string(),
+        IntegratorKind::Stiff => "stiff RODAS4 with the analytic Jacobian".to_string(),
+    };
+    let tolerance = match (plan.kind, settings) {
+        (IntegratorKind::Rk4, _) | (_, None) => String::new(),
+        (_, Some(s)) => format!(
+            ", relative tolerance {}",
+            fmt_shortest(s.relative_tolerance)
+        ),
+    };
+    let mut out = format!("Integrator: {name}{tolerance} ({}).\n", plan.reason);
+    out.push_str(&format!(
+        "Linearised at the start: RK4 stability limit {} s, fastest eigenvalue |λ| = {} 1/s, stiffness ratio {}.\n",
+        plan.rk4_stability_limit_s.map_or("— (none)".into(), |l| fmt_sig(l, 4)),
+        fmt_sig(plan.fastest_eigenvalue_per_s, 4),
+        plan.stiffness_ratio.map_or("—".into(), |r| fmt_sig(r, 3)),
+    ));
+    if let Some(s) = sim.summary.statistics {
+        out.push_str(&format!(
+            "Work: {} steps accepted, {} rejected, {} evaluations of the model.\n",
+            s.accepted_steps, s.rejected_steps, s.function_evaluations
+        ));
+    }
+    if let Some(w) = &plan.warning {
+        out.push_str(&format!("Warning: {w}.\n"));
+    }
+    out
+}
+
+/// The summary as rows of a table: quantity, unit, value (the settling time only for a
+/// step input, where it has a meaning).
+pub fn summary_rows(s: &Summary, step: bool) -> Vec<Vec<String>> {
+    let cell = |v: Option<f64>| v.map_or("—".to_string(), |x| fmt_sig(x, 5));
+    let mut rows = vec![
+        vec![
+            "peak body displacement |x2|".into(),
+            "m".into(),
+            cell(Some(s.peak_body_m)),
+        ],
+        vec![
+            "peak axle displacement |x1|".into(),
+            "m".into(),
+            cell(Some(s.peak_axle_m)),
+        ],
+        vec![
+            "peak actuator force |F|".into(),
+            "N".into(),
+            cell(Some(s.peak_force_n)),
+        ],
+    ];
+    if s.peak_spool_m.is_some() {
+        rows.push(vec![
+            "peak spool position |Xsp|".into(),
+            "m".into(),
+            cell(s.peak_spool_m),
+        ]);
+        rows.push(vec![
+            "time at the spool limit".into(),
+            "s".into(),
+            cell(s.time_at_spool_limit_s),
+        ]);
+    }
+    if step {
+        rows.push(vec![
+            "body settling time (2 % of peak)".into(),
+            "s".into(),
+            s.body_settling_time_s
+                .map_or("— (not settled)".to_string(), |t| fmt_sig(t, 4)),
+        ]);
+    }
+    if let (Some(lo), Some(hi)) = (s.min_pressure_pa, s.max_pressure_pa) {
+        rows.push(vec![
+            "chamber pressure range".into(),
+            "Pa".into(),
+            format!("{} – {}", fmt_sig(lo, 4), fmt_sig(hi, 4)),
+        ]);
+    }
+    rows
+}
+
+fn report_text(
+    config: &Config,
+    sim: &SimRun,
+    spec: &RunSpec,
+    settings: Option<&RunSettings>,
+    hint: bool,
+) -> String {
+    let actuator = match sim.actuator {
+        ActuatorArg::Hydraulic => "the hydraulic actuator",
+        ActuatorArg::Ideal => "an ideal actuator",
+    };
+    let mut out = format!(
+        "Run of the {} controller through {actuator} (configuration: {}).\n",
+        sim.controller.name(),
+        config.describe_sources()
+    );
+    let balanced = if spec.balanced {
+        ", the position filter pre-loaded (valve error 0 at t = 0)"
+    } else {
+        ""
+    };
+    out.push_str(&format!(
+        "Input: {}{balanced}.\n",
+        spec.form.describe(config)
+    ));
+    out.push_str(&format!(
+        "{} s sampled every {} s ({} samples).\n",
+        fmt_sig(sim.time_s.last().copied().unwrap_or(0.0), 6),
+        fmt_shortest(spec.output_step_s),
+        sim.time_s.len()
+    ));
+    out.push_str(&plan_text(sim, settings));
+    out.push('\n');
+    let header = vec![vec!["quantity".to_string(), "unit".into(), "value".into()]];
+    let step = matches!(spec.form, InputForm::ThesisStep | InputForm::RoadStep(_));
+    out.push_str(&table(
+        &header,
+        &summary_rows(&sim.summary, step),
+        &[0, 1],
+        "  ",
+    ));
+    if hint {
+        out.push_str("\nThe time series: --csv FILE (or --csv -), --json, --plot FILE.svg.\n");
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn input_forms() {
+        assert_eq!(parse_input("step:thesis").unwrap(), InputForm::ThesisStep);
+        assert_eq!(parse_input(" STEP:Thesis ").unwrap(), InputForm::ThesisStep);
+        assert_eq!(parse_input("step:0.01").unwrap(), InputForm::RoadStep(0.01));
+        assert_eq!(
+            parse_input("step:-5e-3").unwrap(),
+            InputForm::RoadStep(-5e-3)
+        );
+        assert_eq!(parse_input("sine:3.3").unwrap(), InputForm::Sine(3.3));
+        assert_eq!(
+            parse_input("road:c:20").unwrap(),
+            InputForm::Road(RoadClass::C, 20.0)
+        );
+        for bad in [
+            "",
+            "step",
+            "step:",
+            "step:0",
+            "step:inf",
+            "sine:0",
+            "sine:-1",
+            "sine:x",
+            "road:C",
+            "road:C:0",
+            "road:Z:20",
+            "ramp:1",
+            "step:1:2",
+        ] {
+            assert!(parse_input(bad).is_err(), "{bad:?}");
+        }
+        assert_eq!(InputForm::Sine(2.0).default_duration_s(), 2.5);
+        assert_eq!(InputForm::ThesisStep.default_duration_s(), 3.0);
+    }
+
+    #[test]
+    fn run_specs() {
+        assert!(RunSpec::new("step:0.01", true, None, 1e-3, 1).is_err());
+        assert!(RunSpec::new("step:thesis", false, Some(0.0), 1e-3, 1).is_err());
+        assert!(RunSpec::new("step:thesis", false, Some(0.1), 0.2, 1).is_err());
+        let spec = RunSpec::new("sine:4", false, None, 1e-3, 1).unwrap();
+        assert_eq!(spec.duration_s, 1.25);
+    }
+}

@@ -1,0 +1,171 @@
+//! `suspension force-loop`: the linearised force loop of the rig against the numbers of
+//! spec 03 section 3.6 and thesis section 5.4, the gain factor, the report, and errors.
+
+mod common;
+
+use common::{assert_close, assert_input_error, json, number, ok, run};
+
+#[test]
+fn the_rig_locks_up() {
+    let v = json(&ok(&["force-loop", "--json"]));
+    assert_eq!(v["controller"], "sub-optimal");
+    // γ = 1 − ka/M2 with ka = −54.08 kg (sub-optimal law), M2 = 72.3 kg.
+    assert_close(number(&v, "/loop_factor_gamma"), 1.748, 1e-3, "γ");
+    assert_close(number(&v, "/piston_area_m2"), 0.285e-3, 1e-12, "A");
+    assert_close(number(&v, "/valve_drop_root_sqrt_pa"), 2217.0, 1e-3, "d");
+    assert_close(
+        number(&v, "/servo_gain_csp_kf_m3_per_s_per_v_per_sqrt_pa"),
+        3e-9,
+        1e-12,
+        "Csp·Kf",
+    );
+    // k_h = 4 β A² / Vt for the symmetric actuator.
+    assert_close(
+        number(&v, "/hydraulic_stiffness_n_per_m"),
+        4.0 * 1.5e9 * 0.285e-3 * 0.285e-3 / 1e-4,
+        1e-12,
+        "k_h",
+    );
+    assert_close(
+        number(&v, "/hydraulic_natural_frequency_body_hz"),
+        41.3,
+        2e-3,
+        "body",
+    );
+    assert_close(
+        number(&v, "/hydraulic_natural_frequency_axle_hz"),
+        101.9,
+        2e-3,
+        "axle",
+    );
+    assert_close(
+        number(&v, "/hydraulic_natural_frequency_relative_hz"),
+        109.9,
+        2e-3,
+        "relative",
+    );
+    // The lock-up: c_eq ≈ 2.45 kN·s/m, 1.09 × the body's critical 2 sqrt(ks M2).
+    assert_close(
+        number(&v, "/equivalent_damping_n_s_per_m"),
+        2451.0,
+        1e-3,
+        "c_eq",
+    );
+    assert_close(
+        number(&v, "/body_critical_damping_n_s_per_m"),
+        2.0 * (17_480.0_f64 * 72.3).sqrt(),
+        1e-12,
+        "c_crit",
+    );
+    assert_close(
+        number(&v, "/damping_ratio_to_critical"),
+        1.09,
+        2e-3,
+        "ratio",
+    );
+    assert!(number(&v, "/force_bandwidth_hz") > 0.0);
+    // The default fraction 0.1 needs about an 11-fold gain.
+    assert_eq!(number(&v, "/fraction_of_critical"), 0.1);
+    let factor = number(&v, "/gain_factor");
+    assert_close(factor, 1.0903 / 0.1, 1e-3, "gain factor");
+    assert_close(
+        number(&v, "/required_servo_gain_csp_kf_m3_per_s_per_v_per_sqrt_pa"),
+        factor * 3e-9,
+        1e-12,
+        "required gain",
+    );
+    // The thesis's 50-fold increase (Csp·Kf 3e-9 → 150e-9): c_eq ≈ 49 N·s/m.
+    assert_close(
+        number(&v, "/equivalent_damping_at_thesis_gain_factor_n_s_per_m"),
+        49.03,
+        1e-3,
+        "c_eq at 50×",
+    );
+    let ratio_at_50 = number(&v, "/damping_ratio_at_thesis_gain_factor");
+    let fraction = format!("{ratio_at_50}");
+    let w = json(&ok(&["force-loop", "--json", "--fraction", &fraction]));
+    assert_close(
+        number(&w, "/gain_factor"),
+        50.0,
+        1e-9,
+        "the thesis's 50-fold",
+    );
+}
+
+#[test]
+fn the_fast_valve_is_the_thesis_s_cure() {
+    let v = json(&ok(&[
+        "force-loop",
+        "--json",
+        "--set",
+        "hydraulic.flow_coefficient=1.5e-3",
+    ]));
+    assert_close(
+        number(&v, "/equivalent_damping_n_s_per_m"),
+        49.03,
+        1e-3,
+        "c_eq",
+    );
+    assert!(number(&v, "/damping_ratio_to_critical") < 0.03);
+}
+
+#[test]
+fn the_report_has_units_and_the_verdict() {
+    let out = ok(&["force-loop"]);
+    for needle in [
+        "γ",
+        "c_eq",
+        "N·s/m",
+        "k_h",
+        "N/m",
+        "Kq",
+        "m²/s",
+        "Hz",
+        "lock-up",
+        "multiply the loop gain Csp·Kf by",
+        "50-fold",
+    ] {
+        assert!(out.contains(needle), "{needle:?} not in:\n{out}");
+    }
+    let five = json(&ok(&[
+        "force-loop",
+        "--json",
+        "--controller",
+        "five-signal",
+    ]));
+    assert_eq!(five["controller"], "five-signal");
+    let passive = json(&ok(&["force-loop", "--json", "--controller", "passive"]));
+    assert_eq!(
+        number(&passive, "/loop_factor_gamma"),
+        1.0,
+        "no acceleration feedback"
+    );
+}
+
+#[test]
+fn bad_inputs_are_input_errors() {
+    assert_input_error(&run(&["force-loop", "--fraction", "0"]), &["--fraction 0"]);
+    assert_input_error(
+        &run(&["force-loop", "--fraction", "nan"]),
+        &["--fraction nan"],
+    );
+    assert_input_error(
+        &run(&["force-loop", "--controller", "semi-active-skyhook"]),
+        &["damper"],
+    );
+    assert_input_error(
+        &run(&["force-loop", "--set", "hydraulic.chamber_volume_z=0"]),
+        &["hydraulic.chamber_volume_z = 0 m³"],
+    );
+    assert_input_error(
+        &run(&["force-loop", "--set", "hydraulic.return_pressure=1e7"]),
+        &[
+            "hydraulic.return_pressure = 1e7 Pa",
+            "hydraulic.supply_pressure",
+        ],
+    );
+    assert_input_error(
+        &run(&["force-loop", "--set", "hydraulic.bulk_modulus=-1"]),
+        &["hydraulic.bulk_modulus = -1 Pa"],
+    );
+}
