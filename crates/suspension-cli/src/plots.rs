@@ -37,6 +37,8 @@ fn magnitude_label(output: Output) -> String {
         Output::TyreLoadRatio => "|tyre load ratio/X0|",
         Output::ActuatorForce => "|F/X0|",
         Output::RelativeVelocity => "|(X4 − X3)/X0|",
+        Output::AxleVelocity => "|X3/X0|",
+        Output::BodyVelocity => "|X4/X0|",
     };
     format!("{ratio} (dB re 1 {})", output.per_road_unit())
 }

@@ -15,7 +15,6 @@ use suspension::analysis::time::{step_metrics, time_response, Interpolation, Roa
 use suspension::analysis::{linear_closed_loop, Controller, LinearClosedLoop, Output};
 use suspension::hydraulic::HydraulicModel;
 use suspension::lqr::DesignReport;
-use suspension::nalgebra::RowDVector;
 use suspension::ode::IntegrationStatistics;
 use suspension::road::{synthesize, IsoRoad, RoadClass, SynthesisMethod, SynthesisSettings};
 
@@ -353,20 +352,6 @@ const IDEAL_OUTPUTS: [(Output, &str); 6] = [
     (Output::TyreDeflection, "tyre_m"),
 ];
 
-/// The loop `closed_loop` with its force read-out replaced by state `index` (and no
-/// passive spring or damper), so that its `ActuatorForce` output is that state. The
-/// dynamics (A, g) are untouched, so the response is the loop's own state, exactly.
-/// (`analysis::Output` has no absolute velocities; this reads x3 = z[2] and x4 = z[3].)
-fn state_readout(closed_loop: &LinearClosedLoop, index: usize) -> LinearClosedLoop {
-    let mut probe = closed_loop.clone();
-    let mut k = RowDVector::zeros(probe.order());
-    k[index] = 1.0;
-    probe.force_gain = k;
-    probe.passive_spring_stiffness = 0.0;
-    probe.passive_damping = 0.0;
-    probe
-}
-
 /// Run `controller` through an ideal actuator: the linear loop, exactly.
 pub fn ideal_run(
     config: &Config,
@@ -414,15 +399,10 @@ pub fn ideal_run(
         .map_err(error)
     };
     let response = respond(&closed_loop, &outputs)?;
-    let velocity = |index: usize| -> Result<Vec<f64>, CliError> {
-        let r = respond(
-            &state_readout(&closed_loop, index),
-            &[Output::ActuatorForce],
-        )?;
-        Ok(r.values.into_iter().next().unwrap_or_default())
-    };
-    let axle_velocity = velocity(2)?;
-    let body_velocity = velocity(3)?;
+    let velocities = respond(&closed_loop, &[Output::AxleVelocity, Output::BodyVelocity])?;
+    let mut v = velocities.values.into_iter();
+    let axle_velocity = v.next().unwrap_or_default();
+    let body_velocity = v.next().unwrap_or_default();
     let of = |o: Output| response.of(o).map(<[f64]>::to_vec).unwrap_or_default();
     let mut columns: Vec<(&'static str, Vec<f64>)> = vec![("road_m", response.road_m.clone())];
     columns.push(("axle_m", of(Output::AxleDisplacement)));

@@ -47,6 +47,10 @@ pub enum Output {
     ActuatorForce,
     /// x4 − x3, the extension rate of the actuator (m/s).
     RelativeVelocity,
+    /// x3, axle velocity (m/s); not in [`Output::ALL`] (the analysis tables).
+    AxleVelocity,
+    /// x4, body velocity (m/s); not in [`Output::ALL`] (the analysis tables).
+    BodyVelocity,
 }
 
 impl Output {
@@ -73,6 +77,8 @@ impl Output {
             Output::TyreLoadRatio => "tyre_load_ratio",
             Output::ActuatorForce => "force",
             Output::RelativeVelocity => "relative_velocity",
+            Output::AxleVelocity => "axle_velocity",
+            Output::BodyVelocity => "body_velocity",
         }
     }
 
@@ -93,6 +99,8 @@ impl Output {
             Output::TyreLoadRatio => "dynamic tyre load / static wheel load",
             Output::ActuatorForce => "actuator force",
             Output::RelativeVelocity => "relative velocity x4 − x3",
+            Output::AxleVelocity => "axle velocity x3",
+            Output::BodyVelocity => "body velocity x4",
         }
     }
 
@@ -106,7 +114,7 @@ impl Output {
             Output::BodyAcceleration => "m/s²",
             Output::TyreLoadRatio => "1",
             Output::ActuatorForce => "N",
-            Output::RelativeVelocity => "m/s",
+            Output::RelativeVelocity | Output::AxleVelocity | Output::BodyVelocity => "m/s",
         }
     }
 
@@ -120,7 +128,7 @@ impl Output {
             Output::BodyAcceleration => "(m/s²)/m",
             Output::TyreLoadRatio => "1/m",
             Output::ActuatorForce => "N/m",
-            Output::RelativeVelocity => "(m/s)/m",
+            Output::RelativeVelocity | Output::AxleVelocity | Output::BodyVelocity => "(m/s)/m",
         }
     }
 }
@@ -235,6 +243,8 @@ impl LinearClosedLoop {
                 0.0,
             ),
             Output::RelativeVelocity => (unit(3) - unit(2), 0.0),
+            Output::AxleVelocity => (unit(2), 0.0),
+            Output::BodyVelocity => (unit(3), 0.0),
         }
     }
 

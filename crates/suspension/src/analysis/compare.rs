@@ -248,6 +248,8 @@ pub fn semi_active_time_response(
             Output::RelativeVelocity => (0..n)
                 .map(|k| r.body_velocity_m_per_s[k] - r.axle_velocity_m_per_s[k])
                 .collect(),
+            Output::AxleVelocity => r.axle_velocity_m_per_s.clone(),
+            Output::BodyVelocity => r.body_velocity_m_per_s.clone(),
         })
         .collect();
     Ok(TimeResponse {
