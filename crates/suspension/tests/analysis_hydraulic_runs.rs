@@ -290,3 +290,82 @@ fn an_rk4_step_beyond_the_stability_limit_is_refused_unless_allowed() {
     assert_eq!(plan.kind, IntegratorKind::Rk4);
     assert!(plan.rk4_stability_limit_s.unwrap() > 1.4e-3);
 }
+
+#[test]
+fn the_other_reading_of_the_valve_saturates_between_2_5_and_4_hz() {
+    // Spec 02 section 2.5, the unresolved tension: the same product Csp·Kf = 3e−9 split
+    // as Kf = 3e−4 m/V, Csp = 1e−5 drives the spool into its 1 mm limit around the
+    // lock-up frequency (the thesis's "limiting over about 2.5–4.0 Hz"), while the literal
+    // split (Kf = 1e−4, Csp = 3e−5) never reaches it (tested above).
+    let mut study = Study::THESIS_RIG;
+    study.actuator.spool_gain = 3e-4;
+    study.actuator.spool_flow_coefficient = 1e-5;
+    let law = sub_optimal(&study);
+    let grid = [1.5, 3.0, 3.4, 6.0];
+    let r = hydraulic_frequency_response(
+        &study,
+        law,
+        &grid,
+        &RunSettings::DEFAULT,
+        &PeriodicOptions::DEFAULT,
+        2,
+        |_, _| {},
+    )
+    .unwrap();
+    let fraction = |f: f64| {
+        r.iter()
+            .find(|p| p.frequency_hz == f)
+            .unwrap()
+            .spool_saturated_fraction
+    };
+    assert!(fraction(3.0) > 0.0 && fraction(3.4) > 0.0, "{r:?}");
+    assert_eq!(fraction(1.5), 0.0);
+    assert_eq!(fraction(6.0), 0.0);
+}
+
+#[test]
+fn mass_conserving_leakage_relieves_lock_up_and_the_thesis_form_creates_fluid() {
+    // Spec 02 section 2.5: with the mass-conserving form a leak of Cp = 1e−10 m³/s/Pa
+    // bypasses the piston and removes the lock-up peak, changing the response by several
+    // dB at 3.3 Hz. The thesis's Figure 5.11 form adds the leak to both chambers' net
+    // flow with the same sign, which does not conserve fluid: the mean chamber pressure
+    // drifts until a chamber falls below 0 Pa absolute (within 10 s here), and the model
+    // reports it instead of returning a periodic answer.
+    use suspension::hydraulic::LeakageForm;
+    let grid = [3.3];
+    let run = |form: LeakageForm, cp: f64, periods: usize| {
+        let mut study = Study::THESIS_RIG;
+        study.actuator.leakage_coefficient = cp;
+        study.hydraulic_options.leakage_form = form;
+        let law = sub_optimal(&study);
+        let options = PeriodicOptions {
+            max_periods: periods,
+            ..PeriodicOptions::DEFAULT
+        };
+        hydraulic_frequency_response(
+            &study,
+            law,
+            &grid,
+            &RunSettings::DEFAULT,
+            &options,
+            1,
+            |_, _| {},
+        )
+    };
+    let none = run(LeakageForm::MassConserving, 0.0, 5000).unwrap()[0].body_db;
+    let conserving = run(LeakageForm::MassConserving, 1e-10, 5000).unwrap()[0].body_db;
+    assert!(
+        none - conserving > 5.0,
+        "mass-conserving: {conserving} vs {none} dB"
+    );
+    let thesis = run(LeakageForm::ThesisFigure511, 1e-10, 200);
+    assert!(
+        matches!(
+            thesis,
+            Err(AnalysisError::Hydraulic(
+                suspension::hydraulic::HydraulicError::NegativePressure { .. }
+            ))
+        ),
+        "{thesis:?}"
+    );
+}

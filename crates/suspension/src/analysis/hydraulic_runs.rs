@@ -762,6 +762,12 @@ fn sine_point(
         if !sample.is_multiple_of(stride) {
             return;
         }
+        if let Err(e) = probe.check_state(t, x) {
+            if failure.is_none() {
+                failure = Some(e.into());
+            }
+            return;
+        }
         match probe.outputs(t, x) {
             Ok(o) => {
                 count += 1;
