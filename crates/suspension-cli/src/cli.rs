@@ -160,7 +160,7 @@ impl ActuatorArg {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum IntegratorArg {
     /// Chosen from the model linearised at the start: stiff when the RK4 stability limit
-    /// is below 0.2 ms, otherwise RK4 at half the limit (adaptive when there is no limit).
+    /// is below 0.2 ms, otherwise RK4 at 0.7 of the limit (adaptive when there is no limit).
     Auto,
     /// Classical fixed-step RK4 (as the thesis), step --step.
     Rk4,
@@ -187,7 +187,7 @@ impl IntegratorArg {
 pub struct IntegratorArgs {
     /// Integrator of the hydraulic model [default: auto]: auto chooses from the model
     /// linearised at the start (stiff RODAS4 when the RK4 stability limit is below 0.2 ms,
-    /// otherwise RK4 at half the limit; adaptive Dormand–Prince when there is no limit).
+    /// otherwise RK4 at 0.7 of the limit; adaptive Dormand–Prince when there is no limit).
     #[arg(long, value_enum, value_name = "KIND")]
     pub integrator: Option<IntegratorArg>,
 
@@ -839,7 +839,7 @@ Inputs (--input):
 Defaults: --duration 3 s for a step, 5 periods for a sine, 10 s for a road; samples every
 --output-step (1 ms). The integrator (--integrator) is chosen from the model linearised at
 the start unless given: stiff (RODAS4 with the analytic Jacobian) when the RK4 stability
-limit is below 0.2 ms (high servo gain), otherwise fixed-step RK4 at half the limit
+limit is below 0.2 ms (high servo gain), otherwise fixed-step RK4 at 0.7 of the limit
 (adaptive Dormand–Prince 5(4) when the linearisation has no limit). --step S is the fixed
 RK4 step (it implies --integrator rk4); a step beyond the limit stops with exit status 2
 naming the limit, unless --force (then a warning). --tolerance is the relative tolerance

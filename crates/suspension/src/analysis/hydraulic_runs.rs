@@ -7,7 +7,7 @@
 //! with the model's analytic Jacobian for the stiff case (high servo gain: an eigenvalue
 //! near −1e5 /s at Csp·Kf = 150e−9). `Auto` linearises the model at the initial state:
 //! when the RK4 stability limit is below [`STIFF_STEP_LIMIT_S`] (fast pressure dynamics)
-//! it takes RODAS4, otherwise RK4 at half the stability limit (Dormand–Prince when the
+//! it takes RODAS4, otherwise RK4 at 0.7 of the stability limit (Dormand–Prince when the
 //! linearisation has no limit, e.g. an unstable one). A requested RK4 step beyond the stability
 //! limit is refused unless allowed: beyond it RK4 does not blow up (the spool clamp keeps
 //! the state bounded), it is simply wrong.
@@ -25,6 +25,10 @@ use crate::params::{ParameterError, Study};
 
 /// Below this RK4 stability limit (s) `Auto` treats the model as stiff.
 pub const STIFF_STEP_LIMIT_S: f64 = 2e-4;
+
+/// The fraction of the linearised RK4 stability limit `Auto` steps at when the model is
+/// not stiff (a margin for the state moving away from the linearisation point).
+pub const AUTO_RK4_FRACTION: f64 = 0.7;
 
 /// The integrator the user asks for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,11 +80,12 @@ pub struct RunSettings {
 }
 
 impl RunSettings {
-    /// Automatic choice, relative tolerance 1e−7 for the adaptive integrators (at the
-    /// rig's gains the responses then agree with rtol 1e−12 runs to ~1e−5 dB).
+    /// Automatic choice, relative tolerance 1e−6 for the adaptive and stiff integrators:
+    /// at Csp·Kf = 150e−9 the RODAS4 sine responses then agree with rtol 1e−12
+    /// Dormand–Prince runs to 4e−6 dB (the periodic tolerance, 1e−4 dB, dominates).
     pub const DEFAULT: Self = Self {
         integrator: IntegratorRequest::Auto,
-        relative_tolerance: 1e-7,
+        relative_tolerance: 1e-6,
         allow_unstable_step: false,
     };
 }
@@ -159,12 +164,13 @@ pub fn plan_integrator(
                 );
             } else if let Some(l) = limit {
                 plan.kind = IntegratorKind::Rk4;
-                plan.rk4_step_s = Some(0.5 * l);
+                plan.rk4_step_s = Some(AUTO_RK4_FRACTION * l);
                 plan.reason = format!(
-                    "not stiff: {}; RK4 at half of it, {:.3e} s (checked against the \
-                     adaptive integrator at rtol 1e−12 to 5e−5 dB on the rig)",
+                    "not stiff: {}; RK4 at {AUTO_RK4_FRACTION} of it, {:.3e} s (on the rig \
+                     the sine responses agree with rtol 1e−12 Dormand–Prince runs to 5e−5 dB \
+                     at 0.5, 0.6 and 0.7 of the limit alike)",
                     describe(limit),
-                    0.5 * l
+                    AUTO_RK4_FRACTION * l
                 );
             } else {
                 plan.kind = IntegratorKind::Adaptive;
