@@ -11,7 +11,7 @@ use suspension::analysis::time::TimeResponse;
 use suspension::analysis::{Controller, Output};
 use suspension_plot::{
     render_figure_svg, render_svg, Axis, Band, Chart, Figure, LineStyle, Marker, Panel, PlotError,
-    Reference, Series, PALETTE,
+    Reference, Series, PALETTE, STYLE_CYCLE,
 };
 
 use crate::error::CliError;
@@ -430,13 +430,15 @@ fn time_axis<'a>(runs: impl IntoIterator<Item = &'a SimRun>) -> Axis {
 /// spool position (with the travel limit) and the two chamber pressures.
 pub fn simulate_svg(run: &SimRun, title: &str, spool_limit_m: f64) -> Result<String, CliError> {
     let mut figure = Figure::new(title, time_axis([run]));
-    // One legend serves every panel: give each signal its own colour, solid.
+    // One legend serves every panel: give each signal its own colour, solid, and once
+    // the palette is used up its own dash pattern too (a hydraulic run has 8 signals).
     let mut next = 0usize;
     let mut series = |label: &str, points: Vec<(f64, f64)>| {
         let color = PALETTE[next % PALETTE.len()];
+        let style = STYLE_CYCLE[(next / PALETTE.len()) % STYLE_CYCLE.len()];
         next += 1;
         Series::new(label, points)
-            .with_style(LineStyle::Solid)
+            .with_style(style)
             .with_color(color)
     };
     let mut displacement = Panel::new("displacements", Axis::linear("displacement (m)"));
