@@ -58,7 +58,7 @@
 //! time costs no extra evaluation of f and needs no shortened step.
 
 use super::{
-    check_initial, check_output_times, check_stop, check_system, first_non_finite,
+    check_initial, check_stop, check_system, drive_dense_outputs, first_non_finite, DenseStepping,
     IntegrationStatistics, OdeError, OdeSystem, Solution, Stepper,
 };
 
@@ -684,28 +684,34 @@ where
 {
     let mut stepper = DormandPrince::new(system.dimension(), *options)?;
     stepper.reset(t0_s, x0)?;
-    check_output_times(t0_s, output_times_s)?;
-    let t_end_s = output_times_s.last().copied().unwrap_or(t0_s);
-    let mut buffer = vec![0.0; x0.len()];
-    let mut next = 0;
-    while next < output_times_s.len() && output_times_s[next] == t0_s {
-        on_output(t0_s, x0);
-        next += 1;
+    drive_dense_outputs(
+        &mut stepper,
+        system,
+        t0_s,
+        x0,
+        output_times_s,
+        options.max_steps,
+        &mut on_output,
+    )
+}
+
+impl<S: OdeSystem + ?Sized> DenseStepping<S> for DormandPrince {
+    fn begin(&mut self, model: &mut S, t_stop_s: f64) -> Result<bool, OdeError> {
+        DormandPrince::begin(self, model, t_stop_s)
     }
-    if stepper.begin(system, t_end_s)? {
-        let mut left = options.max_steps;
-        while stepper.time_s() < t_end_s {
-            stepper.advance(system, t_end_s, &mut left)?;
-            while next < output_times_s.len() && output_times_s[next] <= stepper.time_s() {
-                stepper.dense_output(output_times_s[next], &mut buffer)?;
-                on_output(output_times_s[next], &buffer);
-                next += 1;
-            }
-        }
+    fn advance(&mut self, model: &mut S, t_stop_s: f64, left: &mut usize) -> Result<(), OdeError> {
+        DormandPrince::advance(self, model, t_stop_s, left)
     }
-    Ok(Solution {
-        time_s: stepper.time_s(),
-        state: stepper.state().to_vec(),
-        statistics: stepper.statistics(),
-    })
+    fn current_time_s(&self) -> f64 {
+        self.t_s
+    }
+    fn dense_at(&self, t_s: f64, out: &mut [f64]) -> Result<(), OdeError> {
+        self.dense_output(t_s, out)
+    }
+    fn current_state(&self) -> &[f64] {
+        &self.x
+    }
+    fn work(&self) -> IntegrationStatistics {
+        self.statistics
+    }
 }

@@ -306,6 +306,67 @@ pub(crate) fn check_stop(t_s: f64, t_stop_s: f64) -> Result<(), OdeError> {
 }
 
 /// Check a list of output times: finite, non-decreasing, none before `t0_s`.
+/// A stepper driven one accepted step at a time, with dense output over its last step:
+/// what the `*_at` drivers of the adaptive methods share. `M` is the model the stepper
+/// steps (the system, or a wrapper that supplies a Jacobian).
+pub(crate) trait DenseStepping<M: ?Sized> {
+    /// Checks and the first step before advancing; false when there is nothing to do.
+    fn begin(&mut self, model: &mut M, t_stop_s: f64) -> Result<bool, OdeError>;
+    /// One accepted step towards `t_stop_s`, spending attempts from `left`.
+    fn advance(&mut self, model: &mut M, t_stop_s: f64, left: &mut usize) -> Result<(), OdeError>;
+    /// Current time (s).
+    fn current_time_s(&self) -> f64;
+    /// The solution at `t_s` inside the last step.
+    fn dense_at(&self, t_s: f64, out: &mut [f64]) -> Result<(), OdeError>;
+    /// Current state.
+    fn current_state(&self) -> &[f64];
+    /// Work done.
+    fn work(&self) -> IntegrationStatistics;
+}
+
+/// Report x at each of `output_times_s` through `on_output`, from the dense output of a
+/// stepper already reset to (t0, x0): output times equal to t0 report x0, the steps are
+/// chosen by the error control alone, and `max_steps` bounds the whole call.
+pub(crate) fn drive_dense_outputs<M, St, F>(
+    stepper: &mut St,
+    model: &mut M,
+    t0_s: f64,
+    x0: &[f64],
+    output_times_s: &[f64],
+    max_steps: usize,
+    mut on_output: F,
+) -> Result<Solution, OdeError>
+where
+    M: ?Sized,
+    St: DenseStepping<M>,
+    F: FnMut(f64, &[f64]),
+{
+    check_output_times(t0_s, output_times_s)?;
+    let t_end_s = output_times_s.last().copied().unwrap_or(t0_s);
+    let mut buffer = vec![0.0; x0.len()];
+    let mut next = 0;
+    while next < output_times_s.len() && output_times_s[next] == t0_s {
+        on_output(t0_s, x0);
+        next += 1;
+    }
+    if stepper.begin(model, t_end_s)? {
+        let mut left = max_steps;
+        while stepper.current_time_s() < t_end_s {
+            stepper.advance(model, t_end_s, &mut left)?;
+            while next < output_times_s.len() && output_times_s[next] <= stepper.current_time_s() {
+                stepper.dense_at(output_times_s[next], &mut buffer)?;
+                on_output(output_times_s[next], &buffer);
+                next += 1;
+            }
+        }
+    }
+    Ok(Solution {
+        time_s: stepper.current_time_s(),
+        state: stepper.current_state().to_vec(),
+        statistics: stepper.work(),
+    })
+}
+
 pub(crate) fn check_output_times(t0_s: f64, output_times_s: &[f64]) -> Result<(), OdeError> {
     let mut after = t0_s;
     for (index, &time_s) in output_times_s.iter().enumerate() {

@@ -101,8 +101,8 @@
 //! [`OdeError::NonFiniteState`] (above).
 
 use super::{
-    check_initial, check_output_times, check_stop, check_system, first_non_finite, AdaptiveOptions,
-    IntegrationStatistics, OdeError, OdeSystem, Solution, Stepper,
+    check_initial, check_stop, check_system, drive_dense_outputs, first_non_finite,
+    AdaptiveOptions, DenseStepping, IntegrationStatistics, OdeError, OdeSystem, Solution, Stepper,
 };
 
 /// γ, the diagonal of the method.
@@ -1169,31 +1169,36 @@ where
     let mut stepper = Rodas4::new(system.dimension(), *options)?;
     stepper.reset(t0_s, x0)?;
     check_system(system, x0.len())?;
-    check_output_times(t0_s, output_times_s)?;
-    let t_end_s = output_times_s.last().copied().unwrap_or(t0_s);
-    let mut buffer = vec![0.0; x0.len()];
-    let mut next = 0;
-    while next < output_times_s.len() && output_times_s[next] == t0_s {
-        on_output(t0_s, x0);
-        next += 1;
+    drive_dense_outputs(
+        &mut stepper,
+        &mut Analytic(system),
+        t0_s,
+        x0,
+        output_times_s,
+        options.max_steps,
+        &mut on_output,
+    )
+}
+
+impl<L: Linearisation> DenseStepping<L> for Rodas4 {
+    fn begin(&mut self, model: &mut L, t_stop_s: f64) -> Result<bool, OdeError> {
+        Rodas4::begin(self, model, t_stop_s)
     }
-    let model = &mut Analytic(system);
-    if stepper.begin(model, t_end_s)? {
-        let mut left = options.max_steps;
-        while stepper.time_s() < t_end_s {
-            stepper.advance(model, t_end_s, &mut left)?;
-            while next < output_times_s.len() && output_times_s[next] <= stepper.time_s() {
-                stepper.dense_output(output_times_s[next], &mut buffer)?;
-                on_output(output_times_s[next], &buffer);
-                next += 1;
-            }
-        }
+    fn advance(&mut self, model: &mut L, t_stop_s: f64, left: &mut usize) -> Result<(), OdeError> {
+        Rodas4::advance(self, model, t_stop_s, left)
     }
-    Ok(Solution {
-        time_s: stepper.time_s(),
-        state: stepper.state().to_vec(),
-        statistics: stepper.statistics(),
-    })
+    fn current_time_s(&self) -> f64 {
+        self.t_s
+    }
+    fn dense_at(&self, t_s: f64, out: &mut [f64]) -> Result<(), OdeError> {
+        self.dense_output(t_s, out)
+    }
+    fn current_state(&self) -> &[f64] {
+        &self.x
+    }
+    fn work(&self) -> IntegrationStatistics {
+        self.statistics
+    }
 }
 
 #[cfg(test)]
