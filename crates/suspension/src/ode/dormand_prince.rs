@@ -656,11 +656,7 @@ pub fn integrate_adaptive<S: OdeSystem + ?Sized>(
     let mut stepper = DormandPrince::new(system.dimension(), *options)?;
     stepper.reset(t0_s, x0)?;
     stepper.integrate_to(system, t_end_s)?;
-    Ok(Solution {
-        time_s: stepper.time_s(),
-        state: stepper.state().to_vec(),
-        statistics: stepper.statistics(),
-    })
+    Ok(Solution::of(&stepper))
 }
 
 /// Integrate with the adaptive Dormand–Prince method and report x at each of
@@ -702,16 +698,7 @@ impl<S: OdeSystem + ?Sized> DenseStepping<S> for DormandPrince {
     fn advance(&mut self, model: &mut S, t_stop_s: f64, left: &mut usize) -> Result<(), OdeError> {
         DormandPrince::advance(self, model, t_stop_s, left)
     }
-    fn current_time_s(&self) -> f64 {
-        self.t_s
-    }
     fn dense_at(&self, t_s: f64, out: &mut [f64]) -> Result<(), OdeError> {
         self.dense_output(t_s, out)
-    }
-    fn current_state(&self) -> &[f64] {
-        &self.x
-    }
-    fn work(&self) -> IntegrationStatistics {
-        self.statistics
     }
 }

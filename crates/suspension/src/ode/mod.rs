@@ -115,6 +115,17 @@ pub struct Solution {
     pub statistics: IntegrationStatistics,
 }
 
+impl Solution {
+    /// The current time, state and work of a stepper.
+    pub(crate) fn of<St: Stepper + ?Sized>(stepper: &St) -> Self {
+        Self {
+            time_s: stepper.time_s(),
+            state: stepper.state().to_vec(),
+            statistics: stepper.statistics(),
+        }
+    }
+}
+
 /// Why an integration failed. Every variant carries the offending value (with its unit)
 /// or the time where the failure happened.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -309,19 +320,13 @@ pub(crate) fn check_stop(t_s: f64, t_stop_s: f64) -> Result<(), OdeError> {
 /// A stepper driven one accepted step at a time, with dense output over its last step:
 /// what the `*_at` drivers of the adaptive methods share. `M` is the model the stepper
 /// steps (the system, or a wrapper that supplies a Jacobian).
-pub(crate) trait DenseStepping<M: ?Sized> {
+pub(crate) trait DenseStepping<M: ?Sized>: Stepper {
     /// Checks and the first step before advancing; false when there is nothing to do.
     fn begin(&mut self, model: &mut M, t_stop_s: f64) -> Result<bool, OdeError>;
     /// One accepted step towards `t_stop_s`, spending attempts from `left`.
     fn advance(&mut self, model: &mut M, t_stop_s: f64, left: &mut usize) -> Result<(), OdeError>;
-    /// Current time (s).
-    fn current_time_s(&self) -> f64;
     /// The solution at `t_s` inside the last step.
     fn dense_at(&self, t_s: f64, out: &mut [f64]) -> Result<(), OdeError>;
-    /// Current state.
-    fn current_state(&self) -> &[f64];
-    /// Work done.
-    fn work(&self) -> IntegrationStatistics;
 }
 
 /// Report x at each of `output_times_s` through `on_output`, from the dense output of a
@@ -351,20 +356,16 @@ where
     }
     if stepper.begin(model, t_end_s)? {
         let mut left = max_steps;
-        while stepper.current_time_s() < t_end_s {
+        while stepper.time_s() < t_end_s {
             stepper.advance(model, t_end_s, &mut left)?;
-            while next < output_times_s.len() && output_times_s[next] <= stepper.current_time_s() {
+            while next < output_times_s.len() && output_times_s[next] <= stepper.time_s() {
                 stepper.dense_at(output_times_s[next], &mut buffer)?;
                 on_output(output_times_s[next], &buffer);
                 next += 1;
             }
         }
     }
-    Ok(Solution {
-        time_s: stepper.current_time_s(),
-        state: stepper.current_state().to_vec(),
-        statistics: stepper.work(),
-    })
+    Ok(Solution::of(stepper))
 }
 
 pub(crate) fn check_output_times(t0_s: f64, output_times_s: &[f64]) -> Result<(), OdeError> {

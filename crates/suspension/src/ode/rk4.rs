@@ -284,11 +284,7 @@ pub fn integrate_fixed_step<S: OdeSystem + ?Sized>(
     let mut stepper = FixedStepRk4::new(system.dimension(), step_s)?;
     stepper.reset(t0_s, x0)?;
     stepper.integrate_to(system, t_end_s)?;
-    Ok(Solution {
-        time_s: stepper.time_s(),
-        state: stepper.state().to_vec(),
-        statistics: stepper.statistics(),
-    })
+    Ok(Solution::of(&stepper))
 }
 
 /// Like [`integrate_fixed_step`], reporting the state at each of `output_times_s` (s;
@@ -316,9 +312,5 @@ where
         stepper.integrate_to(system, t_out)?;
         on_output(t_out, stepper.state());
     }
-    Ok(Solution {
-        time_s: stepper.time_s(),
-        state: stepper.state().to_vec(),
-        statistics: stepper.statistics(),
-    })
+    Ok(Solution::of(&stepper))
 }

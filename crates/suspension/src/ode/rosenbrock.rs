@@ -1141,11 +1141,7 @@ pub fn integrate_stiff<S: OdeJacobian + ?Sized>(
     let mut stepper = Rodas4::new(system.dimension(), *options)?;
     stepper.reset(t0_s, x0)?;
     stepper.integrate_to_with_jacobian(system, t_end_s)?;
-    Ok(Solution {
-        time_s: stepper.time_s(),
-        state: stepper.state().to_vec(),
-        statistics: stepper.statistics(),
-    })
+    Ok(Solution::of(&stepper))
 }
 
 /// Integrate with the adaptive RODAS4 method and report x at each of `output_times_s`
@@ -1187,17 +1183,8 @@ impl<L: Linearisation> DenseStepping<L> for Rodas4 {
     fn advance(&mut self, model: &mut L, t_stop_s: f64, left: &mut usize) -> Result<(), OdeError> {
         Rodas4::advance(self, model, t_stop_s, left)
     }
-    fn current_time_s(&self) -> f64 {
-        self.t_s
-    }
     fn dense_at(&self, t_s: f64, out: &mut [f64]) -> Result<(), OdeError> {
         self.dense_output(t_s, out)
-    }
-    fn current_state(&self) -> &[f64] {
-        &self.x
-    }
-    fn work(&self) -> IntegrationStatistics {
-        self.statistics
     }
 }
 
