@@ -175,6 +175,8 @@ pub fn hydraulic_error(config: &Config, e: &HydraulicError) -> CliError {
         HydraulicError::CannotBalance { .. } => CliError::input(e.to_string()).with_hint(
             "--balanced needs a law with the thesis's position feedback (sub-optimal, five-signal) and hydraulic.position_filter_gain ≠ 0",
         ),
+        HydraulicError::NoIntegralState => CliError::input(e.to_string())
+            .with_hint("give --controller frequency-shaped with --input startup:V"),
         HydraulicError::UnboundedFlowSlope { .. } => CliError::input(e.to_string())
             .with_hint("set --set hydraulic.flow_smoothing_pressure=1000 (Pa) or more"),
         HydraulicError::UnstableLinearisation { .. }

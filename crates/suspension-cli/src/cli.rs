@@ -835,8 +835,18 @@ Inputs (--input):
                     thesis's start (zero state, both chambers at initial_chamber_pressure)
   road:CLASS:SPEED  a seeded ISO 8608 road of class A–H at SPEED m/s (sum of sinusoids,
                     the `road` command's default; --seed), sampled every --output-step
+  startup:V         the frequency-shaped law's start-up problem (thesis section 5.2;
+                    hydraulic, frequency-shaped only): the rig at rest, the valve
+                    connected at t = 0 to an integrator whose output Klc·K5·∫(x2 − x1) dt
+                    has drifted to V volts while the valve was disconnected (a 1 mm zero
+                    error integrated for 20 s gives 25 V; the rig's full spool is
+                    Xmax/Kf = 10 V). Remedies: --set hydraulic.integrator_soft_start=T
+                    (the integral gain ramps up over T s, the thesis's own proposal) and
+                    --set hydraulic.integrator_anti_windup=Tt (back-calculation while the
+                    spool command is clamped). The summary's 'peak spool command' is the
+                    drive asked of the valve, before the clamp.
 
-Defaults: --duration 3 s for a step, 5 periods for a sine, 10 s for a road; samples every
+Defaults: --duration 3 s for a step, 5 s for a start-up, 5 periods for a sine, 10 s for a road; samples every
 --output-step (1 ms). The integrator (--integrator) is chosen from the model linearised at
 the start unless given: stiff (RODAS4 with the analytic Jacobian) when the RK4 stability
 limit is below 0.2 ms (high servo gain), otherwise fixed-step RK4 at 0.7 of the limit

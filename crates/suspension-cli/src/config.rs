@@ -684,6 +684,27 @@ pub static KEYS: &[Key] = &[
         hydraulic_options.flow_smoothing_pressure_pa
     ),
     key!(
+        "hydraulic.integrator_soft_start",
+        "s",
+        "T_soft, soft start of the integral term: its gain rises smoothly from 0 at t = 0 to full at T_soft (0 = none)",
+        "thesis section 5.2 (\"a reduced gain on the integral ... at least during system start up\"); 0 in the model",
+        hydraulic_options.integrator_soft_start_s
+    ),
+    key!(
+        "hydraulic.integrator_anti_windup",
+        "s",
+        "T_t, tracking time of back-calculation anti-windup on the integral while the spool command is clamped (0 = none)",
+        "toolkit option (Åström & Hägglund 2006, section 3.5); not in the thesis",
+        hydraulic_options.integrator_anti_windup_s
+    ),
+    key!(
+        "hydraulic.integrator_offset",
+        "m",
+        "δ, offset of the integrator's input (transducer zero error or integrator drift): it integrates x2 − x1 + δ",
+        "thesis section 5.2 (drift of the valve and integrator); 0 in the model",
+        hydraulic_options.integrator_offset_m
+    ),
+    key!(
         "baseline.passive_damping",
         "N·s/m",
         "cs, passive damper between the masses of the linear baselines",

@@ -31,7 +31,7 @@ use crate::plots;
 
 /// The accepted `--input` forms, for messages.
 pub const INPUT_FORMS: &str =
-    "step:thesis, step:M (a road step of M m), sine:HZ, road:CLASS:SPEED (ISO 8608 class A–H, m/s)";
+    "step:thesis, step:M (a road step of M m), sine:HZ, road:CLASS:SPEED (ISO 8608 class A–H, m/s), startup:V (frequency-shaped start-up, integrator at V volts)";
 
 /// What drives a run (`--input`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,6 +44,9 @@ pub enum InputForm {
     Sine(f64),
     /// A seeded ISO 8608 road of this class at this speed (m/s).
     Road(RoadClass, f64),
+    /// The frequency-shaped law's start-up: the valve connected at t = 0 to an integrator
+    /// whose output has drifted to this voltage (V).
+    StartUp(f64),
 }
 
 fn input_error(text: &str, why: &str) -> CliError {
@@ -78,6 +81,13 @@ pub fn parse_input(text: &str) -> Result<InputForm, CliError> {
                 &format!("'{value}' is not a frequency in Hz > 0"),
             )),
         },
+        [kind, value] if kind.eq_ignore_ascii_case("startup") => match number(value) {
+            Some(v) => Ok(InputForm::StartUp(v)),
+            None => Err(input_error(
+                t,
+                &format!("'{value}' is not an integrator output in V"),
+            )),
+        },
         [kind, class, speed] if kind.eq_ignore_ascii_case("road") => {
             let class: RoadClass = class.parse().map_err(|e| road_error(&e))?;
             match number(speed) {
@@ -98,6 +108,7 @@ impl InputForm {
     pub fn default_duration_s(self) -> f64 {
         match self {
             InputForm::ThesisStep | InputForm::RoadStep(_) => 3.0,
+            InputForm::StartUp(_) => 5.0,
             InputForm::Sine(f) => 5.0 / f,
             InputForm::Road(..) => 10.0,
         }
@@ -107,6 +118,7 @@ impl InputForm {
     pub fn short(self) -> String {
         match self {
             InputForm::ThesisStep => "thesis step test (axle released from 10.6 mm)".to_string(),
+            InputForm::StartUp(v) => format!("start-up, integrator at {} V", fmt_shortest(v)),
             InputForm::RoadStep(h) => format!("{} m road step", fmt_shortest(h)),
             InputForm::Sine(f) => format!("{} Hz sine road", fmt_shortest(f)),
             InputForm::Road(class, v) => {
@@ -127,6 +139,10 @@ impl InputForm {
                 fmt_shortest(HydraulicModel::THESIS_STEP_AXLE_OFFSET_M)
             ),
             InputForm::RoadStep(h) => format!("a {} m road step at t = 0, from rest", fmt_shortest(h)),
+            InputForm::StartUp(v) => format!(
+                "the frequency-shaped law's start-up (thesis section 5.2): the rig at rest, the valve connected at t = 0 to an integrator whose output has drifted to {} V",
+                fmt_shortest(v)
+            ),
             InputForm::Sine(f) => format!(
                 "the road x0 = {} m · sin(2π · {} Hz · t) (road.amplitude)",
                 fmt_shortest(config.study().road.amplitude),
@@ -201,6 +217,7 @@ impl RunSpec {
                 "balanced": self.balanced,
             }),
             InputForm::RoadStep(h) => json!({ "kind": "road-step", "height_m": num(h) }),
+            InputForm::StartUp(v) => json!({ "kind": "startup", "integrator_output_v": num(v) }),
             InputForm::Sine(f) => json!({
                 "kind": "sine",
                 "frequency_hz": num(f),
@@ -223,6 +240,9 @@ impl RunSpec {
                 balanced: self.balanced,
             },
             InputForm::RoadStep(h) => RunInput::RoadStep { height_m: h },
+            InputForm::StartUp(v) => RunInput::StartUp {
+                integrator_output_v: v,
+            },
             InputForm::Sine(f) => RunInput::Sine {
                 frequency_hz: f,
                 amplitude_m: config.study().road.amplitude,
@@ -260,6 +280,9 @@ pub struct Summary {
     pub peak_force_n: f64,
     /// max |Xsp| (m).
     pub peak_spool_m: Option<f64>,
+    /// max |Kf·Vdrive|, the spool command before any clamp (m): the drive asked of the
+    /// valve.
+    pub peak_spool_command_m: Option<f64>,
     /// Time with the spool command clamped (s).
     pub time_at_spool_limit_s: Option<f64>,
     /// The body's 2 % settling time (s); `None` when it ends outside the band.
@@ -325,6 +348,7 @@ pub fn hydraulic_run(
         peak_axle_m: s.peak_axle_m,
         peak_force_n: s.peak_force_n,
         peak_spool_m: Some(s.peak_spool_m),
+        peak_spool_command_m: Some(s.peak_spool_command_m),
         time_at_spool_limit_s: Some(s.time_at_spool_limit_s),
         body_settling_time_s: s.body_settling_time_s,
         max_pressure_pa: Some(s.max_pressure_pa),
@@ -374,6 +398,12 @@ pub fn ideal_run(
         RunInput::RoadStep { height_m } => RoadInput::Step {
             amplitude_m: *height_m,
         },
+        RunInput::StartUp { .. } => {
+            return Err(CliError::input(
+                "--input startup:V models the valve being connected to a drifted integrator: it needs --actuator hydraulic",
+            )
+            .with_hint("give --actuator hydraulic --controller frequency-shaped"))
+        }
         RunInput::Sine {
             frequency_hz,
             amplitude_m,
@@ -425,6 +455,7 @@ pub fn ideal_run(
         peak_axle_m: peak(Output::AxleDisplacement),
         peak_force_n: peak(Output::ActuatorForce),
         peak_spool_m: None,
+        peak_spool_command_m: None,
         time_at_spool_limit_s: None,
         body_settling_time_s: metric(Output::BodyDisplacement).and_then(|m| m.settling_time_s),
         max_pressure_pa: None,
@@ -577,6 +608,7 @@ pub fn summary_json(s: &Summary) -> Value {
         "peak_axle_m": num(s.peak_axle_m),
         "peak_force_n": num(s.peak_force_n),
         "peak_spool_m": opt(s.peak_spool_m),
+        "peak_spool_command_m": opt(s.peak_spool_command_m),
         "time_at_spool_limit_s": opt(s.time_at_spool_limit_s),
         "body_settling_time_s": opt(s.body_settling_time_s),
         "max_pressure_pa": opt(s.max_pressure_pa),
@@ -684,6 +716,11 @@ pub fn summary_rows(s: &Summary, step: bool) -> Vec<Vec<String>> {
             cell(s.peak_spool_m),
         ]);
         rows.push(vec![
+            "peak spool command |Kf·Vdrive| (drive asked)".into(),
+            "m".into(),
+            cell(s.peak_spool_command_m),
+        ]);
+        rows.push(vec![
             "time at the spool limit".into(),
             "s".into(),
             cell(s.time_at_spool_limit_s),
@@ -741,7 +778,10 @@ fn report_text(
     out.push_str(&plan_text(sim, settings));
     out.push('\n');
     let header = vec![vec!["quantity".to_string(), "unit".into(), "value".into()]];
-    let step = matches!(spec.form, InputForm::ThesisStep | InputForm::RoadStep(_));
+    let step = matches!(
+        spec.form,
+        InputForm::ThesisStep | InputForm::RoadStep(_) | InputForm::StartUp(_)
+    );
     out.push_str(&table(
         &header,
         &summary_rows(&sim.summary, step),

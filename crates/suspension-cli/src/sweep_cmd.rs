@@ -399,6 +399,7 @@ fn time_sweep(
             "peak axle".into(),
             "peak force".into(),
             "peak spool".into(),
+            "spool command".into(),
             "at spool limit".into(),
             "body settling".into(),
             "integrator".into(),
@@ -412,6 +413,7 @@ fn time_sweep(
             "m".into(),
             "m".into(),
             "N".into(),
+            "m".into(),
             "m".into(),
             "s".into(),
             "s".into(),
@@ -430,6 +432,7 @@ fn time_sweep(
                 cell(Some(s.peak_axle_m)),
                 cell(Some(s.peak_force_n)),
                 cell(s.peak_spool_m),
+                cell(s.peak_spool_command_m),
                 cell(s.time_at_spool_limit_s),
                 cell(s.body_settling_time_s),
                 r.plan
@@ -439,9 +442,9 @@ fn time_sweep(
             ]
         })
         .collect();
-    out.push_str(&table(&header, &rows, &[7], "  "));
+    out.push_str(&table(&header, &rows, &[8], "  "));
     out.push_str(
-        "\nBody settling: the last time x2 is outside ±2 % of its peak around its final value; — when the run ends outside (lengthen --duration).\n",
+        "\nSpool command: the largest |Kf·Vdrive| asked of the valve, before the clamp at the spool limit. Body settling: the last time x2 is outside ±2 % of its peak around its final value; — when the run ends outside (lengthen --duration).\n",
     );
     for note in notes {
         out.push_str(&note);

@@ -108,6 +108,17 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
             "flow_smoothing_pressure",
             o.flow_smoothing_pressure_pa,
         ),
+        (
+            "hydraulic",
+            "integrator_soft_start",
+            o.integrator_soft_start_s,
+        ),
+        (
+            "hydraulic",
+            "integrator_anti_windup",
+            o.integrator_anti_windup_s,
+        ),
+        ("hydraulic", "integrator_offset", o.integrator_offset_m),
         ("baseline", "passive_damping", b.passive_damping),
         ("baseline", "sky_damping", b.sky_damping),
         ("baseline", "ground_damping", b.ground_damping),

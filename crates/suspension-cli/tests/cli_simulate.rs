@@ -24,13 +24,14 @@ const COMMON_COLUMNS: [&str; 7] = [
 /// The columns of the hydraulic actuator only.
 const HYDRAULIC_COLUMNS: [&str; 3] = ["pressure_y_pa", "pressure_z_pa", "spool_m"];
 
-const SUMMARY_KEYS: [&str; 8] = [
+const SUMMARY_KEYS: [&str; 9] = [
     "body_settling_time_s",
     "max_pressure_pa",
     "min_pressure_pa",
     "peak_axle_m",
     "peak_body_m",
     "peak_force_n",
+    "peak_spool_command_m",
     "peak_spool_m",
     "time_at_spool_limit_s",
 ];
@@ -296,6 +297,36 @@ fn plots_are_well_formed() {
 }
 
 #[test]
+fn the_frequency_shaped_start_up_and_its_soft_start() {
+    // Thesis section 5.2: a drifted integrator (30 V) at connection asks for Kf·30 V =
+    // 3 mm of spool, three times its travel; the soft start asks for none at t = 0 and
+    // never reaches the stop.
+    let base = [
+        "--controller",
+        "frequency-shaped",
+        "--input",
+        "startup:30",
+        "--duration",
+        "2",
+    ];
+    let bare = simulate_json(&base);
+    assert_eq!(bare["input"]["kind"], "startup");
+    assert_close(
+        number(&bare, "/summary/peak_spool_command_m"),
+        3e-3,
+        1e-12,
+        "drive asked at connection",
+    );
+    assert!(number(&bare, "/summary/time_at_spool_limit_s") > 0.05);
+    let mut soft = base.to_vec();
+    soft.extend(["--set", "hydraulic.integrator_soft_start=2"]);
+    let soft = simulate_json(&soft);
+    assert_eq!(number(&soft, "/summary/time_at_spool_limit_s"), 0.0);
+    assert!(number(&soft, "/summary/peak_spool_command_m") < 0.5e-3);
+    assert!(soft["series"]["spool_command_m"].is_array());
+}
+
+#[test]
 fn bad_inputs_are_input_errors() {
     for (args, needles) in [
         (
@@ -304,6 +335,26 @@ fn bad_inputs_are_input_errors() {
         ),
         (vec!["--input", "step:tall"], vec!["'tall'"]),
         (vec!["--input", "sine:0"], vec!["frequency in Hz > 0"]),
+        (vec!["--input", "startup:x"], vec!["integrator output in V"]),
+        (
+            vec!["--input", "startup:30"],
+            vec!["integral state", "frequency-shaped"],
+        ),
+        (
+            vec![
+                "--input",
+                "startup:30",
+                "--controller",
+                "frequency-shaped",
+                "--actuator",
+                "ideal",
+            ],
+            vec!["--actuator hydraulic"],
+        ),
+        (
+            vec!["--set", "hydraulic.integrator_soft_start=-1"],
+            vec!["hydraulic.integrator_soft_start = -1 s"],
+        ),
         (vec!["--input", "road:Q:20"], vec!["\"Q\""]),
         (vec!["--input", "road:C:-5"], vec!["speed in m/s > 0"]),
         (vec!["--duration", "-1"], vec!["--duration -1 s"]),

@@ -174,6 +174,27 @@ fn jacobian_matches_central_differences_at_random_states() {
                 position_feedback: true,
             },
         ),
+        // The start-up remedies: mid soft start (r(0.3 s) = 0.216 with T_soft = 1 s), the
+        // back-calculation anti-windup (active at the saturated states), the offset.
+        (
+            actuator(3e-5, 1e-4),
+            HydraulicOptions {
+                integrator_soft_start_s: 1.0,
+                integrator_anti_windup_s: 0.01,
+                integrator_offset_m: 1e-3,
+                drive_limit_m: Some(0.5e-3),
+                ..t
+            },
+            DesiredForce {
+                relative_displacement_gain: -19_218.8,
+                body_to_road_gain: -1842.5,
+                axle_velocity_gain: 3164.7,
+                body_velocity_gain: -3889.0,
+                axle_acceleration_gain: 0.739,
+                relative_displacement_integral_gain: -126_491.0,
+                ..DesiredForce::ZERO
+            },
+        ),
     ];
     let mut rng = Rng::new(0x5eed_0101);
     for (a, options, law) in cases {

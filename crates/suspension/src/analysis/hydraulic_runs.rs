@@ -352,6 +352,14 @@ pub enum RunInput {
         /// Pre-balanced variant.
         balanced: bool,
     },
+    /// The frequency-shaped law's start-up (thesis section 5.2): the rig at rest on a
+    /// flat road, the valve connected at t = 0 to an integrator whose output has drifted
+    /// to `integrator_output_v` (V) while the valve was disconnected
+    /// ([`HydraulicModel::initial_state_startup`]).
+    StartUp {
+        /// Integrator output Klc·g_int·I(0) at connection (V).
+        integrator_output_v: f64,
+    },
     /// A road step of `height_m` (m) at t = 0 from rest.
     RoadStep {
         /// Step height (m).
@@ -385,6 +393,9 @@ pub struct HydraulicSummary {
     pub peak_force_n: f64,
     /// max |Xsp| (m).
     pub peak_spool_m: f64,
+    /// max |Kf·Vdrive|, the spool command before any clamp (m): the drive the valve is
+    /// asked for; above the spool limit the drive current exceeds the valve's rating.
+    pub peak_spool_command_m: f64,
     /// Time the spool command is clamped (s), counted over the output samples (each
     /// saturated sample counts one output step).
     pub time_at_spool_limit_s: f64,
@@ -423,7 +434,7 @@ impl HydraulicSeries {
 }
 
 /// The column names of [`HydraulicSeries`], in order.
-pub const COLUMNS: [&str; 16] = [
+pub const COLUMNS: [&str; 17] = [
     "road_m",
     "axle_m",
     "body_m",
@@ -434,6 +445,7 @@ pub const COLUMNS: [&str; 16] = [
     "pressure_y_pa",
     "pressure_z_pa",
     "spool_m",
+    "spool_command_m",
     "flow_y_m3_per_s",
     "flow_z_m3_per_s",
     "hydraulic_power_w",
@@ -465,7 +477,7 @@ pub fn simulate_hydraulic(
     positive("duration", duration_s)?;
     positive("output step", output_step_s)?;
     let (road, sampled) = match input {
-        RunInput::ThesisStep { .. } => (RoadInput::flat(), false),
+        RunInput::ThesisStep { .. } | RunInput::StartUp { .. } => (RoadInput::flat(), false),
         RunInput::RoadStep { height_m } => (RoadInput::step(*height_m, 0.0)?, false),
         RunInput::Sine {
             frequency_hz,
@@ -511,6 +523,9 @@ pub fn simulate_hydraulic(
             axle_offset_m,
             balanced: true,
         } => model.initial_state_step_balanced(*axle_offset_m)?,
+        RunInput::StartUp {
+            integrator_output_v,
+        } => model.initial_state_startup(*integrator_output_v)?,
         _ => model.initial_state_sine(),
     };
     let plan = plan_integrator(&model, &x0, settings)?;
@@ -547,6 +562,7 @@ pub fn simulate_hydraulic(
             x[StateLayout::PY],
             x[StateLayout::PZ],
             o.spool_m,
+            o.spool_command_m,
             o.flow_y_m3_per_s,
             o.flow_z_m3_per_s,
             o.hydraulic_power_w,
@@ -578,6 +594,7 @@ pub fn simulate_hydraulic(
         peak_axle_m: peak(1),
         peak_force_n: peak(5),
         peak_spool_m: peak(9),
+        peak_spool_command_m: peak(10),
         time_at_spool_limit_s: saturated as f64 * output_step_s,
         body_settling_time_s,
         max_pressure_pa: max_p,

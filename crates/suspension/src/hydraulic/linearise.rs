@@ -3,6 +3,7 @@
 use nalgebra::{Complex, DMatrix};
 
 use super::model::{flow_root, flow_root_slope, MAX_STATES};
+use super::options::soft_start_factor;
 use super::{HydraulicError, HydraulicModel, StateLayout};
 
 /// Gradient of a scalar with respect to the state (only the first n entries are used).
@@ -154,7 +155,7 @@ impl HydraulicModel {
             (c.g_a2, &g_x4dot),
             (c.g_a1, &g_x3dot),
             (c.position_coefficient, &e_vlpout),
-            (c.g_int, &g_int),
+            (c.g_int * soft_start_factor(t, c.soft_start_inv), &g_int),
         ]);
         let g_verr = combine(&[(c.klc, &g_fd), (-c.klc, &g_f)]);
         let g_vdrive = match l.drive_filter {
@@ -230,7 +231,12 @@ impl HydraulicModel {
         );
         set_row(StateLayout::VLPOUT, &e_vlpd);
         if let Some(i) = l.integral {
-            set_row(i, &combine(&[(1.0, &e_x2), (-1.0, &e_x1)]));
+            // Anti-windup: (Xtarget − Kf Vdrive)·aw, with ∂Xtarget = Kf·slope·∂Vdrive.
+            let windup = c.anti_windup * c.kf * (clamp_slope(s.command, c.command_limit) - 1.0);
+            set_row(
+                i,
+                &combine(&[(1.0, &e_x2), (-1.0, &e_x1), (windup, &g_vdrive)]),
+            );
         }
         if let Some(i) = l.spool {
             set_row(

@@ -217,4 +217,12 @@ pub enum HydraulicError {
         /// Why.
         detail: &'static str,
     },
+
+    /// A start-up run needs the law's integral state: only the frequency-shaped law has
+    /// one.
+    #[error(
+        "the start-up run needs a law with an integral state (∫(x2 − x1) dt): use the \
+         frequency-shaped controller"
+    )]
+    NoIntegralState,
 }

@@ -1,7 +1,9 @@
 //! The nonlinear rig model as an [`OdeSystem`] (spec 02 sections 2.1–2.4; thesis
 //! Figure 4.1 a, eq 4.11–4.25).
 
-use super::options::{HydraulicOptions, LeakageForm, SupplyPressure, VelocityEstimation};
+use super::options::{
+    soft_start_factor, HydraulicOptions, LeakageForm, SupplyPressure, VelocityEstimation,
+};
 use super::{DesiredForce, HydraulicError, RoadInput};
 use crate::ode::OdeSystem;
 use crate::params::{HydraulicActuator, ParameterError, Study};
@@ -166,6 +168,13 @@ pub(super) struct Constants {
     pub g_a2: f64,
     pub g_a1: f64,
     pub g_int: f64,
+    /// 1/T_soft of the integral's soft start (1/s); 0 = none.
+    pub soft_start_inv: f64,
+    /// 1/(Kf·Klc·g_int·T_t) of the back-calculation anti-windup (dimensionless:
+    /// Kf·Klc·g_int is in 1/s); 0 = none.
+    pub anti_windup: f64,
+    /// δ, the integrator's input offset (m).
+    pub integrator_offset: f64,
 }
 
 /// The flow function S(ΔP) of a spool edge: sign(ΔP)·sqrt(|ΔP|) (thesis eq 4.20), or
@@ -254,6 +263,9 @@ pub(super) struct Signals {
 ///   Py' = β (Qy − Ay v − Ql)/(Vy0 − Ay dy)                (eq 4.22–4.25)
 ///   Pz' = β (Az v − Qz + Ql)/(Vz0 + Az dy)
 ///   Vlpd' = Klp x2 − a1 Vlpd − a2 Vlpout,  Vlpout' = Vlpd
+///   I' = x2 − x1 + δ + (Xtarget − Kf Vdrive)/(Kf Klc g_int T_t)   (integral laws;
+///        δ and the anti-windup term are options, 0 in the thesis; Fd holds
+///        g_int r(t) I with the soft start r, 1 in the thesis)
 /// ```
 ///
 /// With u = 0 and no options this is exactly the thesis's derivative (spec 2.2) except
@@ -518,6 +530,23 @@ impl HydraulicModel {
             g_a2: law.body_acceleration_gain,
             g_a1: law.axle_acceleration_gain,
             g_int: law.relative_displacement_integral_gain,
+            soft_start_inv: if o.integrator_soft_start_s > 0.0 {
+                1.0 / o.integrator_soft_start_s
+            } else {
+                0.0
+            },
+            anti_windup: {
+                let d = a.spool_gain
+                    * a.load_cell_gain
+                    * law.relative_displacement_integral_gain
+                    * o.integrator_anti_windup_s;
+                if d != 0.0 && d.is_finite() {
+                    1.0 / d
+                } else {
+                    0.0
+                }
+            },
+            integrator_offset: o.integrator_offset_m,
         }
     }
 
@@ -621,7 +650,7 @@ impl HydraulicModel {
             + c.g_a1 * x3dot
             + c.position_coefficient * x[StateLayout::VLPOUT];
         if let Some(i) = l.integral {
-            fd += c.g_int * x[i];
+            fd += c.g_int * soft_start_factor(t, c.soft_start_inv) * x[i];
         }
         let verr = c.klc * (fd - f_act);
         let vdrive = match l.drive_filter {
@@ -848,6 +877,33 @@ impl HydraulicModel {
         Ok(x)
     }
 
+    /// The frequency-shaped law's start-up (thesis section 5.2): the rig at rest as for a
+    /// sine run ([`initial_state_sine`](Self::initial_state_sine)), and the valve connected
+    /// at t = 0 to an integrator whose output has drifted, while it ran with the valve
+    /// disconnected, to `integrator_output_v` (V, the thesis's "integrator output
+    /// voltage", Klc·g_int·I(0)): I(0) = V/(Klc·g_int). At t = 0 the spool command is then
+    /// Kf·V (before the soft start, which scales it by r(0) = 0). Errors if the law has no
+    /// integral state.
+    pub fn initial_state_startup(
+        &self,
+        integrator_output_v: f64,
+    ) -> Result<Vec<f64>, HydraulicError> {
+        let Some(i) = self.layout.integral else {
+            return Err(HydraulicError::NoIntegralState);
+        };
+        let value = integrator_output_v / (self.c.klc * self.c.g_int);
+        if !value.is_finite() {
+            return Err(HydraulicError::NonFiniteState {
+                index: i,
+                name: "integral of x2 - x1",
+                value,
+            });
+        }
+        let mut x = self.initial_state_sine();
+        x[i] = value;
+        Ok(x)
+    }
+
     /// As [`initial_state_step`](Self::initial_state_step), with the position filter
     /// pre-loaded so that the valve error is zero at t = 0 (spec 02 section 2.4):
     /// Vlpout(0) = (F(0) − Fd_rest(0))/(Klpfilter/Klc), where Fd_rest is the desired force
@@ -916,7 +972,9 @@ impl OdeSystem for HydraulicModel {
         dxdt[StateLayout::VLPD] = c.klp * x[StateLayout::X2] - c.a1 * vlpd - c.a2 * vlpout;
         dxdt[StateLayout::VLPOUT] = vlpd;
         if let Some(i) = l.integral {
-            dxdt[i] = x[StateLayout::X2] - x[StateLayout::X1];
+            dxdt[i] = x[StateLayout::X2] - x[StateLayout::X1]
+                + c.integrator_offset
+                + c.anti_windup * (s.target - s.command);
         }
         if let Some(i) = l.spool {
             dxdt[i] = (s.target - x[i]) * c.inv_tau;

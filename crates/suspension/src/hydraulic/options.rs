@@ -143,6 +143,26 @@ pub struct HydraulicOptions {
     /// ΔP = 0 is 1/sqrt(p_ε) instead of infinite, and the relative change of S is
     /// below p_ε²/(4 ΔP²) (1e−8 at p_ε = 1 kPa, ΔP = 5 MPa).
     pub flow_smoothing_pressure_pa: f64,
+    /// T_soft, soft start of the integral term (s); 0 = none. The integral's share of the
+    /// desired force is g_int·r(t)·∫(x2 − x1) dt with the smoothstep
+    /// r(t) = 3 s² − 2 s³, s = min(t/T_soft, 1): the gain rises from 0 at the moment the
+    /// valve is connected (t = 0) to its design value at T_soft, with zero slope at both
+    /// ends. The thesis's own remedy for the frequency-shaped law's start-up problem
+    /// (section 5.2: "a reduced gain on the integral of the relative displacement error,
+    /// at least during system start up"). Only the law's integral state is affected.
+    pub integrator_soft_start_s: f64,
+    /// T_t, tracking time constant of back-calculation anti-windup on the integral state
+    /// (s); 0 = none. While the spool command Xcmd = Kf·Vdrive exceeds its clamp
+    /// ±min(Xmax, drive limit), the integrator is bled towards the value that puts the
+    /// command on the clamp (Åström & Hägglund, *Advanced PID Control*, 2006, section
+    /// 3.5): `I' = (x2 − x1 + δ) + (Xtarget − Xcmd)/(Kf·Klc·g_int·T_t)`. Inside the clamp
+    /// the extra term is 0 and the law is unchanged.
+    pub integrator_anti_windup_s: f64,
+    /// δ, offset of the integrator's input (m): the integrand is x2 − x1 + δ (a zero error
+    /// of the relative-displacement transducer, or the integrator's own input offset
+    /// referred to the input: the "drift of the valve and integrator" of thesis section
+    /// 5.2). 0 = none. In closed loop the integral drives x2 − x1 to −δ.
+    pub integrator_offset_m: f64,
 }
 
 impl HydraulicOptions {
@@ -159,6 +179,9 @@ impl HydraulicOptions {
         coulomb_friction_n: 0.0,
         friction_velocity_scale_m_per_s: 1e-3,
         flow_smoothing_pressure_pa: 0.0,
+        integrator_soft_start_s: 0.0,
+        integrator_anti_windup_s: 0.0,
+        integrator_offset_m: 0.0,
     };
 
     /// Check every option on its own; `prefix` is the configuration section (e.g.
@@ -221,6 +244,24 @@ impl HydraulicOptions {
             self.flow_smoothing_pressure_pa,
             "Pa",
         )?;
+        require_non_negative(
+            &k("integrator_soft_start"),
+            self.integrator_soft_start_s,
+            "s",
+        )?;
+        require_non_negative(
+            &k("integrator_anti_windup"),
+            self.integrator_anti_windup_s,
+            "s",
+        )?;
+        if !self.integrator_offset_m.is_finite() {
+            return Err(ParameterError::new(
+                &k("integrator_offset"),
+                self.integrator_offset_m,
+                "m",
+                "a finite offset",
+            ));
+        }
         Ok(())
     }
 
@@ -235,6 +276,17 @@ impl HydraulicOptions {
                 0
             }
     }
+}
+
+/// The soft-start factor r(t) of [`HydraulicOptions::integrator_soft_start_s`]:
+/// 3 s² − 2 s³ with s = clamp(t/T_soft, 0, 1); 1 when `inverse_time_per_s` (1/T_soft) is 0.
+#[inline(always)]
+pub(super) fn soft_start_factor(t: f64, inverse_time_per_s: f64) -> f64 {
+    if inverse_time_per_s == 0.0 {
+        return 1.0;
+    }
+    let s = (t * inverse_time_per_s).clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
 }
 
 impl Default for HydraulicOptions {
