@@ -15,6 +15,7 @@ pub mod closed_loop;
 pub mod compare;
 pub mod frequency;
 pub mod hydraulic_runs;
+pub mod identification;
 pub mod parallel;
 pub mod periodic;
 pub mod stochastic;
