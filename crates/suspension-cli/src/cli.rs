@@ -31,6 +31,8 @@ continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnosti
               the thesis's step test, a road step, a sine or an ISO road
   sweep       repeat a hydraulic run for several values of any configuration key
   force-loop  the linearised force loop: flow gain, equivalent damping, lock-up
+  size-valve  the servo valve the actuator needs (no lock-up, bandwidth, flow), checked
+              by simulation on the 1–15 Hz sweep
   compare     RMS ride metrics of every controller on an ISO 8608 random road
   road        a seeded ISO 8608 road profile as a time series, and its spectrum
   riccati     solve any CARE given as JSON
@@ -39,10 +41,10 @@ continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnosti
 Every quantity is SI: masses in kg, stiffnesses in N/m, forces in N, poles in rad/s,
 frequencies in Hz, speeds in m/s.
 
-Configuration (design, freq, step, compare, simulate, sweep, force-loop, config): the
-preset `thesis-rig` sets every key; a TOML file given with --config overrides it key by
-key; each --set KEY=VALUE overrides both, in order. `suspension config --list` lists every
-key with its unit.
+Configuration (design, freq, step, compare, simulate, sweep, force-loop, size-valve,
+config): the preset `thesis-rig` sets every key; a TOML file given with --config
+overrides it key by key; each --set KEY=VALUE overrides both, in order.
+`suspension config --list` lists every key with its unit.
 
 Exit status: 0 success, 2 bad input (unknown key, command-line value out of range, unknown
 controller or road class, unreadable or malformed file, unwritable output file, a Riccati
@@ -68,6 +70,7 @@ Examples:
   suspension sweep --vary hydraulic.flow_coefficient=3e-5,1.5e-4,1.5e-3
                                              the servo-gain study of thesis Fig 5.12/5.13
   suspension force-loop                      why the rig locks up, and the gain that cures it
+  suspension size-valve                      the valve that cures it, checked by simulation
   suspension riccati --input care.json       solve Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q = 0
   suspension config --list                   every configuration key with its unit";
 
@@ -131,6 +134,23 @@ pub enum Command {
     /// damping against the body's critical damping, and the gain that avoids lock-up.
     #[command(name = "force-loop", long_about = FORCE_LOOP_LONG_ABOUT, after_help = FORCE_LOOP_EXAMPLES)]
     ForceLoop(ForceLoopArgs),
+
+    /// Size the servo valve from the force-loop analysis: the flow gain that avoids
+    /// lock-up and tracks the desired force, against the configured valve, with a
+    /// simulated check on the 1–15 Hz sweep.
+    #[command(name = "size-valve", long_about = SIZE_VALVE_LONG_ABOUT, after_help = SIZE_VALVE_EXAMPLES)]
+    SizeValve(SizeValveArgs),
+
+    /// Estimate configuration parameters (servo-valve gains, spool limit, leakage,
+    /// masses, …) from a measured frequency response or step test, with standard errors,
+    /// correlations and identifiability warnings.
+    #[command(long_about = crate::fit_cmd::FIT_LONG_ABOUT, after_help = crate::fit_cmd::FIT_EXAMPLES)]
+    Fit(crate::fit_cmd::FitArgs),
+
+    /// Synthetic measured data (frequency response or step test) from the hydraulic
+    /// model with known parameters and seeded noise, in the format `fit` reads.
+    #[command(long_about = crate::synthesize_cmd::SYNTHESIZE_LONG_ABOUT, after_help = crate::synthesize_cmd::SYNTHESIZE_EXAMPLES)]
+    Synthesize(crate::synthesize_cmd::SynthesizeArgs),
 
     /// Print the effective configuration as TOML, or list the keys with their units.
     #[command(long_about = CONFIG_LONG_ABOUT, after_help = CONFIG_EXAMPLES)]
@@ -1116,6 +1136,101 @@ pub struct ForceLoopArgs {
         allow_hyphen_values = true
     )]
     pub fraction: f64,
+
+    /// Write one JSON object instead of the report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+// ------------------------------------------------------------------------ size-valve
+
+const SIZE_VALVE_LONG_ABOUT: &str = "\
+Size the servo valve of the hydraulic actuator from the force-loop analysis (spec 03
+section 3.6; thesis section 5.4; Merritt 1967). Kf (the drive electronics) and the spool
+limit Xmax are kept; the valve is resized through its flow coefficient Csp, so the flow
+gain Csp·Kf and the loop gain Kq·Kf·Klc grow by the same factor m. Three criteria, each
+a lower bound on m:
+
+  lock-up damping   c_eq = A²/(Kce + γ A Kq Kf Klc·m) ≤ F · 2 sqrt(ks M2):
+                    m_damping = (A²/(F c_crit) − Kce)/(γ A Kq Kf Klc)
+  force bandwidth   ω_F = k_h/c_eq ≥ 2π f_bw (load blocked):
+                    m_bw = (2π f_bw A²/k_h − Kce)/(γ A Kq Kf Klc); ≤ 1 is not binding
+  flow capacity     the fully open valve passes the ideal loop's load flow on the sine
+                    road (road.amplitude, 1–15 Hz at 0.05 Hz):
+                    Q_L = X0 |A V + (Kce + jω Vt/(4β)) F/A| ≤ Csp Xmax sqrt((Ps − Pe − |P_L|)/2)
+
+The recommended Csp is Csp · max(m_damping, m_bw, Csp_flow/Csp, 1); the criterion that
+gives it governs. Rated flows are at the Moog rating, 70 bar total valve drop (35 bar per
+metering edge): Q_R = Csp Xmax sqrt(35e5 Pa), shown beside the catalogue's 3.8 L/min of
+the rig's Moog 077-101.
+
+The default F = 0.02 asks about 55-fold on the rig; the thesis's \"about 50-fold\"
+(Csp·Kf from 3e-9 to 150e-9) corresponds to c_eq ≈ 0.022 of critical (--target-fraction
+0.022).
+
+Then the simulated check (skipped with --no-check): the nonlinear hydraulic frequency
+response on --points frequencies from 1 to 15 Hz, with the recommended Csp and with the
+configured one, beside the ideal law: body and axle dB, the differences, the spool
+saturation, and whether the recommended valve is within 1 dB of the ideal law.
+
+--json prints current_flow_gain and required_flow_gain (Csp·Kf, m³/s per V per √Pa),
+gain_factor, required_rated_flow_lpm, current_rated_flow_lpm, catalogue_rated_flow_lpm,
+governing_criterion, damping_gain_factor, bandwidth_gain_factor, flow_capacity_gain_factor,
+the flow-capacity details and, unless --no-check, check (rows and max differences).";
+
+const SIZE_VALVE_EXAMPLES: &str = "\
+Examples:
+  suspension size-valve
+  suspension size-valve --target-fraction 0.022        the thesis's 50-fold
+  suspension size-valve --json --no-check | jq .gain_factor
+  suspension size-valve --bandwidth 50 --points 29 --threads 4
+  suspension size-valve --set hydraulic.spool_gain=2e-4";
+
+/// Arguments of `suspension size-valve`.
+#[derive(Debug, Args)]
+pub struct SizeValveArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// The controller whose desired force the actuator tracks (it sets the loop factor γ
+    /// and the ideal loop): optimal, sub-optimal, five-signal, frequency-shaped, passive,
+    /// skyhook, groundhook, hybrid.
+    #[arg(long, value_name = "NAME", default_value = "sub-optimal")]
+    pub controller: String,
+
+    /// F: the largest c_eq accepted, as a fraction of the body's critical damping
+    /// (finite, > 0). The thesis's 50-fold is c_eq ≈ 0.022 of critical; 0.02 gives about
+    /// 55-fold on the rig.
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 0.02,
+        allow_hyphen_values = true
+    )]
+    pub target_fraction: f64,
+
+    /// The smallest force bandwidth with the load blocked, ω_F/(2π) (Hz, finite, > 0);
+    /// the thesis's range ends at 15 Hz.
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 15.0,
+        allow_hyphen_values = true
+    )]
+    pub bandwidth: f64,
+
+    /// Frequencies of the simulated check, evenly spaced from 1 to 15 Hz (2 to 10000).
+    #[arg(long, value_name = "N", default_value_t = 15)]
+    pub points: usize,
+
+    /// Threads over the frequencies of the check [default: the available parallelism].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub threads: Option<u32>,
+
+    /// Skip the simulated check (the sizing alone is immediate).
+    #[arg(long)]
+    pub no_check: bool,
 
     /// Write one JSON object instead of the report.
     #[arg(long)]

@@ -1208,6 +1208,11 @@ impl Config {
         Ok(config)
     }
 
+    /// Every value of the configuration (for reading a key with `Key::get`).
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
     /// The study every command computes with.
     pub fn study(&self) -> &Study {
         &self.settings.study

@@ -8,6 +8,9 @@ use std::fmt;
 pub const EXIT_INPUT: i32 = 2;
 /// Exit code for an internal failure (a bug or an unexpected numerical breakdown).
 pub const EXIT_INTERNAL: i32 = 1;
+/// Exit code for an iterative result that did not converge (`fit`): the result is
+/// printed, with a warning on standard error.
+pub const EXIT_NOT_CONVERGED: i32 = 3;
 
 /// Which kind of failure, and so which exit code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -16,6 +19,8 @@ pub enum Kind {
     Input,
     /// Something failed that the input does not explain (exit 1).
     Internal,
+    /// An iteration ended without converging (exit 3); the result is in `output`.
+    NotConverged,
 }
 
 /// An error to report on stderr as `error: MESSAGE` and, if any, `hint: HINT`.
@@ -27,6 +32,8 @@ pub struct CliError {
     pub message: String,
     /// One line telling how to fix it, without the `hint: ` prefix.
     pub hint: Option<String>,
+    /// What to print on standard output anyway (a result that did not converge).
+    pub output: Option<String>,
 }
 
 /// Collapse any line breaks so that the message stays on one line.
@@ -45,6 +52,7 @@ impl CliError {
             kind: Kind::Input,
             message: one_line(message.as_ref()),
             hint: None,
+            output: None,
         }
     }
 
@@ -54,6 +62,18 @@ impl CliError {
             kind: Kind::Internal,
             message: one_line(message.as_ref()),
             hint: None,
+            output: None,
+        }
+    }
+
+    /// A result that did not converge (exit 3): `output` is printed on standard output,
+    /// the message as a warning on standard error.
+    pub fn not_converged(message: impl AsRef<str>, output: String) -> Self {
+        Self {
+            kind: Kind::NotConverged,
+            message: one_line(message.as_ref()),
+            hint: None,
+            output: Some(output),
         }
     }
 
@@ -68,13 +88,18 @@ impl CliError {
         match self.kind {
             Kind::Input => EXIT_INPUT,
             Kind::Internal => EXIT_INTERNAL,
+            Kind::NotConverged => EXIT_NOT_CONVERGED,
         }
     }
 }
 
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "error: {}", self.message)?;
+        let prefix = match self.kind {
+            Kind::NotConverged => "warning",
+            _ => "error",
+        };
+        write!(f, "{prefix}: {}", self.message)?;
         if let Some(hint) = &self.hint {
             write!(f, "\nhint: {hint}")?;
         }

@@ -11,15 +11,19 @@ mod config;
 mod config_cmd;
 mod design_cmd;
 mod error;
+mod fit_cmd;
 mod force_loop_cmd;
 mod freq_cmd;
+mod measured;
 mod output;
 mod plots;
 mod riccati_cmd;
 mod road_cmd;
 mod simulate_cmd;
+mod size_valve_cmd;
 mod step_cmd;
 mod sweep_cmd;
+mod synthesize_cmd;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -39,6 +43,9 @@ fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Simulate(args) => simulate_cmd::run(args),
         Command::Sweep(args) => sweep_cmd::run(args),
         Command::ForceLoop(args) => force_loop_cmd::run(args),
+        Command::SizeValve(args) => size_valve_cmd::run(args),
+        Command::Fit(args) => fit_cmd::run(args),
+        Command::Synthesize(args) => synthesize_cmd::run(args),
         Command::Riccati(args) => riccati_cmd::run(args),
         Command::Config(args) => config_cmd::run(args),
     }
@@ -63,6 +70,12 @@ fn main() -> ExitCode {
             }
         }
         Err(e) => {
+            if let Some(output) = &e.output {
+                let mut stdout = std::io::stdout().lock();
+                let _ = stdout
+                    .write_all(output.as_bytes())
+                    .and_then(|()| stdout.flush());
+            }
             let _ = writeln!(std::io::stderr(), "{e}");
             ExitCode::from(e.exit_code() as u8)
         }

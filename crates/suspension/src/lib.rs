@@ -14,6 +14,7 @@ pub mod baseline;
 pub mod carex;
 pub mod comfort;
 pub mod hydraulic;
+pub mod identify;
 pub mod linalg;
 pub mod lqr;
 pub mod ode;

@@ -34,3 +34,644 @@ pub struct StepData {
     /// Actuator force F (N), if measured (the load cell).
     pub force_n: Option<Vec<f64>>,
 }
+
+use super::hydraulic_runs::{
+    hydraulic_frequency_response, simulate_hydraulic, HydraulicSeries, RunInput, RunSettings,
+};
+use super::periodic::PeriodicOptions;
+use super::AnalysisError;
+use crate::hydraulic::DesiredForce;
+use crate::identify::{ResidualError, Residuals};
+use crate::params::{ParameterError, Study};
+
+/// What one residual compares: the data set, its row, the signal and the measured value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResidualLabel {
+    /// The signal.
+    pub signal: Signal,
+    /// Row of the data set (0-based, in the data's order).
+    pub row: usize,
+    /// Frequency (Hz) of a frequency-response point, or time (s) of a step sample.
+    pub abscissa: f64,
+    /// The measured value (dB, m or N).
+    pub measured: f64,
+}
+
+/// The measured signals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Signal {
+    /// Body frequency response (dB).
+    BodyDb,
+    /// Axle frequency response (dB).
+    AxleDb,
+    /// Axle displacement of the step test (m).
+    AxleM,
+    /// Body displacement of the step test (m).
+    BodyM,
+    /// Actuator force of the step test (N).
+    ForceN,
+}
+
+impl Signal {
+    /// Every signal, in residual order within a data set.
+    pub const ALL: [Signal; 5] = [
+        Signal::BodyDb,
+        Signal::AxleDb,
+        Signal::AxleM,
+        Signal::BodyM,
+        Signal::ForceN,
+    ];
+
+    /// The data-file column and weight key (`body_db`, `axle_db`, `x1`, `x2`, `force`).
+    pub fn column(self) -> &'static str {
+        match self {
+            Signal::BodyDb => "body_db",
+            Signal::AxleDb => "axle_db",
+            Signal::AxleM => "x1",
+            Signal::BodyM => "x2",
+            Signal::ForceN => "force",
+        }
+    }
+
+    /// The unit of the signal's weight (1/dB, 1/m, 1/N).
+    pub fn weight_unit(self) -> &'static str {
+        match self {
+            Signal::BodyDb | Signal::AxleDb => "1/dB",
+            Signal::AxleM | Signal::BodyM => "1/m",
+            Signal::ForceN => "1/N",
+        }
+    }
+
+    /// The unit of the measured value.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Signal::BodyDb | Signal::AxleDb => "dB",
+            Signal::AxleM | Signal::BodyM => "m",
+            Signal::ForceN => "N",
+        }
+    }
+}
+
+/// Weights of the residuals, per unit of each signal: residual = weight × (model −
+/// measured), and the fit minimises ½ Σ residual². The defaults make 1 dB, 1 mm and
+/// 10 N count alike, roughly the thesis's measurement resolution of each (its model
+/// matched the rig within 1 dB body, 2.5 dB axle). The statistics estimate one common
+/// noise variance of the weighted residuals, so only the ratios between the weights
+/// matter for the standard errors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SignalWeights {
+    /// Per dB of the body response (1/dB).
+    pub body_db: f64,
+    /// Per dB of the axle response (1/dB).
+    pub axle_db: f64,
+    /// Per m of the axle displacement (1/m).
+    pub axle_m: f64,
+    /// Per m of the body displacement (1/m).
+    pub body_m: f64,
+    /// Per N of the actuator force (1/N).
+    pub force_n: f64,
+}
+
+impl SignalWeights {
+    /// 1/dB, 1/dB, 1000/m, 1000/m, 0.1/N.
+    pub const DEFAULT: Self = Self {
+        body_db: 1.0,
+        axle_db: 1.0,
+        axle_m: 1e3,
+        body_m: 1e3,
+        force_n: 0.1,
+    };
+
+    /// The weight of `signal`.
+    pub fn of(&self, signal: Signal) -> f64 {
+        match signal {
+            Signal::BodyDb => self.body_db,
+            Signal::AxleDb => self.axle_db,
+            Signal::AxleM => self.axle_m,
+            Signal::BodyM => self.body_m,
+            Signal::ForceN => self.force_n,
+        }
+    }
+
+    /// Set the weight of `signal`.
+    pub fn set(&mut self, signal: Signal, weight: f64) {
+        match signal {
+            Signal::BodyDb => self.body_db = weight,
+            Signal::AxleDb => self.axle_db = weight,
+            Signal::AxleM => self.axle_m = weight,
+            Signal::BodyM => self.body_m = weight,
+            Signal::ForceN => self.force_n = weight,
+        }
+    }
+}
+
+impl Default for SignalWeights {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The measured data of one fit: a frequency response, a step test, or both.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RigData {
+    /// Frequency-response points.
+    pub frequency: Option<FrequencyData>,
+    /// A step test.
+    pub step: Option<StepData>,
+}
+
+impl FrequencyData {
+    /// Check the points: at least one, each frequency finite, > 0 and distinct, each
+    /// measured value finite, at least one value per point. `what` names the data in
+    /// the error key (e.g. the file name).
+    pub fn validate(&self, what: &str) -> Result<(), ParameterError> {
+        if self.points.is_empty() {
+            return Err(ParameterError::new(
+                what,
+                0.0,
+                "points",
+                "at least one point",
+            ));
+        }
+        let mut seen: Vec<f64> = Vec::with_capacity(self.points.len());
+        for (i, p) in self.points.iter().enumerate() {
+            let key = format!("{what} point {}", i + 1);
+            if !(p.frequency_hz.is_finite() && p.frequency_hz > 0.0) {
+                return Err(ParameterError::new(
+                    &format!("{key} freq_hz"),
+                    p.frequency_hz,
+                    "Hz",
+                    "a finite frequency > 0 Hz",
+                ));
+            }
+            if seen.contains(&p.frequency_hz) {
+                return Err(ParameterError::new(
+                    &format!("{key} freq_hz"),
+                    p.frequency_hz,
+                    "Hz",
+                    "a frequency not given twice",
+                ));
+            }
+            seen.push(p.frequency_hz);
+            for (name, v) in [("body_db", p.body_db), ("axle_db", p.axle_db)] {
+                if let Some(v) = v {
+                    if !v.is_finite() {
+                        return Err(ParameterError::new(
+                            &format!("{key} {name}"),
+                            v,
+                            "dB",
+                            "a finite value",
+                        ));
+                    }
+                }
+            }
+            if p.body_db.is_none() && p.axle_db.is_none() {
+                return Err(ParameterError::new(
+                    &key,
+                    p.frequency_hz,
+                    "Hz",
+                    "a body_db or axle_db value at this frequency",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl StepData {
+    /// Check the samples: at least two, equal lengths, t[0] = 0, strictly increasing
+    /// finite times, finite values.
+    pub fn validate(&self, what: &str) -> Result<(), ParameterError> {
+        let n = self.time_s.len();
+        if n < 2 {
+            return Err(ParameterError::new(
+                what,
+                n as f64,
+                "samples",
+                "at least two samples",
+            ));
+        }
+        let lengths = [
+            self.axle_m.len(),
+            self.body_m.len(),
+            self.force_n.as_ref().map_or(n, Vec::len),
+        ];
+        if let Some(&len) = lengths.iter().find(|&&l| l != n) {
+            return Err(ParameterError::new(
+                what,
+                len as f64,
+                "samples",
+                format!("one value per time ({n} times)"),
+            ));
+        }
+        if self.time_s[0] != 0.0 {
+            return Err(ParameterError::new(
+                &format!("{what} t"),
+                self.time_s[0],
+                "s",
+                "the first sample at t = 0 s (the release of the axle)",
+            ));
+        }
+        for i in 1..n {
+            if !(self.time_s[i].is_finite() && self.time_s[i] > self.time_s[i - 1]) {
+                return Err(ParameterError::new(
+                    &format!("{what} sample {} t", i + 1),
+                    self.time_s[i],
+                    "s",
+                    format!("a time after the previous {} s", self.time_s[i - 1]),
+                ));
+            }
+        }
+        let columns = [
+            ("x1", "m", Some(&self.axle_m)),
+            ("x2", "m", Some(&self.body_m)),
+            ("force", "N", self.force_n.as_ref()),
+        ];
+        for (name, unit, column) in columns {
+            if let Some(c) = column {
+                if let Some((i, &v)) = c.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                    return Err(ParameterError::new(
+                        &format!("{what} sample {} {name}", i + 1),
+                        v,
+                        unit,
+                        "a finite value",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the samples are evenly spaced (to 1e−9 of the first interval).
+    fn uniform_step_s(&self) -> Option<f64> {
+        let h = self.time_s[1] - self.time_s[0];
+        self.time_s
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - h).abs() <= 1e-9 * h)
+            .then_some(h)
+    }
+}
+
+/// How a parameter vector becomes a study (the caller maps configuration keys).
+pub type ApplyParameters<'a> = dyn Fn(&[f64]) -> Result<Study, String> + Sync + 'a;
+
+/// The residuals of the hydraulic model against measured rig data, for
+/// [`crate::identify::fit`]: for each measured value, weight × (model − measured).
+///
+/// * Frequency-response points: the nonlinear sinusoidal steady state of
+///   [`hydraulic_frequency_response`] at the measured frequencies, with the road
+///   amplitude of the study (thesis eq 5.1), run on `threads` threads.
+/// * Step samples: [`simulate_hydraulic`] on the thesis's step test released from the
+///   measured x1(0); evenly spaced data are simulated at their own interval, others at a
+///   quarter of the shortest interval and interpolated (cubic Hermite with the
+///   simulated velocities for x1, x2, linear for the force).
+///
+/// The controller's desired force `law` stays fixed while the parameters change (the
+/// rig's gains were set once from the nominal design).
+pub struct RigResiduals<'a> {
+    apply: &'a ApplyParameters<'a>,
+    law: DesiredForce,
+    data: &'a RigData,
+    weights: SignalWeights,
+    labels: Vec<ResidualLabel>,
+    /// The integrator settings of every run.
+    pub settings: RunSettings,
+    /// The periodic detection of the frequency-response points.
+    pub periodic: PeriodicOptions,
+    /// Threads of a frequency sweep.
+    pub threads: usize,
+}
+
+impl<'a> RigResiduals<'a> {
+    /// The residuals of `data` (validated here) with `weights` (finite, ≥ 0).
+    ///
+    /// The periodic tolerance is 1e−6 dB (not the sweep default 1e−4 dB), so that the
+    /// forward differences of the fit see the model's change, not the detection's.
+    pub fn new(
+        apply: &'a ApplyParameters<'a>,
+        law: DesiredForce,
+        data: &'a RigData,
+        weights: SignalWeights,
+    ) -> Result<Self, AnalysisError> {
+        if let Some(f) = &data.frequency {
+            f.validate("frequency data")?;
+        }
+        if let Some(s) = &data.step {
+            s.validate("step data")?;
+        }
+        for signal in Signal::ALL {
+            let w = weights.of(signal);
+            if !(w.is_finite() && w >= 0.0) {
+                return Err(ParameterError::new(
+                    &format!("weight {}", signal.column()),
+                    w,
+                    signal.weight_unit(),
+                    "a finite weight ≥ 0",
+                )
+                .into());
+            }
+        }
+        let mut labels = Vec::new();
+        if let Some(f) = &data.frequency {
+            for (row, p) in f.points.iter().enumerate() {
+                for (signal, v) in [(Signal::BodyDb, p.body_db), (Signal::AxleDb, p.axle_db)] {
+                    if let Some(measured) = v {
+                        if weights.of(signal) > 0.0 {
+                            labels.push(ResidualLabel {
+                                signal,
+                                row,
+                                abscissa: p.frequency_hz,
+                                measured,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(s) = &data.step {
+            for row in 0..s.time_s.len() {
+                let mut push = |signal: Signal, measured: f64| {
+                    if weights.of(signal) > 0.0 {
+                        labels.push(ResidualLabel {
+                            signal,
+                            row,
+                            abscissa: s.time_s[row],
+                            measured,
+                        });
+                    }
+                };
+                push(Signal::AxleM, s.axle_m[row]);
+                push(Signal::BodyM, s.body_m[row]);
+                if let Some(force) = &s.force_n {
+                    push(Signal::ForceN, force[row]);
+                }
+            }
+        }
+        if labels.is_empty() {
+            return Err(ParameterError::new(
+                "data",
+                0.0,
+                "residuals",
+                "at least one measured value with a weight > 0",
+            )
+            .into());
+        }
+        Ok(Self {
+            apply,
+            law,
+            data,
+            weights,
+            labels,
+            settings: RunSettings::DEFAULT,
+            periodic: PeriodicOptions {
+                tolerance_db: 1e-6,
+                ..PeriodicOptions::DEFAULT
+            },
+            threads: 1,
+        })
+    }
+
+    /// What each residual compares, in residual order.
+    pub fn labels(&self) -> &[ResidualLabel] {
+        &self.labels
+    }
+
+    /// The model's value of each residual's signal (dB, m, N) for `study` (e.g. the
+    /// configuration at the estimates), in residual order.
+    pub fn predictions(&self, study: &Study) -> Result<Vec<f64>, AnalysisError> {
+        self.predict(study)
+    }
+
+    fn predict(&self, study: &Study) -> Result<Vec<f64>, AnalysisError> {
+        let mut out = Vec::with_capacity(self.labels.len());
+        let mut frequency_values = Vec::new();
+        if let Some(f) = &self.data.frequency {
+            let frequencies: Vec<f64> = f.points.iter().map(|p| p.frequency_hz).collect();
+            frequency_values = hydraulic_frequency_response(
+                study,
+                self.law,
+                &frequencies,
+                &self.settings,
+                &self.periodic,
+                self.threads,
+                |_, _| {},
+            )?;
+        }
+        let mut step_values: Option<[Vec<f64>; 3]> = None;
+        if let Some(s) = &self.data.step {
+            step_values = Some(self.step_run(study, s)?);
+        }
+        for label in &self.labels {
+            let v = match label.signal {
+                Signal::BodyDb => frequency_values[label.row].body_db,
+                Signal::AxleDb => frequency_values[label.row].axle_db,
+                Signal::AxleM | Signal::BodyM | Signal::ForceN => {
+                    let k = match label.signal {
+                        Signal::AxleM => 0,
+                        Signal::BodyM => 1,
+                        _ => 2,
+                    };
+                    step_values.as_ref().map_or(f64::NAN, |s| s[k][label.row])
+                }
+            };
+            out.push(v);
+        }
+        Ok(out)
+    }
+
+    /// x1, x2, F at the step data's times.
+    fn step_run(&self, study: &Study, s: &StepData) -> Result<[Vec<f64>; 3], AnalysisError> {
+        let duration = *s.time_s.last().unwrap_or(&0.0);
+        let input = RunInput::ThesisStep {
+            axle_offset_m: s.axle_m[0],
+            balanced: false,
+        };
+        if let Some(h) = s.uniform_step_s() {
+            let run = simulate_hydraulic(study, self.law, &input, duration, h, &self.settings)?;
+            let take = |name: &str| -> Vec<f64> {
+                let c = run.column(name).unwrap_or(&[]);
+                (0..s.time_s.len())
+                    .map(|i| c.get(i).copied().unwrap_or(f64::NAN))
+                    .collect()
+            };
+            return Ok([take("axle_m"), take("body_m"), take("force_n")]);
+        }
+        let shortest = s
+            .time_s
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
+        let h = (0.25 * shortest).max(duration / 1e6);
+        let run = simulate_hydraulic(study, self.law, &input, duration, h, &self.settings)?;
+        Ok(interpolate_run(&run, &s.time_s))
+    }
+}
+
+/// x1, x2 (cubic Hermite with the velocities) and F (linear) of `run` at `times`.
+fn interpolate_run(run: &HydraulicSeries, times: &[f64]) -> [Vec<f64>; 3] {
+    let t = &run.time_s;
+    let col = |name: &str| run.column(name).unwrap_or(&[]);
+    let (x1, v1, x2, v2, f) = (
+        col("axle_m"),
+        col("axle_velocity_m_per_s"),
+        col("body_m"),
+        col("body_velocity_m_per_s"),
+        col("force_n"),
+    );
+    let mut out = [Vec::new(), Vec::new(), Vec::new()];
+    for &ti in times {
+        let k = match t.partition_point(|&s| s <= ti) {
+            0 => 0,
+            k => (k - 1).min(t.len().saturating_sub(2)),
+        };
+        if t.len() < 2 || x1.len() < t.len() {
+            for o in &mut out {
+                o.push(f64::NAN);
+            }
+            continue;
+        }
+        let h = t[k + 1] - t[k];
+        let s = ((ti - t[k]) / h).clamp(0.0, 1.0);
+        let hermite = |y: &[f64], dy: &[f64]| {
+            let (s2, s3) = (s * s, s * s * s);
+            (2.0 * s3 - 3.0 * s2 + 1.0) * y[k]
+                + (s3 - 2.0 * s2 + s) * h * dy[k]
+                + (-2.0 * s3 + 3.0 * s2) * y[k + 1]
+                + (s3 - s2) * h * dy[k + 1]
+        };
+        out[0].push(hermite(x1, v1));
+        out[1].push(hermite(x2, v2));
+        out[2].push(f[k] + s * (f[k + 1] - f[k]));
+    }
+    out
+}
+
+impl Residuals for RigResiduals<'_> {
+    fn len(&self) -> usize {
+        self.labels.len()
+    }
+
+    fn evaluate(&self, parameters: &[f64], residuals: &mut [f64]) -> Result<(), ResidualError> {
+        let study = (self.apply)(parameters).map_err(|message| ResidualError { message })?;
+        let values = self.predict(&study).map_err(|e| ResidualError {
+            message: e.to_string(),
+        })?;
+        for ((r, v), label) in residuals.iter_mut().zip(values).zip(&self.labels) {
+            *r = self.weights.of(label.signal) * (v - label.measured);
+        }
+        Ok(())
+    }
+}
+
+/// Noise of synthetic measurements: independent Gaussian errors of these standard
+/// deviations, drawn from a seeded generator ([`crate::random::Rng`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeasurementNoise {
+    /// σ of each dB value (dB).
+    pub db: f64,
+    /// σ of each displacement sample (m).
+    pub displacement_m: f64,
+    /// σ of each force sample (N).
+    pub force_n: f64,
+    /// Seed of the generator.
+    pub seed: u64,
+}
+
+fn check_noise(noise: &MeasurementNoise) -> Result<(), ParameterError> {
+    for (key, v, unit) in [
+        ("noise dB", noise.db, "dB"),
+        ("noise displacement", noise.displacement_m, "m"),
+        ("noise force", noise.force_n, "N"),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(ParameterError::new(key, v, unit, "a finite σ ≥ 0"));
+        }
+    }
+    Ok(())
+}
+
+/// A synthetic frequency response of the hydraulic model with `law` at `frequencies_hz`
+/// (the sinusoidal steady state of [`hydraulic_frequency_response`] at the study's road
+/// amplitude), plus Gaussian noise of σ = `noise.db` on each value (body then axle at
+/// each frequency, in order). For examples and for testing the fit with known values.
+pub fn synthetic_frequency_response(
+    study: &Study,
+    law: DesiredForce,
+    frequencies_hz: &[f64],
+    noise: &MeasurementNoise,
+    settings: &RunSettings,
+    threads: usize,
+) -> Result<FrequencyData, AnalysisError> {
+    check_noise(noise)?;
+    let points = hydraulic_frequency_response(
+        study,
+        law,
+        frequencies_hz,
+        settings,
+        &PeriodicOptions {
+            tolerance_db: 1e-6,
+            ..PeriodicOptions::DEFAULT
+        },
+        threads,
+        |_, _| {},
+    )?;
+    let mut rng = crate::random::Rng::new(noise.seed);
+    let data = FrequencyData {
+        points: points
+            .iter()
+            .map(|p| FrequencyPoint {
+                frequency_hz: p.frequency_hz,
+                body_db: Some(p.body_db + noise.db * rng.standard_normal()),
+                axle_db: Some(p.axle_db + noise.db * rng.standard_normal()),
+            })
+            .collect(),
+    };
+    data.validate("synthetic frequency response")?;
+    Ok(data)
+}
+
+/// A synthetic step test of the hydraulic model with `law`: the thesis's step test
+/// released from `axle_offset_m`, sampled every `sample_interval_s` for `duration_s`,
+/// plus Gaussian noise on x1, x2 (σ = `noise.displacement_m`) and the force
+/// (σ = `noise.force_n`). The first sample keeps x1(0) exact (the release height is
+/// set, not measured).
+pub fn synthetic_step_test(
+    study: &Study,
+    law: DesiredForce,
+    axle_offset_m: f64,
+    duration_s: f64,
+    sample_interval_s: f64,
+    noise: &MeasurementNoise,
+    settings: &RunSettings,
+) -> Result<StepData, AnalysisError> {
+    check_noise(noise)?;
+    let run = simulate_hydraulic(
+        study,
+        law,
+        &RunInput::ThesisStep {
+            axle_offset_m,
+            balanced: false,
+        },
+        duration_s,
+        sample_interval_s,
+        settings,
+    )?;
+    let mut rng = crate::random::Rng::new(noise.seed);
+    let col = |name: &str| run.column(name).map(<[f64]>::to_vec).unwrap_or_default();
+    let (mut x1, mut x2, mut force) = (col("axle_m"), col("body_m"), col("force_n"));
+    for i in 0..run.time_s.len() {
+        if i > 0 {
+            x1[i] += noise.displacement_m * rng.standard_normal();
+        }
+        x2[i] += noise.displacement_m * rng.standard_normal();
+        force[i] += noise.force_n * rng.standard_normal();
+    }
+    let data = StepData {
+        time_s: run.time_s.clone(),
+        axle_m: x1,
+        body_m: x2,
+        force_n: Some(force),
+    };
+    data.validate("synthetic step test")?;
+    Ok(data)
+}

@@ -20,6 +20,7 @@ pub mod parallel;
 pub mod periodic;
 pub mod stochastic;
 pub mod time;
+pub mod valve_sizing;
 
 pub use closed_loop::{Controller, LinearClosedLoop, Output, UnknownController, STANDARD_GRAVITY};
 

@@ -1,0 +1,856 @@
+//! `suspension fit`: estimate configuration parameters from measured rig data (a
+//! frequency response, a step test, or both) by bounded nonlinear least squares with
+//! several starts, with standard errors, confidence intervals, correlations, residuals
+//! and plain identifiability warnings (thesis section 5.2 did this "by trial and error").
+//!
+//! Glue only: the data files are read by [`crate::measured`], the parameters are mapped
+//! to the configuration through the key registry ([`Config::with_value`]), the
+//! residuals are [`RigResiduals`] and the fit is [`suspension::identify::fit`].
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use serde_json::{json, Map, Value};
+use suspension::analysis::identification::{
+    FrequencyData, RigData, RigResiduals, Signal, SignalWeights,
+};
+use suspension::analysis::Controller;
+use suspension::identify::{fit, Fit, FitError, FitOptions, Parameter, ParameterScale};
+use suspension::params::Study;
+use suspension_plot::{render_figure_svg, Axis, Figure, LineStyle, Marker, Panel, Series};
+
+use crate::analysis_io::{
+    analysis_error, design_report, parse_controller, table, threads, warn, write_file,
+};
+use crate::cli::ConfigArgs;
+use crate::config::{find_key, parse_number, unknown_key_error, Config, Key, KeyKind};
+use crate::config_cmd::load;
+use crate::error::CliError;
+use crate::measured::{self, Measured};
+use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+
+/// Long help of `fit`.
+pub const FIT_LONG_ABOUT: &str = "\
+Estimate configuration parameters from measured data of the rig, as the thesis did for
+Csp·Kf and the spool limit \"by trial and error\" (section 5.2): bounded nonlinear least
+squares (projected Levenberg–Marquardt) from several starting points, on the nonlinear
+hydraulic model driven by the chosen controller (its gains stay those of the nominal
+design while the parameters change).
+
+Data (--measured FILE, once for each file; CSV with a header row, # comments):
+  frequency response  freq_hz, body_db, axle_db: 20 log10 of the peak-to-peak ratio to the
+                      road's (thesis eq 5.1) at road amplitude road.amplitude; either dB
+                      column may be missing, and cells may be empty
+  step test           t, x1, x2 [, force]: s, m, m, N; the axle released at t = 0 from the
+                      measured x1(0) on a flat road (the thesis's step test)
+
+Residuals are weight × (model − measured). Default weights make 1 dB, 1 mm and 10 N count
+alike (--weight body_db=1, axle_db=1, x1=1000, x2=1000, force=0.1, per unit); the
+statistics assume one common noise variance of the weighted residuals, estimated from
+them, so only the ratios of the weights matter for the standard errors.
+
+Parameters (--params KEY1,KEY2,..): any numeric configuration keys (`suspension config
+--list`). Bounds (--bounds KEY=LO:HI) default to [value/10, value·10] for a positive value;
+a key whose value is ≤ 0 needs --bounds. A positive range spanning a factor 100 or more is
+searched in log coordinates.
+
+Output: the estimates with standard errors and confidence intervals from the Jacobian at
+the estimates (linearised; Bates & Watts 1988), the correlation matrix, the residual of
+every data point, and warnings: a parameter the data do not depend on (for example the
+spool limit when the spool never reaches it), estimates that are not separately
+identifiable (without spool saturation only the product Csp·Kf matters, spec 02), an
+estimate on a bound, and a fit that did not converge. A fit that did not converge prints
+its result, says so on stderr, and exits with status 3; with --json, `converged` is false.";
+
+/// Examples of `fit`.
+pub const FIT_EXAMPLES: &str = "\
+Examples:
+  suspension fit --measured data/examples/rig_frequency_response_synthetic.csv \\
+      --params hydraulic.flow_coefficient,hydraulic.spool_limit
+  suspension fit --measured data/examples/rig_step_synthetic.csv \\
+      --params hydraulic.flow_coefficient --json
+  suspension fit --measured freq.csv --measured step.csv \\
+      --params hydraulic.flow_coefficient,vehicle.body_mass --bounds vehicle.body_mass=60:90";
+
+/// Arguments of `suspension fit`.
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    /// Configuration (the starting values of the parameters and every fixed value).
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// A measured data file (CSV): a frequency response (freq_hz, body_db, axle_db) or a
+    /// step test (t, x1, x2 [, force]). Repeat for both kinds.
+    #[arg(long, value_name = "FILE", required = true)]
+    pub measured: Vec<PathBuf>,
+
+    /// The configuration keys to estimate, comma separated.
+    #[arg(long, value_name = "KEY1,KEY2,..", required = true)]
+    pub params: String,
+
+    /// Bounds of a parameter, KEY=LO:HI (repeatable); default [value/10, value·10].
+    #[arg(long = "bounds", value_name = "KEY=LO:HI", allow_hyphen_values = true)]
+    pub bounds: Vec<String>,
+
+    /// Weight of a signal per unit, SIGNAL=W (repeatable; signals body_db, axle_db (1/dB),
+    /// x1, x2 (1/m), force (1/N); 0 leaves a signal out).
+    #[arg(long = "weight", value_name = "SIGNAL=W")]
+    pub weights: Vec<String>,
+
+    /// The controller the rig ran when measured.
+    #[arg(long, value_name = "NAME", default_value = "sub-optimal")]
+    pub controller: String,
+
+    /// Starting points: the configured values, then seeded quasi-random points in the box.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub starts: usize,
+
+    /// Iterations per start.
+    #[arg(long, value_name = "N", default_value_t = 100)]
+    pub max_iterations: usize,
+
+    /// Seed of the starting points.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+
+    /// Confidence level of the intervals, in (0, 1).
+    #[arg(
+        long,
+        value_name = "P",
+        default_value_t = 0.95,
+        allow_hyphen_values = true
+    )]
+    pub confidence: f64,
+
+    /// Threads of each frequency sweep [default: all cores].
+    #[arg(long, value_name = "N")]
+    pub threads: Option<u32>,
+
+    /// Write an SVG of the measured data against the fitted model.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+
+    /// Write one JSON object instead of the report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A parameter to estimate: its key and its search range.
+struct FitParameter {
+    key: &'static Key,
+    parameter: Parameter,
+}
+
+/// Parse `--params` and `--bounds` against the configuration.
+fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliError> {
+    let mut out: Vec<FitParameter> = Vec::new();
+    for dotted in args
+        .params
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+    {
+        let Some((_, key)) = find_key(dotted) else {
+            return Err(unknown_key_error(dotted, " in --params"));
+        };
+        if let KeyKind::Choice(_) = key.kind {
+            return Err(CliError::input(format!(
+                "--params {dotted}: a named choice ({}) cannot be estimated",
+                key.choice_list()
+            ))
+            .with_hint("estimate numeric keys only; set the choice with --set"));
+        }
+        if out.iter().any(|p| p.key.key == key.key) {
+            return Err(CliError::input(format!("--params names {dotted} twice"))
+                .with_hint("give each key once"));
+        }
+        let value = (key.get)(config.settings());
+        let (lower, upper) = if value > 0.0 {
+            (value / 10.0, value * 10.0)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
+        out.push(FitParameter {
+            key,
+            parameter: Parameter {
+                name: key.key.to_string(),
+                initial: value,
+                lower,
+                upper,
+                scale: ParameterScale::Linear,
+            },
+        });
+    }
+    if out.is_empty() {
+        return Err(CliError::input("--params names no key")
+            .with_hint("e.g. --params hydraulic.flow_coefficient,hydraulic.spool_limit"));
+    }
+    for text in &args.bounds {
+        let bad = || {
+            CliError::input(format!("--bounds expects KEY=LO:HI, got '{text}'"))
+                .with_hint("for example --bounds hydraulic.spool_limit=2e-4:2e-3")
+        };
+        let (dotted, range) = text.split_once('=').ok_or_else(bad)?;
+        let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
+        let dotted = dotted.trim();
+        let Some(p) = out.iter_mut().find(|p| p.key.key == dotted) else {
+            if find_key(dotted).is_none() {
+                return Err(unknown_key_error(dotted, " in --bounds"));
+            }
+            return Err(
+                CliError::input(format!("--bounds {dotted}: the key is not in --params"))
+                    .with_hint(format!("add {dotted} to --params, or drop its --bounds")),
+            );
+        };
+        let number = |s: &str, which: &str| {
+            parse_number(s.trim())
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    CliError::input(format!(
+                        "--bounds {text}: the {which} bound '{}' is not a finite number",
+                        s.trim()
+                    ))
+                    .with_hint(format!("give numbers in {}", p_unit(p.key)))
+                })
+        };
+        let (lo, hi) = (number(lo, "lower")?, number(hi, "upper")?);
+        if !(lo < hi) {
+            return Err(CliError::input(format!(
+                "--bounds {text}: the lower bound {} {} is not below the upper bound {} {}",
+                fmt_shortest(lo),
+                p_unit(p.key),
+                fmt_shortest(hi),
+                p_unit(p.key)
+            ))
+            .with_hint("give LO < HI"));
+        }
+        p.parameter.lower = lo;
+        p.parameter.upper = hi;
+    }
+    for p in &mut out {
+        let (lo, hi, v) = (p.parameter.lower, p.parameter.upper, p.parameter.initial);
+        if lo.is_nan() {
+            return Err(CliError::input(format!(
+                "--params {}: its value {} {} is not positive, so it has no default range: it needs --bounds",
+                p.key.key,
+                fmt_shortest(v),
+                p_unit(p.key)
+            ))
+            .with_hint(format!("give --bounds {}=LO:HI", p.key.key)));
+        }
+        if !(lo <= v && v <= hi) {
+            // Start inside the box: the nearest bound's side, 1 % in.
+            p.parameter.initial = if v < lo {
+                lo + 0.01 * (hi - lo)
+            } else {
+                hi - 0.01 * (hi - lo)
+            };
+        }
+        p.parameter.scale = ParameterScale::auto(lo, hi);
+    }
+    Ok(out)
+}
+
+fn p_unit(key: &Key) -> &'static str {
+    crate::config::unit_label(key.unit)
+}
+
+/// Parse `--weight SIGNAL=W`.
+fn weights(args: &FitArgs) -> Result<SignalWeights, CliError> {
+    let mut w = SignalWeights::DEFAULT;
+    for text in &args.weights {
+        let names: Vec<&str> = Signal::ALL.iter().map(|s| s.column()).collect();
+        let hint = format!(
+            "the signals are {}; e.g. --weight axle_db=0.5",
+            names.join(", ")
+        );
+        let Some((name, value)) = text.split_once('=') else {
+            return Err(
+                CliError::input(format!("--weight expects SIGNAL=W, got '{text}'")).with_hint(hint),
+            );
+        };
+        let Some(signal) = Signal::ALL
+            .iter()
+            .copied()
+            .find(|s| s.column().eq_ignore_ascii_case(name.trim()))
+        else {
+            return Err(CliError::input(format!(
+                "--weight {text}: unknown signal '{}'",
+                name.trim()
+            ))
+            .with_hint(hint));
+        };
+        match parse_number(value.trim()) {
+            Some(v) if v.is_finite() && v >= 0.0 => w.set(signal, v),
+            _ => {
+                return Err(CliError::input(format!(
+                    "--weight {text}: '{}' is not a finite weight ≥ 0 (per {})",
+                    value.trim(),
+                    signal.unit()
+                ))
+                .with_hint(hint))
+            }
+        }
+    }
+    Ok(w)
+}
+
+/// Read the data files into one data set (at most one of each kind).
+fn read_data(args: &FitArgs) -> Result<(RigData, Vec<String>), CliError> {
+    let mut data = RigData::default();
+    let mut files = vec![String::new(), String::new()];
+    for path in &args.measured {
+        let name = path.display().to_string();
+        match measured::read(path)? {
+            Measured::Frequency(f) => {
+                if data.frequency.is_some() {
+                    return Err(CliError::input(format!(
+                        "{name}: a second frequency-response file (the first is {})",
+                        files[0]
+                    ))
+                    .with_hint("merge the frequency responses into one file"));
+                }
+                data.frequency = Some(f);
+                files[0] = name;
+            }
+            Measured::Step(s) => {
+                if data.step.is_some() {
+                    return Err(CliError::input(format!(
+                        "{name}: a second step-test file (the first is {})",
+                        files[1]
+                    ))
+                    .with_hint("fit one step test at a time"));
+                }
+                data.step = Some(s);
+                files[1] = name;
+            }
+        }
+    }
+    Ok((data, files))
+}
+
+/// The warnings of a fit, as sentences.
+fn warnings(result: &Fit, params: &[FitParameter]) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    if !result.converged {
+        out.push(format!(
+            "the fit did not converge ({}): the estimates are the best point found, not a minimum; raise --max-iterations or --starts, or narrow --bounds",
+            result.termination.describe()
+        ));
+    }
+    let parameters: Vec<Parameter> = params.iter().map(|p| p.parameter.clone()).collect();
+    for issue in &result.identifiability {
+        out.push(issue.describe_for(&parameters));
+    }
+    for (p, at_bound) in params.iter().zip(&result.at_bound) {
+        if *at_bound {
+            out.push(format!(
+                "{} ended on a bound of its range [{}, {}] {}: the data ask for a value outside it, and its standard error is not meaningful; widen --bounds {}=LO:HI",
+                p.key.key,
+                fmt_sig(p.parameter.lower, 4),
+                fmt_sig(p.parameter.upper, 4),
+                p_unit(p.key),
+                p.key.key
+            ));
+        }
+    }
+    out
+}
+
+/// Run `suspension fit` and return the text to print.
+pub fn run(args: &FitArgs) -> Result<String, CliError> {
+    let config = load(&args.config)?;
+    let controller = parse_controller(&args.controller, "--controller", true)?;
+    let params = parameters(&config, args)?;
+    let weights = weights(args)?;
+    let (data, files) = read_data(args)?;
+    if !(args.confidence > 0.0 && args.confidence < 1.0) {
+        return Err(CliError::input(format!(
+            "--confidence {} is not a probability in (0, 1)",
+            fmt_shortest(args.confidence)
+        ))
+        .with_hint("e.g. --confidence 0.95"));
+    }
+    let report = design_report(&config)?;
+    let law = suspension::analysis::actuator::desired_force(controller, config.study(), &report)
+        .map_err(|e| analysis_error(&config, &e))?;
+    let keys: Vec<&'static Key> = params.iter().map(|p| p.key).collect();
+    let apply = |values: &[f64]| -> Result<Study, String> {
+        let mut c = config.clone();
+        for (key, v) in keys.iter().zip(values) {
+            c = c
+                .with_value(key, *v, &fmt_shortest(*v))
+                .map_err(|e| e.message)?;
+        }
+        Ok(*c.study())
+    };
+    let mut residuals =
+        RigResiduals::new(&apply, law, &data, weights).map_err(|e| analysis_error(&config, &e))?;
+    residuals.threads = threads(args.threads);
+    let options = FitOptions {
+        starts: args.starts,
+        max_iterations: args.max_iterations,
+        seed: args.seed,
+        confidence_level: args.confidence,
+        // Forward differences of 1e−3 of the (log) range: the periodic detection and the
+        // integrator leave ~1e−6 dB of noise, far below the change such a step makes.
+        difference_step: 1e-3,
+        ..FitOptions::DEFAULT
+    };
+    let parameters: Vec<Parameter> = params.iter().map(|p| p.parameter.clone()).collect();
+    let started = Instant::now();
+    let result = fit(&residuals, &parameters, &options).map_err(|e| fit_error(&e))?;
+    let elapsed_s = started.elapsed().as_secs_f64();
+    let estimated = apply(&result.estimates).map_err(|m| {
+        CliError::internal(format!(
+            "the estimates do not form a valid configuration: {m}"
+        ))
+    })?;
+    let model = residuals
+        .predictions(&estimated)
+        .map_err(|e| analysis_error(&config, &e))?;
+    let warnings = warnings(&result, &params);
+    if let Some(path) = &args.plot {
+        let svg = fit_svg(&data, &residuals, &model, controller)?;
+        write_file(path, &svg, "plot")?;
+    }
+    let text = if args.json {
+        json_text(&fit_json(
+            &result,
+            &params,
+            &residuals,
+            &model,
+            &files,
+            &warnings,
+            elapsed_s,
+            args.confidence,
+        ))
+    } else {
+        report_text(
+            &config,
+            &result,
+            &params,
+            &residuals,
+            &model,
+            &files,
+            &warnings,
+            controller,
+            elapsed_s,
+            args.confidence,
+        )
+    };
+    if !result.converged {
+        for w in &warnings {
+            warn(w);
+        }
+        return Err(CliError::not_converged(
+            format!(
+                "the fit did not converge ({})",
+                result.termination.describe()
+            ),
+            text,
+        ));
+    }
+    Ok(text)
+}
+
+fn fit_error(e: &FitError) -> CliError {
+    match e {
+        FitError::AllStartsFailed { .. } => CliError::input(e.to_string()).with_hint(
+            "the model cannot run anywhere the starts tried: narrow --bounds around working values",
+        ),
+        FitError::TooFewResiduals { .. } => CliError::input(e.to_string())
+            .with_hint("give more data points than parameters, or estimate fewer parameters"),
+        FitError::InvalidParameter { .. } | FitError::InvalidOptions { .. } => {
+            CliError::input(e.to_string()).with_hint("check --params, --bounds, --starts")
+        }
+        _ => CliError::internal(e.to_string()),
+    }
+}
+
+fn signal_label(signal: Signal) -> &'static str {
+    match signal {
+        Signal::BodyDb => "body (dB)",
+        Signal::AxleDb => "axle (dB)",
+        Signal::AxleM => "x1 (m)",
+        Signal::BodyM => "x2 (m)",
+        Signal::ForceN => "force (N)",
+    }
+}
+
+fn file_of(signal: Signal, files: &[String]) -> &str {
+    match signal {
+        Signal::BodyDb | Signal::AxleDb => &files[0],
+        _ => &files[1],
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn report_text(
+    config: &Config,
+    result: &Fit,
+    params: &[FitParameter],
+    residuals: &RigResiduals<'_>,
+    model: &[f64],
+    files: &[String],
+    warnings: &[String],
+    controller: Controller,
+    elapsed_s: f64,
+    level: f64,
+) -> String {
+    let names: Vec<&str> = files
+        .iter()
+        .filter(|f| !f.is_empty())
+        .map(String::as_str)
+        .collect();
+    let mut out = format!(
+        "Fit of {} to {} ({} values) with the {} controller through the hydraulic actuator (configuration: {}).\n",
+        params.iter().map(|p| p.key.key).collect::<Vec<_>>().join(", "),
+        names.join(" and "),
+        residuals.labels().len(),
+        controller.name(),
+        config.describe_sources()
+    );
+    let converged_starts = result
+        .starts
+        .iter()
+        .filter(|s| s.termination.is_some_and(|t| t.converged()))
+        .count();
+    out.push_str(&format!(
+        "Result: {}, after {} iterations; best of {} starts ({} converged); {} model evaluations in {} s.\n\n",
+        result.termination.describe(),
+        result.iterations,
+        result.starts.len(),
+        converged_starts,
+        result.evaluations,
+        fmt_sig(elapsed_s, 3)
+    ));
+    let level = format!("{} % interval", fmt_shortest(100.0 * level));
+    let header = vec![vec![
+        "parameter".to_string(),
+        "unit".into(),
+        "start".into(),
+        "estimate".into(),
+        "std error".into(),
+        level,
+        "range".into(),
+    ]];
+    let rows: Vec<Vec<String>> = params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            vec![
+                p.key.key.to_string(),
+                p_unit(p.key).to_string(),
+                fmt_sig(p.parameter.initial, 4),
+                fmt_sig(result.estimates[i], 6),
+                result.standard_errors[i]
+                    .map_or("— (not identifiable)".into(), |s| fmt_sig(s, 3)),
+                result.confidence_intervals[i].map_or("—".into(), |(lo, hi)| {
+                    format!("{} … {}", fmt_sig(lo, 5), fmt_sig(hi, 5))
+                }),
+                format!(
+                    "{} … {}",
+                    fmt_sig(p.parameter.lower, 4),
+                    fmt_sig(p.parameter.upper, 4)
+                ),
+            ]
+        })
+        .collect();
+    out.push_str(&table(&header, &rows, &[0, 1], "  "));
+    if params.len() > 1 {
+        out.push_str("\nCorrelation of the estimates:\n");
+        let mut header = vec![String::new()];
+        header.extend(params.iter().map(|p| p.key.key.to_string()));
+        let rows: Vec<Vec<String>> = params
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let mut row = vec![p.key.key.to_string()];
+                row.extend(result.correlation[i].iter().map(|c| {
+                    if c.is_finite() {
+                        format!("{c:+.4}")
+                    } else {
+                        "—".into()
+                    }
+                }));
+                row
+            })
+            .collect();
+        out.push_str(&table(&[header], &rows, &[0], "  "));
+    }
+    out.push_str(&format!(
+        "\nWeighted residuals: RMS {}, standard deviation {} ({} degrees of freedom).\n",
+        fmt_sig(rms(&result.residuals), 4),
+        fmt_sig(result.residual_standard_deviation, 4),
+        result.degrees_of_freedom
+    ));
+    if warnings.is_empty() {
+        out.push_str("No warnings: every parameter is identifiable from these data.\n");
+    } else {
+        out.push_str("\nWarnings:\n");
+        for w in warnings {
+            out.push_str(&format!("  - {w}\n"));
+        }
+    }
+    out.push_str("\nResiduals (model − measured; weighted: × the signal's weight):\n");
+    let header = vec![vec![
+        "file".to_string(),
+        "row".into(),
+        "at".into(),
+        "signal".into(),
+        "measured".into(),
+        "model".into(),
+        "difference".into(),
+        "weighted".into(),
+    ]];
+    let rows: Vec<Vec<String>> = residuals
+        .labels()
+        .iter()
+        .zip(model)
+        .zip(&result.residuals)
+        .map(|((l, m), r)| {
+            let at = match l.signal {
+                Signal::BodyDb | Signal::AxleDb => format!("{} Hz", fmt_shortest(l.abscissa)),
+                _ => format!("{} s", fmt_shortest(l.abscissa)),
+            };
+            vec![
+                file_of(l.signal, files).to_string(),
+                (l.row + 1).to_string(),
+                at,
+                signal_label(l.signal).to_string(),
+                fmt_sig(l.measured, 5),
+                fmt_sig(*m, 5),
+                fmt_sig(m - l.measured, 3),
+                fmt_sig(*r, 3),
+            ]
+        })
+        .collect();
+    let shown = 40;
+    out.push_str(&table(
+        &header,
+        &rows[..rows.len().min(shown)],
+        &[0, 3],
+        "  ",
+    ));
+    if rows.len() > shown {
+        out.push_str(&format!(
+            "  … {} more rows (--json lists every residual)\n",
+            rows.len() - shown
+        ));
+    }
+    out
+}
+
+fn rms(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn fit_json(
+    result: &Fit,
+    params: &[FitParameter],
+    residuals: &RigResiduals<'_>,
+    model: &[f64],
+    files: &[String],
+    warnings: &[String],
+    elapsed_s: f64,
+    level: f64,
+) -> Value {
+    let keyed = |f: &dyn Fn(usize) -> Value| {
+        let mut m = Map::new();
+        for (i, p) in params.iter().enumerate() {
+            m.insert(p.key.key.to_string(), f(i));
+        }
+        Value::Object(m)
+    };
+    let estimates = keyed(&|i| num(result.estimates[i]));
+    let standard_errors = keyed(&|i| result.standard_errors[i].map_or(Value::Null, num));
+    let intervals = keyed(&|i| {
+        result.confidence_intervals[i].map_or(Value::Null, |(lo, hi)| json!([num(lo), num(hi)]))
+    });
+    let bounds = keyed(&|i| {
+        json!([
+            num(params[i].parameter.lower),
+            num(params[i].parameter.upper)
+        ])
+    });
+    let initial = keyed(&|i| num(params[i].parameter.initial));
+    let correlation: Vec<Value> = result
+        .correlation
+        .iter()
+        .map(|row| {
+            Value::Array(
+                row.iter()
+                    .map(|c| if c.is_finite() { num(*c) } else { Value::Null })
+                    .collect(),
+            )
+        })
+        .collect();
+    let rows: Vec<Value> = residuals
+        .labels()
+        .iter()
+        .zip(model)
+        .zip(&result.residuals)
+        .map(|((l, m), r)| {
+            let at = match l.signal {
+                Signal::BodyDb | Signal::AxleDb => "freq_hz",
+                _ => "t",
+            };
+            json!({
+                "file": file_of(l.signal, files),
+                "row": l.row + 1,
+                at: num(l.abscissa),
+                "signal": l.signal.column(),
+                "unit": l.signal.unit(),
+                "measured": num(l.measured),
+                "model": num(*m),
+                "difference": num(m - l.measured),
+                "weighted_residual": num(*r),
+            })
+        })
+        .collect();
+    let starts: Vec<Value> = result
+        .starts
+        .iter()
+        .map(|s| {
+            json!({
+                "initial": s.initial.iter().map(|v| num(*v)).collect::<Vec<_>>(),
+                "estimates": s.estimates.iter().map(|v| num(*v)).collect::<Vec<_>>(),
+                "cost": num(s.cost),
+                "termination": s.termination.map(|t| t.describe()),
+                "converged": s.termination.is_some_and(|t| t.converged()),
+                "iterations": s.iterations,
+                "error": s.error,
+            })
+        })
+        .collect();
+    json!({
+        "parameters": params.iter().map(|p| p.key.key).collect::<Vec<_>>(),
+        "initial": initial,
+        "bounds": bounds,
+        "estimates": estimates,
+        "standard_errors": standard_errors,
+        "confidence_level": num(level),
+        "confidence_intervals": intervals,
+        "correlation": correlation,
+        "residuals": rows,
+        "cost": num(result.cost),
+        "residual_standard_deviation": num(result.residual_standard_deviation),
+        "degrees_of_freedom": result.degrees_of_freedom,
+        "converged": result.converged,
+        "termination": result.termination.describe(),
+        "iterations": result.iterations,
+        "evaluations": result.evaluations,
+        "condition_number": num(result.condition_number),
+        "at_bound": keyed(&|i| json!(result.at_bound[i])),
+        "starts": starts,
+        "warnings": warnings,
+        "elapsed_s": num(elapsed_s),
+    })
+}
+
+/// The measured points (circles) against the fitted model (lines through the model's
+/// values at the measured abscissae): body and axle dB for a frequency response, x1 and
+/// x2 for a step test.
+fn fit_svg(
+    data: &RigData,
+    residuals: &RigResiduals<'_>,
+    model: &[f64],
+    controller: Controller,
+) -> Result<String, CliError> {
+    type Points = Vec<(f64, f64)>;
+    let curve = |signal: Signal| -> (Points, Points) {
+        let mut measured = Vec::new();
+        let mut fitted = Vec::new();
+        for (l, m) in residuals.labels().iter().zip(model) {
+            if l.signal == signal {
+                measured.push((l.abscissa, l.measured));
+                fitted.push((l.abscissa, *m));
+            }
+        }
+        fitted.sort_by(|a, b| a.0.total_cmp(&b.0));
+        (measured, fitted)
+    };
+    let mut figures: Vec<Figure> = Vec::new();
+    if data
+        .frequency
+        .as_ref()
+        .is_some_and(|f: &FrequencyData| !f.points.is_empty())
+    {
+        let mut figure = Figure::new(
+            format!(
+                "Measured frequency response (circles) and the fitted model ({} controller)",
+                controller.name()
+            ),
+            Axis::linear("frequency (Hz)"),
+        );
+        for (signal, title) in [(Signal::BodyDb, "body"), (Signal::AxleDb, "axle")] {
+            let (measured, fitted) = curve(signal);
+            if measured.is_empty() {
+                continue;
+            }
+            let mut panel = Panel::new(
+                format!("{title}: 20 log10 (peak to peak / road peak to peak)"),
+                Axis::linear(format!("{title} (dB)")),
+            );
+            panel
+                .series
+                .push(Series::new("fitted model", fitted).with_style(LineStyle::Solid));
+            panel
+                .markers
+                .extend(measured.iter().map(|&(x, y)| Marker::new(x, y, "")));
+            figure.panels.push(panel);
+        }
+        figures.push(figure);
+    }
+    if data.step.is_some() {
+        let mut figure = Figure::new(
+            format!(
+                "Measured step test (circles) and the fitted model ({} controller)",
+                controller.name()
+            ),
+            Axis::linear("time (s)"),
+        );
+        for (signal, title) in [
+            (Signal::AxleM, "axle x1"),
+            (Signal::BodyM, "body x2"),
+            (Signal::ForceN, "force"),
+        ] {
+            let (measured, fitted) = curve(signal);
+            if measured.is_empty() {
+                continue;
+            }
+            let mut panel = Panel::new(title, Axis::linear(format!("{title} ({})", signal.unit())));
+            panel
+                .series
+                .push(Series::new("fitted model", fitted).with_style(LineStyle::Solid));
+            // Thin the markers of a long trace to about 200.
+            let every = (measured.len() / 200).max(1);
+            panel.markers.extend(
+                measured
+                    .iter()
+                    .step_by(every)
+                    .map(|&(x, y)| Marker::new(x, y, "")),
+            );
+            figure.panels.push(panel);
+        }
+        figures.push(figure);
+    }
+    let Some(mut figure) = figures.pop() else {
+        return Err(CliError::internal("no data to plot"));
+    };
+    if let Some(first) = figures.pop() {
+        // Both kinds: the frequency panels first, on their own x axis is not possible in
+        // one figure; draw the frequency response only and say so.
+        warn("--plot draws the frequency response only when both kinds of data are given");
+        figure = first;
+    }
+    figure.width_px = 900;
+    figure.height_px = 300 * figure.panels.len().max(1) as u32 + 100;
+    render_figure_svg(&figure).map_err(|e| CliError::internal(format!("cannot draw the plot: {e}")))
+}

@@ -1,0 +1,227 @@
+//! Identification of the rig from measured data (issue: fit): recovery of known
+//! parameters from synthetic, seeded, noisy frequency responses and step tests, within
+//! the reported confidence intervals; the identifiability warning for the product-only
+//! case (spool inside its limit) and its absence when the spool saturates.
+
+use suspension::analysis::actuator::desired_force;
+use suspension::analysis::hydraulic_runs::RunSettings;
+use suspension::analysis::identification::{
+    synthetic_frequency_response, synthetic_step_test, MeasurementNoise, RigData, RigResiduals,
+    SignalWeights,
+};
+use suspension::analysis::Controller;
+use suspension::hydraulic::DesiredForce;
+use suspension::identify::{fit, Fit, FitOptions, Identifiability, Parameter, ParameterScale};
+use suspension::lqr::design;
+use suspension::params::Study;
+
+fn law(study: &Study) -> DesiredForce {
+    desired_force(Controller::SubOptimal, study, &design(study).unwrap()).unwrap()
+}
+
+/// 15 points, 1–15 Hz (the thesis's sweep).
+fn frequencies() -> Vec<f64> {
+    (1..=15).map(f64::from).collect()
+}
+
+/// Csp, Kf, Xmax of a study.
+fn with_valve(csp: f64, kf: f64, xmax: f64) -> Study {
+    let mut s = Study::THESIS_RIG;
+    s.actuator.spool_flow_coefficient = csp;
+    s.actuator.spool_gain = kf;
+    s.actuator.spool_limit = xmax;
+    s
+}
+
+fn parameter(name: &str, truth: f64, start: f64) -> Parameter {
+    let (lower, upper) = (truth / 10.0, truth * 10.0);
+    Parameter {
+        name: name.to_string(),
+        initial: start,
+        lower,
+        upper,
+        scale: ParameterScale::auto(lower, upper),
+    }
+}
+
+fn fit_valve(
+    truth: &Study,
+    data: &RigData,
+    names: &[&str],
+    start: &[f64],
+    level: f64,
+) -> (Fit, Vec<f64>) {
+    let base = *truth;
+    let apply = move |p: &[f64]| -> Result<Study, String> {
+        let mut s = base;
+        for (name, v) in names.iter().zip(p) {
+            match *name {
+                "csp" => s.actuator.spool_flow_coefficient = *v,
+                "kf" => s.actuator.spool_gain = *v,
+                "xmax" => s.actuator.spool_limit = *v,
+                other => return Err(format!("unknown {other}")),
+            }
+        }
+        Ok(s)
+    };
+    let residuals = RigResiduals::new(&apply, law(truth), data, SignalWeights::DEFAULT).unwrap();
+    let truth_values: Vec<f64> = names
+        .iter()
+        .map(|n| match *n {
+            "csp" => truth.actuator.spool_flow_coefficient,
+            "kf" => truth.actuator.spool_gain,
+            _ => truth.actuator.spool_limit,
+        })
+        .collect();
+    let parameters: Vec<Parameter> = names
+        .iter()
+        .zip(&truth_values)
+        .zip(start)
+        .map(|((n, t), s)| parameter(n, *t, *s))
+        .collect();
+    let options = FitOptions {
+        starts: 2,
+        difference_step: 1e-3,
+        confidence_level: level,
+        ..FitOptions::DEFAULT
+    };
+    (
+        fit(&residuals, &parameters, &options).unwrap(),
+        truth_values,
+    )
+}
+
+fn noise(seed: u64) -> MeasurementNoise {
+    MeasurementNoise {
+        db: 0.1,
+        displacement_m: 5e-5,
+        force_n: 2.0,
+        seed,
+    }
+}
+
+fn frequency_data(truth: &Study, seed: u64) -> RigData {
+    RigData {
+        frequency: Some(
+            synthetic_frequency_response(
+                truth,
+                law(truth),
+                &frequencies(),
+                &noise(seed),
+                &RunSettings::DEFAULT,
+                2,
+            )
+            .unwrap(),
+        ),
+        step: None,
+    }
+}
+
+/// The truth lies in every reported interval. The intervals are 99 % ones, so that a
+/// correct fit fails this for a given seed with probability about 1 − 0.99^n; the seeds
+/// are the first ones tried, not chosen.
+fn assert_recovered(result: &Fit, truth: &[f64]) {
+    assert!(result.converged, "{:?}", result.termination);
+    for (i, t) in truth.iter().enumerate() {
+        let (lo, hi) = result.confidence_intervals[i].unwrap_or_else(|| {
+            panic!(
+                "{}: no interval ({:?})",
+                result.names[i], result.identifiability
+            )
+        });
+        assert!(
+            lo <= *t && *t <= hi,
+            "{}: truth {t} outside [{lo}, {hi}] (estimate {})",
+            result.names[i],
+            result.estimates[i]
+        );
+        // And the interval is informative: narrower than ±20 % of the truth.
+        assert!(hi - lo < 0.4 * t, "{}: [{lo}, {hi}]", result.names[i]);
+    }
+}
+
+fn not_separately_identifiable(result: &Fit) -> bool {
+    result.identifiability.iter().any(|i| {
+        matches!(
+            i,
+            Identifiability::RankDeficient { .. } | Identifiability::StronglyCorrelated { .. }
+        )
+    })
+}
+
+#[test]
+fn saturating_valve_gives_csp_and_kf_separately_from_a_frequency_response() {
+    // The reading Kf = 3e−4, Csp = 1e−5 (same product 3e−9) clamps the spool around the
+    // lock-up frequency (spec 02 section 2.5), so the clamp separates the two.
+    let truth = with_valve(1e-5, 3e-4, 1e-3);
+    let data = frequency_data(&truth, 1);
+    let (result, t) = fit_valve(&truth, &data, &["csp", "kf"], &[2e-5, 1.5e-4], 0.99);
+    assert_recovered(&result, &t);
+    assert!(
+        !not_separately_identifiable(&result),
+        "{:?}",
+        result.identifiability
+    );
+}
+
+#[test]
+fn without_saturation_only_the_product_is_identifiable() {
+    // The literal constants: the spool peaks at about 0.41 mm of its 1 mm, so the model
+    // depends on Csp·Kf only (spec 02 section 2.3), and the fit must say so.
+    let truth = with_valve(3e-5, 1e-4, 1e-3);
+    let data = frequency_data(&truth, 2);
+    let (result, _) = fit_valve(&truth, &data, &["csp", "kf"], &[5e-5, 1.5e-4], 0.99);
+    assert!(
+        not_separately_identifiable(&result),
+        "{:?}",
+        result.identifiability
+    );
+    let sentence =
+        result.identifiability[0].describe(&["hydraulic.flow_coefficient", "hydraulic.spool_gain"]);
+    assert!(
+        sentence.contains("hydraulic.flow_coefficient")
+            && sentence.contains("hydraulic.spool_gain"),
+        "{sentence}"
+    );
+    // The product is still determined: within 3 % of 3e−9 (the 0.1 dB noise on 30 values
+    // moves the product by about 1 %).
+    let product = result.estimates[0] * result.estimates[1];
+    assert!((product / 3e-9 - 1.0).abs() < 0.03, "{product:e}");
+}
+
+#[test]
+fn the_spool_limit_has_no_effect_when_the_spool_never_reaches_it() {
+    let truth = with_valve(3e-5, 1e-4, 1e-3);
+    let data = frequency_data(&truth, 3);
+    let (result, _) = fit_valve(&truth, &data, &["csp", "xmax"], &[2e-5, 1.2e-3], 0.99);
+    assert!(
+        result
+            .identifiability
+            .iter()
+            .any(|i| matches!(i, Identifiability::NoSensitivity { parameter: 1 })),
+        "{:?}",
+        result.identifiability
+    );
+}
+
+#[test]
+fn csp_is_recovered_from_a_step_test() {
+    let truth = with_valve(3e-5, 1e-4, 1e-3);
+    let data = RigData {
+        frequency: None,
+        step: Some(
+            synthetic_step_test(
+                &truth,
+                law(&truth),
+                0.0106,
+                1.5,
+                5e-3,
+                &noise(4),
+                &RunSettings::DEFAULT,
+            )
+            .unwrap(),
+        ),
+    };
+    let (result, t) = fit_valve(&truth, &data, &["csp"], &[1.5e-5], 0.99);
+    assert_recovered(&result, &t);
+}
