@@ -94,6 +94,11 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// The whole analysis of the configured suspension in one self-contained HTML page:
+    /// the thesis reproduced and corrected (start here).
+    #[command(long_about = crate::report::REPORT_LONG_ABOUT, after_help = crate::report::REPORT_EXAMPLES)]
+    Report(crate::report::ReportArgs),
+
     /// Compute the LQR designs of the quarter car (standard, sub-optimal, five-signal,
     /// frequency-shaped) beside the thesis's printed values.
     #[command(long_about = DESIGN_LONG_ABOUT, after_help = DESIGN_EXAMPLES)]

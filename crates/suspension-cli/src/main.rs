@@ -17,6 +17,7 @@ mod freq_cmd;
 mod measured;
 mod output;
 mod plots;
+mod report;
 mod riccati_cmd;
 mod road_cmd;
 mod simulate_cmd;
@@ -45,6 +46,7 @@ fn run(cli: &Cli) -> Result<String, CliError> {
         Command::ForceLoop(args) => force_loop_cmd::run(args),
         Command::SizeValve(args) => size_valve_cmd::run(args),
         Command::Fit(args) => fit_cmd::run(args),
+        Command::Report(args) => report::run(args),
         Command::Synthesize(args) => synthesize_cmd::run(args),
         Command::Riccati(args) => riccati_cmd::run(args),
         Command::Config(args) => config_cmd::run(args),

@@ -1,0 +1,307 @@
+//! `suspension report`: the whole thesis analysis of the configured suspension in one
+//! self-contained HTML page (inline SVG and CSS, no script, no font or file fetched):
+//! the model, the designs beside the thesis's printed values, the thesis's figures
+//! recomputed, the force-loop diagnosis and valve sizing, the ISO 8608 / ISO 2631
+//! comparison, and how the page was produced.
+//!
+//! Glue only, like every command: each section is computed from the library
+//! (`suspension::analysis`, `suspension::lqr`, …) and the SVG charts of
+//! [`crate::plots`] / `suspension-plot`. The sections are independent and run in
+//! parallel; the page is written to a temporary file and renamed into place only when
+//! every section succeeded, so a failed run never leaves a page that looks complete.
+
+mod beyond;
+mod figures;
+mod model;
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+use suspension::lqr::DesignReport;
+
+use crate::analysis_io::{design_report, threads};
+use crate::cli::ConfigArgs;
+use crate::config::Config;
+use crate::config_cmd::load;
+use crate::error::CliError;
+use crate::output::fmt_sig;
+
+/// Long help of `report`.
+pub const REPORT_LONG_ABOUT: &str = "\
+Write the whole analysis of the configured suspension as one self-contained HTML page,
+DIR/index.html (--out, default report/): inline SVG figures and CSS, no script, nothing
+fetched, so it opens offline in any browser. With the default preset it reproduces the
+thesis and corrects it:
+
+  1. the model and its parameters, with units and where each value comes from;
+  2. the controller designs (LQR gains, sub-optimal and five-signal realisations,
+     frequency-shaped gains and coefficients) beside the thesis's printed values, with
+     the errata; closed-loop poles, frequencies and damping; performance indices;
+  3. the thesis's figures recomputed: 5.1, 5.2 (linear frequency responses with the
+     invariant points), 5.3/5.4 (the hydraulic loop at high servo gain against the
+     theory), 5.8/5.9 (the rig's set-up and doubled gain: lock-up), 5.10 (step with and
+     without leakage), 5.12/5.13 (steps for increasing Csp);
+  4. the force-loop diagnosis and the valve sizing: why the rig locked up and what valve
+     would fix it;
+  5. beyond the thesis: every controller on ISO 8608 roads with ISO 2631 comfort, with
+     passive and skyhook baselines;
+  6. how the page was produced: the toolkit version, the configuration as TOML, the
+     command.
+
+The path of the page is printed. Progress goes to standard error when it is a terminal.
+A configuration error or an impossible design stops with exit status 2 and leaves no page
+behind (an existing page is kept as it was).";
+
+/// Examples of `report`.
+pub const REPORT_EXAMPLES: &str = "\
+Examples:
+  suspension report                                   # report/index.html for the thesis rig
+  suspension report --out /tmp/heavier --set vehicle.body_mass=90
+  suspension report --config my-car.toml --out my-car";
+
+/// Arguments of `suspension report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Directory of the page (created if missing); the page is DIR/index.html.
+    #[arg(long, value_name = "DIR", default_value = "report")]
+    pub out: PathBuf,
+
+    /// Threads of the nonlinear sweeps [default: all cores].
+    #[arg(long, value_name = "N")]
+    pub threads: Option<u32>,
+}
+
+/// What every section is computed from.
+pub struct Context<'a> {
+    /// The effective configuration.
+    pub config: &'a Config,
+    /// Its designs.
+    pub design: &'a DesignReport,
+    /// Threads a section may use for its sweeps.
+    pub threads: usize,
+    /// The command line that made the page.
+    pub command: String,
+}
+
+/// One section of the page: an `<h2>` with `id` and its body (HTML, already escaped).
+pub struct Section {
+    /// Anchor (also the table of contents' link).
+    pub id: &'static str,
+    /// Heading text (plain; escaped when written).
+    pub title: String,
+    /// Body HTML.
+    pub body: String,
+    /// Number of figures in the body.
+    pub figures: usize,
+}
+
+/// Escape text for HTML content and attribute values.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// A table: header cells and rows of cells (plain text, escaped here); the first
+/// `left` columns are left-aligned, the others right-aligned (numbers).
+pub fn table_html(header: &[&str], rows: &[Vec<String>], left: usize) -> String {
+    let mut out = String::from("<table>\n<thead><tr>");
+    for (i, h) in header.iter().enumerate() {
+        let class = if i < left { "l" } else { "r" };
+        out.push_str(&format!("<th class=\"{class}\">{}</th>", escape(h)));
+    }
+    out.push_str("</tr></thead>\n<tbody>\n");
+    for row in rows {
+        out.push_str("<tr>");
+        for (i, cell) in row.iter().enumerate() {
+            let class = if i < left { "l" } else { "r" };
+            out.push_str(&format!("<td class=\"{class}\">{}</td>", escape(cell)));
+        }
+        out.push_str("</tr>\n");
+    }
+    out.push_str("</tbody>\n</table>\n");
+    out
+}
+
+/// A figure: the SVG inline (its XML declaration removed), numbered caption below.
+/// `id` must be unique on the page (e.g. `fig-5-1`); the browser test finds every
+/// `<figure>` and checks that its SVG is not empty.
+pub fn figure_html(id: &str, caption: &str, svg: &str) -> String {
+    let svg = svg
+        .trim_start()
+        .strip_prefix("<?xml version=\"1.0\" encoding=\"UTF-8\"?>")
+        .unwrap_or(svg)
+        .trim();
+    format!(
+        "<figure id=\"{}\">\n{svg}\n<figcaption>{}</figcaption>\n</figure>\n",
+        escape(id),
+        escape(caption)
+    )
+}
+
+/// A paragraph of plain text.
+pub fn paragraph(text: &str) -> String {
+    format!("<p>{}</p>\n", escape(text))
+}
+
+const CSS: &str = "\
+body{font-family:Arial,Helvetica,'Liberation Sans','DejaVu Sans',sans-serif;margin:0 auto;max-width:1000px;padding:1em 2em 4em;color:#222;line-height:1.45}
+h1{font-size:1.7em;margin-bottom:.2em}h2{margin-top:2em;border-bottom:2px solid #ddd;padding-bottom:.2em}h3{margin-top:1.5em}
+table{border-collapse:collapse;margin:.8em 0;font-size:.88em}th,td{border:1px solid #ccc;padding:.25em .5em;vertical-align:top}
+th{background:#f2f2f2}td.r,th.r{text-align:right;font-variant-numeric:tabular-nums}td.l,th.l{text-align:left}
+figure{margin:1.5em 0;padding:0}figure svg{max-width:100%;height:auto;display:block;border:1px solid #eee}
+figcaption{font-size:.9em;color:#444;margin-top:.4em}.note{background:#fff8e1;border-left:4px solid #f0c040;padding:.5em 1em;margin:1em 0}
+.ok{color:#1b7a1b;font-weight:bold}.bad{color:#b00020;font-weight:bold}pre{background:#f6f6f6;padding:.8em;overflow-x:auto;font-size:.85em}
+nav ol{columns:2}code{background:#f2f2f2;padding:0 .2em}";
+
+/// The whole page.
+fn page(config: &Config, sections: &[Section], elapsed_s: f64) -> String {
+    let mut out = String::new();
+    out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+    out.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
+    out.push_str(
+        "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'; img-src data:\">\n",
+    );
+    out.push_str(&format!(
+        "<title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>\n",
+        escape("Active suspension with hydraulic control: the thesis analysis, reproduced and corrected")
+    ));
+    out.push_str(
+        "<h1>Active suspension with hydraulic control: the thesis analysis, reproduced and corrected</h1>\n",
+    );
+    out.push_str(&paragraph(&format!(
+        "Computed by suspension {} for the configuration {} in {} s. Every quantity is in SI units unless a unit says otherwise.",
+        env!("CARGO_PKG_VERSION"),
+        config.describe_sources(),
+        fmt_sig(elapsed_s, 3)
+    )));
+    out.push_str("<nav><ol>\n");
+    for s in sections {
+        out.push_str(&format!(
+            "<li><a href=\"#{}\">{}</a></li>\n",
+            s.id,
+            escape(&s.title)
+        ));
+    }
+    out.push_str("</ol></nav>\n");
+    for s in sections {
+        out.push_str(&format!(
+            "<section id=\"{}\">\n<h2>{}</h2>\n{}</section>\n",
+            s.id,
+            escape(&s.title),
+            s.body
+        ));
+    }
+    out.push_str("</body>\n</html>\n");
+    out
+}
+
+type SectionFn = fn(&Context<'_>) -> Result<Section, CliError>;
+
+/// The sections in page order.
+const SECTIONS: [(&str, SectionFn); 6] = [
+    ("model and parameters", model::model_section),
+    ("controller designs", model::design_section),
+    ("the thesis's figures", figures::figures_section),
+    ("force loop and valve sizing", beyond::force_loop_section),
+    (
+        "ISO 8608 roads and ISO 2631 comfort",
+        beyond::comparison_section,
+    ),
+    ("provenance", model::provenance_section),
+];
+
+/// Write `text` to `dir/index.html` through a temporary file in the same directory.
+fn write_page(dir: &Path, text: &str) -> Result<PathBuf, CliError> {
+    let fail = |what: &str, path: &Path, e: std::io::Error| {
+        CliError::input(format!("cannot {what} '{}': {e}", path.display()))
+            .with_hint("give --out a directory you can write to")
+    };
+    std::fs::create_dir_all(dir).map_err(|e| fail("create the directory", dir, e))?;
+    let target = dir.join("index.html");
+    let temporary = dir.join(format!(".index.html.{}.tmp", std::process::id()));
+    std::fs::write(&temporary, text).map_err(|e| fail("write", &temporary, e))?;
+    std::fs::rename(&temporary, &target).map_err(|e| {
+        let _ = std::fs::remove_file(&temporary);
+        fail("move the page into place at", &target, e)
+    })?;
+    Ok(target)
+}
+
+/// Run `suspension report` and return the text to print.
+pub fn run(args: &ReportArgs) -> Result<String, CliError> {
+    let started = Instant::now();
+    let config = load(&args.config)?;
+    let design = design_report(&config)?;
+    let command = std::iter::once("suspension".to_string())
+        .chain(std::env::args().skip(1))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let context = Context {
+        config: &config,
+        design: &design,
+        threads: threads(args.threads),
+        command,
+    };
+    let terminal = std::io::stderr().is_terminal();
+    let total = SECTIONS.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let results: Vec<Result<Section, CliError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = SECTIONS
+            .iter()
+            .map(|(name, f)| {
+                let context = &context;
+                let done = &done;
+                scope.spawn(move || {
+                    let r = f(context);
+                    let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+                    if terminal {
+                        eprint!("\r\x1b[2Kreport: {k}/{total} sections ({name} done)");
+                    }
+                    r
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err(CliError::internal("a report section panicked")))
+            })
+            .collect()
+    });
+    if terminal {
+        eprintln!();
+    }
+    let mut sections = Vec::with_capacity(total);
+    for r in results {
+        sections.push(r?);
+    }
+    let figures: usize = sections.iter().map(|s| s.figures).sum();
+    let elapsed = started.elapsed().as_secs_f64();
+    let html = page(&config, &sections, elapsed);
+    let path = write_page(&args.out, &html)?;
+    Ok(format!(
+        "Wrote {} ({} sections, {} figures, {} kB) in {} s.\n",
+        path.display(),
+        sections.len(),
+        figures,
+        html.len() / 1024,
+        fmt_sig(started.elapsed().as_secs_f64(), 3)
+    ))
+}
