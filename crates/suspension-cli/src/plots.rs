@@ -529,3 +529,202 @@ pub fn sweep_time_svg(
     figure.height_px = 280 * figure.panels.len() as u32 + 120;
     render_figure_svg(&figure).map_err(|e| plot_error(&e))
 }
+
+// ------------------------------------------------------- the report's thesis figures
+
+/// One curve of [`body_axle_frequency_svg`]: the body and axle magnitudes (f in Hz, dB)
+/// of one loop, and for a hydraulic run its peak spool position (f in Hz, mm).
+pub struct BodyAxleCurve {
+    /// Legend text.
+    pub label: String,
+    /// Dash pattern.
+    pub style: LineStyle,
+    /// Colour (the same in every panel).
+    pub color: suspension_plot::Color,
+    /// Body x2: (Hz, dB).
+    pub body: Curve,
+    /// Axle x1: (Hz, dB).
+    pub axle: Curve,
+    /// Peak |Xsp| over the steady-state period: (Hz, mm); `None` for an ideal actuator.
+    pub peak_spool_mm: Option<Curve>,
+}
+
+impl BodyAxleCurve {
+    /// The exact (linear, ideal-actuator) response's body and axle.
+    pub fn ideal(
+        label: impl Into<String>,
+        style: LineStyle,
+        color: suspension_plot::Color,
+        response: &FrequencyResponse,
+    ) -> Self {
+        Self {
+            label: label.into(),
+            style,
+            color,
+            body: ideal_points(response, Output::BodyDisplacement),
+            axle: ideal_points(response, Output::AxleDisplacement),
+            peak_spool_mm: None,
+        }
+    }
+
+    /// A nonlinear (hydraulic) response's body and axle (eq 5.1) and its peak spool.
+    pub fn hydraulic(
+        label: impl Into<String>,
+        style: LineStyle,
+        color: suspension_plot::Color,
+        points: &[HydraulicPoint],
+    ) -> Self {
+        Self {
+            label: label.into(),
+            style,
+            color,
+            body: hydraulic_curve(points, |p| p.body_db),
+            axle: hydraulic_curve(points, |p| p.axle_db),
+            peak_spool_mm: Some(hydraulic_curve(points, |p| 1e3 * p.peak_spool_m)),
+        }
+    }
+}
+
+/// A thesis-style frequency figure: the body and the axle magnitude (dB) against
+/// frequency (Hz) in two panels, one series per curve with its own colour and dash, the
+/// body's invariant point marked; and when any curve is a hydraulic run, a third panel
+/// with the peak spool position beside the spool limit.
+pub fn body_axle_frequency_svg(
+    title: &str,
+    curves: &[BodyAxleCurve],
+    body_invariant: Option<&suspension::analysis::frequency::InvariantPoint>,
+    grid: &FrequencyGrid,
+    spool_limit_m: f64,
+) -> Result<String, CliError> {
+    let mut figure = Figure::new(title, frequency_axis(grid));
+    for (output, panel_title) in [
+        (Output::BodyDisplacement, "body displacement x2"),
+        (Output::AxleDisplacement, "axle displacement x1"),
+    ] {
+        let mut panel = Panel::new(panel_title, Axis::linear(magnitude_label(output)));
+        for c in curves {
+            let points = if output == Output::BodyDisplacement {
+                c.body.clone()
+            } else {
+                c.axle.clone()
+            };
+            panel.series.push(
+                Series::new(c.label.clone(), points)
+                    .with_style(c.style)
+                    .with_color(c.color),
+            );
+        }
+        if output == Output::BodyDisplacement {
+            if let Some(p) = body_invariant {
+                panel.markers.push(Marker::new(
+                    p.frequency_hz,
+                    p.predicted_db(),
+                    format!(
+                        "invariant point {} Hz, {:.2} dB",
+                        fmt_sig(p.frequency_hz, 4),
+                        p.predicted_db()
+                    ),
+                ));
+            }
+        }
+        figure.panels.push(panel);
+    }
+    if curves.iter().any(|c| c.peak_spool_mm.is_some()) {
+        let limit_mm = 1e3 * spool_limit_m;
+        let top = curves
+            .iter()
+            .filter_map(|c| c.peak_spool_mm.as_ref())
+            .flatten()
+            .map(|p| p.1)
+            .chain(std::iter::once(limit_mm))
+            .filter(|v| v.is_finite())
+            .fold(0.0_f64, f64::max);
+        let mut y = Axis::linear("peak |Xsp| (mm)");
+        if top > 0.0 {
+            y = y.with_range(0.0, 1.1 * top);
+        }
+        let mut spool = Panel::new("peak spool position over the steady-state period", y);
+        for c in curves {
+            if let Some(points) = &c.peak_spool_mm {
+                spool.series.push(
+                    Series::new(c.label.clone(), points.clone())
+                        .with_style(c.style)
+                        .with_color(c.color),
+                );
+            }
+        }
+        if limit_mm.is_finite() && limit_mm > 0.0 {
+            spool.references.push(Reference::YLine {
+                y: limit_mm,
+                label: format!("spool limit {} mm", fmt_sig(limit_mm, 3)),
+            });
+        }
+        spool.references.push(Reference::YLine {
+            y: 0.0,
+            label: String::new(),
+        });
+        figure.panels.push(spool);
+    }
+    figure.width_px = 900;
+    figure.height_px = 250 * figure.panels.len() as u32 + 220;
+    figure.legend = suspension_plot::LegendPosition::Below;
+    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+}
+
+/// One run of [`time_panels_svg`].
+pub struct TimeCurve<'a> {
+    /// Legend text.
+    pub label: String,
+    /// The run.
+    pub run: &'a SimRun,
+    /// Dash pattern.
+    pub style: LineStyle,
+    /// Colour (the same in every panel).
+    pub color: suspension_plot::Color,
+}
+
+/// One panel of [`time_panels_svg`]: a run column, scaled.
+pub struct TimePanel<'a> {
+    /// The column of [`SimRun`] (`body_m`, `axle_m`, `force_n`, `spool_m`, …).
+    pub column: &'a str,
+    /// Panel title.
+    pub title: &'a str,
+    /// y-axis label with its unit (after scaling).
+    pub label: &'a str,
+    /// Factor applied to the column (e.g. 1000 for m → mm).
+    pub scale: f64,
+}
+
+/// Runs against time (s), one panel per chosen column, one series per run with its own
+/// colour and dash; a zero line in every panel.
+pub fn time_panels_svg(
+    title: &str,
+    curves: &[TimeCurve<'_>],
+    panels: &[TimePanel<'_>],
+) -> Result<String, CliError> {
+    let mut figure = Figure::new(title, time_axis(curves.iter().map(|c| c.run)));
+    for p in panels {
+        let mut panel = Panel::new(p.title, Axis::linear(p.label));
+        for c in curves {
+            if let Some(points) = time_curve(c.run, p.column) {
+                let points = points.into_iter().map(|(t, v)| (t, p.scale * v)).collect();
+                panel.series.push(
+                    Series::new(c.label.clone(), points)
+                        .with_style(c.style)
+                        .with_color(c.color),
+                );
+            }
+        }
+        panel.references.push(Reference::YLine {
+            y: 0.0,
+            label: String::new(),
+        });
+        if !panel.series.is_empty() {
+            figure.panels.push(panel);
+        }
+    }
+    figure.width_px = 900;
+    figure.height_px = 300 * figure.panels.len() as u32 + 200;
+    figure.legend = suspension_plot::LegendPosition::Below;
+    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+}

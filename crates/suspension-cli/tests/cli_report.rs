@@ -1,0 +1,241 @@
+//! `suspension report`: the page is self-contained (no script, nothing fetched), has
+//! every section and every thesis figure with a non-empty chart, renders in a real
+//! headless browser (Debian's chromium, installed by `.ci/run`) without console messages
+//! and with a screenshot that is not blank; a bad configuration leaves no page.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::{arg, assert_input_error, ok, run};
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "suspension-report-test-{}-{name}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// The default report, written once per test that needs it.
+fn default_page(name: &str) -> (PathBuf, String) {
+    let dir = out_dir(name);
+    let stdout = ok(&["report", "--out", arg(&dir)]);
+    let page = dir.join("index.html");
+    assert!(
+        stdout.contains(&page.display().to_string()),
+        "the path is printed: {stdout}"
+    );
+    let html = std::fs::read_to_string(&page).expect("the page exists");
+    (page, html)
+}
+
+/// The thesis's figures the page must carry (issue: section 3), by the number in their
+/// id (`fig-5-1`, …).
+const THESIS_FIGURES: [&str; 8] = ["5-1", "5-2", "5-3", "5-8", "5-9", "5-10", "5-12", "5-13"];
+
+/// Every `<figure …>…</figure>` of the page.
+fn figures(html: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let mut rest = html;
+    while let Some(start) = rest.find("<figure") {
+        let Some(len) = rest[start..].find("</figure>") else {
+            break;
+        };
+        out.push(&rest[start..start + len]);
+        rest = &rest[start + len..];
+    }
+    out
+}
+
+#[test]
+fn the_page_is_self_contained_and_complete() {
+    let (_, html) = default_page("complete");
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    assert!(!html.contains("<script"), "no script");
+    for attribute in [
+        "src=\"http",
+        "href=\"http",
+        "src='http",
+        "href='http",
+        "@import",
+        "url(http",
+    ] {
+        assert!(!html.contains(attribute), "nothing fetched: {attribute}");
+    }
+    for id in [
+        "model",
+        "designs",
+        "figures",
+        "force-loop",
+        "comparison",
+        "provenance",
+    ] {
+        assert!(
+            html.contains(&format!("<section id=\"{id}\">")),
+            "section {id}"
+        );
+    }
+    let all = figures(&html);
+    for number in THESIS_FIGURES {
+        let id = format!("id=\"fig-{number}");
+        assert!(
+            all.iter().any(|f| f.contains(&id)),
+            "figure {number} is missing"
+        );
+    }
+    for f in &all {
+        // A chart is an inline SVG with drawn data (polylines or paths) and a caption.
+        assert!(f.contains("<svg"), "{}", &f[..f.len().min(200)]);
+        assert!(
+            f.contains("<polyline") || f.contains("<path"),
+            "an empty chart: {}",
+            &f[..f.len().min(200)]
+        );
+        assert!(f.contains("<figcaption>"));
+    }
+    // The thesis's values beside the computed ones, the configuration as TOML.
+    assert!(html.contains("thesis"));
+    assert!(html.contains("[hydraulic]"), "the configuration as TOML");
+    assert!(html.contains(env!("CARGO_PKG_VERSION")));
+}
+
+/// Debian's chromium, or `None` when it is not installed. `.ci/run` installs it, and
+/// there (`CI` set) a missing browser fails the test instead of skipping it.
+fn chromium() -> Option<PathBuf> {
+    let candidates = [
+        std::env::var_os("CHROMIUM").map(PathBuf::from),
+        Some(PathBuf::from("/usr/bin/chromium")),
+        Some(PathBuf::from("/usr/bin/chromium-browser")),
+    ];
+    let found = candidates.into_iter().flatten().find(|p| p.exists());
+    if found.is_none() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "chromium is not installed, and CI is set: .ci/run must install it"
+        );
+        eprintln!("SKIPPED: chromium is not installed (apt-get install chromium)");
+    }
+    found
+}
+
+/// Run headless chromium on `page` with `extra` flags; returns (stdout, stderr).
+fn headless(browser: &Path, page: &Path, extra: &[&str]) -> (String, String) {
+    let profile = out_dir(&format!("profile-{}", extra.len()));
+    std::fs::create_dir_all(&profile).unwrap();
+    let url = format!("file://{}", page.canonicalize().unwrap().display());
+    let output = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--enable-logging=stderr",
+            "--v=0",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(extra)
+        .arg(url)
+        .output()
+        .expect("chromium runs");
+    let _ = std::fs::remove_dir_all(&profile);
+    assert!(output.status.success(), "chromium failed: {output:?}");
+    (
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn the_page_renders_in_a_headless_browser() {
+    let Some(browser) = chromium() else {
+        return;
+    };
+    let (page, _) = default_page("browser");
+    // The DOM as the browser built it: every figure with its SVG. Chromium logs every
+    // console message (script errors, blocked loads: the page's Content-Security-Policy
+    // forbids every fetch, so any attempt shows up) as `INFO:CONSOLE`.
+    let (dom, log) = headless(&browser, &page, &["--dump-dom"]);
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(console.is_empty(), "console messages: {console:#?}");
+    let all = figures(&dom);
+    assert!(all.len() >= THESIS_FIGURES.len(), "{} figures", all.len());
+    for f in &all {
+        assert!(f.contains("<svg"), "a figure without its chart in the DOM");
+    }
+    // A screenshot of the top of the page: not blank. Of 1100 × 1600 pixels, more than
+    // 1 % are not white (text, tables, the first chart) and there are many distinct
+    // colours; a blank or unstyled error page has one or two.
+    let shot = out_dir("shot").with_extension("png");
+    let (_, log) = headless(
+        &browser,
+        &page,
+        &[
+            &format!("--screenshot={}", shot.display()),
+            "--window-size=1100,1600",
+            "--hide-scrollbars",
+        ],
+    );
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(console.is_empty(), "console messages: {console:#?}");
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(&shot).expect("the screenshot exists"),
+    ));
+    let mut reader = decoder.read_info().expect("a PNG");
+    let mut buffer = vec![0; reader.output_buffer_size().expect("a size")];
+    let info = reader.next_frame(&mut buffer).expect("a frame");
+    let _ = std::fs::remove_file(&shot);
+    let channels = info.color_type.samples();
+    assert!(channels >= 3, "{:?}", info.color_type);
+    let pixels: Vec<&[u8]> = buffer[..info.buffer_size()].chunks(channels).collect();
+    let non_white = pixels
+        .iter()
+        .filter(|p| p[0] < 240 || p[1] < 240 || p[2] < 240)
+        .count();
+    let fraction = non_white as f64 / pixels.len() as f64;
+    assert!(fraction > 0.01, "the screenshot is blank: {fraction}");
+    let mut colours: Vec<[u8; 3]> = pixels.iter().map(|p| [p[0], p[1], p[2]]).collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert!(colours.len() > 20, "{} colours", colours.len());
+}
+
+#[test]
+fn a_bad_configuration_leaves_no_page_and_keeps_an_old_one() {
+    let dir = out_dir("bad");
+    let r = run(&[
+        "report",
+        "--out",
+        arg(&dir),
+        "--set",
+        "vehicle.body_mass=-1",
+    ]);
+    assert_input_error(&r, &["vehicle.body_mass"]);
+    assert!(!dir.join("index.html").exists());
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("index.html"), "previous page").unwrap();
+    let r = run(&["report", "--out", arg(&dir), "--set", "weights.r=0"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("index.html")).unwrap(),
+        "previous page"
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name() != "index.html")
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_unwritable_directory_is_an_input_error() {
+    let r = run(&["report", "--out", "/proc/suspension-report"]);
+    assert_input_error(&r, &["/proc/suspension-report"]);
+}
