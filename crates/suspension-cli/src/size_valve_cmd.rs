@@ -341,59 +341,13 @@ fn report_text(
         fmt_sig(d.force_bandwidth_hz, 4)
     ));
 
-    let status = |m: f64, criterion| {
-        if s.governing_criterion == criterion {
-            "governs"
-        } else if m > 1.0 {
-            "configured valve short, not governing"
-        } else {
-            "configured valve meets it"
-        }
-        .to_string()
-    };
     let header = vec![vec![
         "criterion".to_string(),
         "requirement".into(),
         "factor on Csp·Kf".into(),
         "status".into(),
     ]];
-    let rows = vec![
-        vec![
-            "lock-up damping".to_string(),
-            format!(
-                "c_eq ≤ {} × c_crit = {} N·s/m",
-                fmt_shortest(s.target_fraction_of_critical),
-                fmt_sig(
-                    s.target_fraction_of_critical * d.body_critical_damping_n_s_per_m,
-                    4
-                )
-            ),
-            fmt_sig(s.damping_gain_factor, 4),
-            status(s.damping_gain_factor, C::LockUpDamping),
-        ],
-        vec![
-            "force bandwidth (load blocked)".to_string(),
-            format!(
-                "k_h/(2π c_eq) ≥ {} Hz (configured: {} Hz)",
-                fmt_shortest(s.bandwidth_hz),
-                fmt_sig(d.force_bandwidth_hz, 4)
-            ),
-            fmt_sig(s.bandwidth_gain_factor, 4),
-            status(s.bandwidth_gain_factor, C::ForceBandwidth),
-        ],
-        vec![
-            "flow capacity (design road)".to_string(),
-            format!(
-                "Q_L = {} L/min at {} Hz, |P_L| = {} MPa: Csp ≥ {}",
-                fmt_sig(f.load_flow_m3_per_s * LPM_PER_M3_PER_S, 4),
-                fmt_sig(f.frequency_hz, 4),
-                fmt_sig(1e-6 * f.load_pressure_pa, 3),
-                fmt_sig(f.required_flow_coefficient, 4)
-            ),
-            fmt_sig(s.flow_capacity_gain_factor, 4),
-            status(s.flow_capacity_gain_factor, C::FlowCapacity),
-        ],
-    ];
+    let rows = criteria_rows(s);
     out.push_str(&table(&header, &rows, &[0, 1, 3], "  "));
     out.push_str(&format!(
         "\n(Flow capacity: the ideal loop on the sine road of amplitude {} m, 1–15 Hz at 0.05 Hz; the configured valve fully open passes {} L/min there.)\n",
@@ -481,4 +435,60 @@ fn report_text(
         fmt_sig(c.configured.max_abs_difference_db, 3)
     ));
     out
+}
+
+/// The three sizing criteria as table rows: criterion, requirement, factor on Csp·Kf
+/// (dimensionless), status. Shared by `size-valve` and the report's section 4.
+pub(crate) fn criteria_rows(s: &ValveSizing) -> Vec<Vec<String>> {
+    let d = &s.diagnosis;
+    let f = &s.flow_capacity;
+    let status = |m: f64, criterion: C| {
+        if s.governing_criterion == criterion {
+            "governs"
+        } else if m > 1.0 {
+            "configured valve short, not governing"
+        } else {
+            "configured valve meets it"
+        }
+        .to_string()
+    };
+    vec![
+        vec![
+            "lock-up damping".to_string(),
+            format!(
+                "c_eq ≤ {} × c_crit = {} N·s/m (configured: {} N·s/m)",
+                fmt_shortest(s.target_fraction_of_critical),
+                fmt_sig(
+                    s.target_fraction_of_critical * d.body_critical_damping_n_s_per_m,
+                    4
+                ),
+                fmt_sig(d.equivalent_damping_n_s_per_m, 4)
+            ),
+            fmt_sig(s.damping_gain_factor, 4),
+            status(s.damping_gain_factor, C::LockUpDamping),
+        ],
+        vec![
+            "force bandwidth (load blocked)".to_string(),
+            format!(
+                "k_h/(2π c_eq) ≥ {} Hz (configured: {} Hz)",
+                fmt_shortest(s.bandwidth_hz),
+                fmt_sig(d.force_bandwidth_hz, 4)
+            ),
+            fmt_sig(s.bandwidth_gain_factor, 4),
+            status(s.bandwidth_gain_factor, C::ForceBandwidth),
+        ],
+        vec![
+            "flow capacity (design road)".to_string(),
+            format!(
+                "Q_L = {} L/min at {} Hz, |P_L| = {} MPa: Csp ≥ {} (the configured valve fully open passes {} L/min there)",
+                fmt_sig(f.load_flow_m3_per_s * LPM_PER_M3_PER_S, 4),
+                fmt_sig(f.frequency_hz, 4),
+                fmt_sig(1e-6 * f.load_pressure_pa, 3),
+                fmt_sig(f.required_flow_coefficient, 4),
+                fmt_sig(f.configured_open_flow_m3_per_s * LPM_PER_M3_PER_S, 4)
+            ),
+            fmt_sig(s.flow_capacity_gain_factor, 4),
+            status(s.flow_capacity_gain_factor, C::FlowCapacity),
+        ],
+    ]
 }

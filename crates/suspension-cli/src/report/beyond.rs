@@ -16,9 +16,8 @@ use suspension::analysis::frequency::{
 };
 use suspension::analysis::parallel::parallel_map;
 use suspension::analysis::valve_sizing::{
-    check_valve, rated_flow_m3_per_s, size_valve, SizingCriterion, ValveCheck, ValveCheckRequest,
-    ValveSizing, ValveSizingRequest, CATALOGUE_RATED_FLOW_LPM, LPM_PER_M3_PER_S,
-    TRACKING_TOLERANCE_DB,
+    check_valve, rated_flow_m3_per_s, size_valve, ValveCheck, ValveCheckRequest, ValveSizing,
+    ValveSizingRequest, CATALOGUE_RATED_FLOW_LPM, LPM_PER_M3_PER_S, TRACKING_TOLERANCE_DB,
 };
 use suspension::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
 use suspension::comfort::{magnitude, ComfortReaction, Weighting};
@@ -29,7 +28,7 @@ use suspension_plot::{
     PALETTE, STYLE_CYCLE,
 };
 
-use super::{escape, figure_html, paragraph, table_html, Context, Section};
+use super::{aligned_table, escape, figure_html, paragraph, table_html, Context, Section};
 use crate::analysis_io::{analysis_error, hydraulic_error, road_error};
 use crate::config::Config;
 use crate::error::CliError;
@@ -50,26 +49,6 @@ fn not_computed(what: &str, e: &CliError) -> String {
 /// A sub-heading.
 fn heading(text: &str) -> String {
     format!("<h3>{}</h3>\n", escape(text))
-}
-
-/// A table like [`table_html`], with the columns in `left` (words) left-aligned and the
-/// others (numbers) right-aligned.
-fn aligned_table(header: &[&str], rows: &[Vec<String>], left: &[usize]) -> String {
-    let class = |i: usize| if left.contains(&i) { "l" } else { "r" };
-    let mut out = String::from("<table>\n<thead><tr>");
-    for (i, h) in header.iter().enumerate() {
-        out.push_str(&format!("<th class=\"{}\">{}</th>", class(i), escape(h)));
-    }
-    out.push_str("</tr></thead>\n<tbody>\n");
-    for row in rows {
-        out.push_str("<tr>");
-        for (i, cell) in row.iter().enumerate() {
-            out.push_str(&format!("<td class=\"{}\">{}</td>", class(i), escape(cell)));
-        }
-        out.push_str("</tr>\n");
-    }
-    out.push_str("</tbody>\n</table>\n");
-    out
 }
 
 /// A paragraph whose `lead` is bold.
@@ -368,54 +347,7 @@ fn sizing_text(config: &Config, d: &ForceLoopDiagnosis, s: &ValveSizing) -> Stri
         fmt_shortest(1e3 * s.spool_limit_m),
         fmt_shortest(f.road_amplitude_m),
     ));
-    let status = |m: f64, criterion: SizingCriterion| {
-        if s.governing_criterion == criterion {
-            "governs"
-        } else if m > 1.0 {
-            "configured valve short, not governing"
-        } else {
-            "configured valve meets it"
-        }
-        .to_string()
-    };
-    let rows = vec![
-        vec![
-            "lock-up damping".to_string(),
-            format!(
-                "c_eq ≤ {} × c_crit = {} N·s/m (configured: {} N·s/m)",
-                fmt_shortest(s.target_fraction_of_critical),
-                fmt_sig(
-                    s.target_fraction_of_critical * d.body_critical_damping_n_s_per_m,
-                    4
-                ),
-                fmt_sig(d.equivalent_damping_n_s_per_m, 4)
-            ),
-            fmt_sig(s.damping_gain_factor, 4),
-            status(s.damping_gain_factor, SizingCriterion::LockUpDamping),
-        ],
-        vec![
-            "force bandwidth (load blocked)".to_string(),
-            format!(
-                "k_h/(2π c_eq) ≥ {} Hz (configured: {} Hz)",
-                fmt_shortest(s.bandwidth_hz),
-                fmt_sig(d.force_bandwidth_hz, 4)
-            ),
-            fmt_sig(s.bandwidth_gain_factor, 4),
-            status(s.bandwidth_gain_factor, SizingCriterion::ForceBandwidth),
-        ],
-        vec![
-            "flow capacity (design road)".to_string(),
-            format!(
-                "Q_L = {} L/min at {} Hz with |P_L| = {} MPa; the configured valve fully open passes {} L/min there",
-                fmt_sig(f.load_flow_m3_per_s * LPM_PER_M3_PER_S, 4),
-                fmt_sig(f.frequency_hz, 4),
-                fmt_sig(1e-6 * f.load_pressure_pa, 3),
-                fmt_sig(f.configured_open_flow_m3_per_s * LPM_PER_M3_PER_S, 4)
-            ),
-            fmt_sig(s.flow_capacity_gain_factor, 4),
-            status(s.flow_capacity_gain_factor, SizingCriterion::FlowCapacity),
-        ],
-    ];
+    let rows = crate::size_valve_cmd::criteria_rows(s);
     out.push_str(&aligned_table(
         &[
             "criterion",

@@ -120,17 +120,23 @@ pub fn escape(text: &str) -> String {
 /// A table: header cells and rows of cells (plain text, escaped here); the first
 /// `left` columns are left-aligned, the others right-aligned (numbers).
 pub fn table_html(header: &[&str], rows: &[Vec<String>], left: usize) -> String {
+    let columns: Vec<usize> = (0..left).collect();
+    aligned_table(header, rows, &columns)
+}
+
+/// A table like [`table_html`], with the columns listed in `left` (words) left-aligned
+/// and the others (numbers) right-aligned.
+pub fn aligned_table(header: &[&str], rows: &[Vec<String>], left: &[usize]) -> String {
+    let class = |i: usize| if left.contains(&i) { "l" } else { "r" };
     let mut out = String::from("<table>\n<thead><tr>");
     for (i, h) in header.iter().enumerate() {
-        let class = if i < left { "l" } else { "r" };
-        out.push_str(&format!("<th class=\"{class}\">{}</th>", escape(h)));
+        out.push_str(&format!("<th class=\"{}\">{}</th>", class(i), escape(h)));
     }
     out.push_str("</tr></thead>\n<tbody>\n");
     for row in rows {
         out.push_str("<tr>");
         for (i, cell) in row.iter().enumerate() {
-            let class = if i < left { "l" } else { "r" };
-            out.push_str(&format!("<td class=\"{class}\">{}</td>", escape(cell)));
+            out.push_str(&format!("<td class=\"{}\">{}</td>", class(i), escape(cell)));
         }
         out.push_str("</tr>\n");
     }
