@@ -253,14 +253,7 @@ impl<'a> Problem<'a> {
         h: f64,
         evaluations: &mut usize,
     ) -> Result<DMatrix<f64>, (usize, Failure)> {
-        let mut jacobian = DMatrix::zeros(self.m, self.n());
-        for j in 0..self.n() {
-            let column = self
-                .difference_column(u, r0, j, h, false, evaluations)
-                .map_err(|f| (j, f))?;
-            jacobian.set_column(j, &nalgebra::DVector::from_vec(column));
-        }
-        Ok(jacobian)
+        self.difference_jacobian(u, r0, h, false, evaluations)
     }
 
     /// Jacobian ∂r/∂u (m × n) by central differences with step h, one-sided where a side
@@ -272,10 +265,22 @@ impl<'a> Problem<'a> {
         h: f64,
         evaluations: &mut usize,
     ) -> Result<DMatrix<f64>, (usize, Failure)> {
+        self.difference_jacobian(u, r0, h, true, evaluations)
+    }
+
+    /// The columns of [`Self::difference_column`], forward or central.
+    fn difference_jacobian(
+        &self,
+        u: &[f64],
+        r0: &[f64],
+        h: f64,
+        central: bool,
+        evaluations: &mut usize,
+    ) -> Result<DMatrix<f64>, (usize, Failure)> {
         let mut jacobian = DMatrix::zeros(self.m, self.n());
         for j in 0..self.n() {
             let column = self
-                .difference_column(u, r0, j, h, true, evaluations)
+                .difference_column(u, r0, j, h, central, evaluations)
                 .map_err(|f| (j, f))?;
             jacobian.set_column(j, &nalgebra::DVector::from_vec(column));
         }
