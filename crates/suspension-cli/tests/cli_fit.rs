@@ -89,7 +89,8 @@ fn the_product_only_case_is_flagged_and_saturation_separates_the_gains() {
     assert!(
         warnings.contains("not separately identifiable")
             && warnings.contains("hydraulic.flow_coefficient")
-            && warnings.contains("hydraulic.spool_gain"),
+            && warnings.contains("hydraulic.spool_gain")
+            && warnings.contains("such as their product"),
         "{warnings}"
     );
     let est = |v: &Value, k: &str| v["estimates"][k].as_f64().unwrap();

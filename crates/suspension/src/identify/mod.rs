@@ -400,12 +400,30 @@ impl Identifiability {
                 first,
                 second,
                 correlation,
-            } => format!(
-                "{} and {} are not separately identifiable from these data (correlation \
-                 {correlation:.3}): only a combination of them is determined",
-                name_of(names, *first),
-                name_of(names, *second)
-            ),
+            } => {
+                let (a, b) = (name_of(names, *first), name_of(names, *second));
+                // Two positive, log-scaled parameters with a correlation near ∓1 are
+                // determined only through ln a ± β ln b with β > 0: a product-like
+                // combination a·b^β for a negative correlation, a ratio a/b^β for a
+                // positive one.
+                let both_log = scales.is_some_and(|s| {
+                    [*first, *second].iter().all(|&j| {
+                        s.get(j)
+                            .is_some_and(|(scale, _, _)| *scale == ParameterScale::Logarithmic)
+                    })
+                });
+                let kind = if !both_log {
+                    String::new()
+                } else if *correlation < 0.0 {
+                    format!(" of the form {a}·{b}^β with β > 0 (such as their product)")
+                } else {
+                    format!(" of the form {a}/{b}^β with β > 0 (such as their ratio)")
+                };
+                format!(
+                    "{a} and {b} are not separately identifiable from these data (correlation \
+                     {correlation:.3}): only a combination of them{kind} is determined"
+                )
+            }
             Identifiability::RankDeficient {
                 direction,
                 condition_number,
