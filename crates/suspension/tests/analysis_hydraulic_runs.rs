@@ -128,6 +128,7 @@ fn integrators_agree_on_the_thesis_step_test() {
             integrator,
             relative_tolerance: rtol,
             allow_unstable_step: false,
+            max_steps_per_run: None,
         };
         simulate_hydraulic(&study, law, &input, 0.5, 1e-3, &s).unwrap()
     };
@@ -267,6 +268,7 @@ fn an_rk4_step_beyond_the_stability_limit_is_refused_unless_allowed() {
     let ask = |allow| RunSettings {
         integrator: IntegratorRequest::Rk4 { step_s: Some(1e-4) },
         allow_unstable_step: allow,
+        max_steps_per_run: None,
         ..RunSettings::DEFAULT
     };
     match plan_integrator(&model, &x0, &ask(false)) {
@@ -368,4 +370,36 @@ fn mass_conserving_leakage_relieves_lock_up_and_the_thesis_form_creates_fluid() 
         ),
         "{thesis:?}"
     );
+}
+
+#[test]
+fn a_run_stops_with_an_error_past_its_step_budget() {
+    // The thesis step over 1 s takes about 500 RK4 steps at the automatic step; a budget
+    // of 100 must stop it with MaxStepsExceeded (never a silent truncation), and a budget
+    // of 10 000 must not change the answer.
+    let study = Study::THESIS_RIG;
+    let law = sub_optimal(&study);
+    let input = RunInput::ThesisStep {
+        axle_offset_m: 0.0106,
+        balanced: false,
+    };
+    let with = |budget| {
+        let s = RunSettings {
+            max_steps_per_run: budget,
+            ..RunSettings::DEFAULT
+        };
+        simulate_hydraulic(&study, law, &input, 1.0, 1e-3, &s)
+    };
+    match with(Some(100)) {
+        Err(AnalysisError::Integration(suspension::ode::OdeError::MaxStepsExceeded {
+            max_steps,
+            ..
+        })) => {
+            assert_eq!(max_steps, 100)
+        }
+        other => panic!("{other:?}"),
+    }
+    let free = with(None).unwrap();
+    let bounded = with(Some(10_000)).unwrap();
+    assert_eq!(free.column("body_m"), bounded.column("body_m"));
 }

@@ -77,6 +77,13 @@ pub struct RunSettings {
     pub relative_tolerance: f64,
     /// Run an RK4 step beyond the linearised stability limit anyway.
     pub allow_unstable_step: bool,
+    /// Stop one run (a time series, or one frequency of a sweep) with
+    /// [`OdeError::MaxStepsExceeded`] once its integrator has taken more than this many
+    /// steps (accepted and rejected); `None` = no limit beyond the periodic detection's
+    /// `max_periods`. A parameter search sets it so that a wildly unphysical trial point
+    /// (a 10 g body, a stiff loop at a fixed step) fails quickly instead of running for
+    /// minutes.
+    pub max_steps_per_run: Option<usize>,
 }
 
 impl RunSettings {
@@ -87,6 +94,7 @@ impl RunSettings {
         integrator: IntegratorRequest::Auto,
         relative_tolerance: 1e-6,
         allow_unstable_step: false,
+        max_steps_per_run: None,
     };
 }
 
@@ -261,6 +269,8 @@ enum Engine {
 struct ModelPropagator<'a> {
     model: &'a mut HydraulicModel,
     engine: Engine,
+    /// [`RunSettings::max_steps_per_run`].
+    step_budget: Option<usize>,
 }
 
 impl ModelPropagator<'_> {
@@ -293,7 +303,11 @@ impl ModelPropagator<'_> {
                 Engine::Stiff(s)
             }
         };
-        Ok(ModelPropagator { model, engine })
+        Ok(ModelPropagator {
+            model,
+            engine,
+            step_budget: settings.max_steps_per_run,
+        })
     }
 
     fn restart(&mut self) {
@@ -329,7 +343,18 @@ impl Propagator for ModelPropagator<'_> {
             Engine::Rk4(s) => s.integrate_to(self.model, t_s),
             Engine::Adaptive(s) => s.integrate_to(self.model, t_s),
             Engine::Stiff(s) => s.integrate_to_with_jacobian(self.model, t_s),
+        }?;
+        if let Some(limit) = self.step_budget {
+            let stats = self.statistics();
+            if stats.accepted_steps + stats.rejected_steps > limit {
+                return Err(OdeError::MaxStepsExceeded {
+                    time_s: t_s,
+                    target_s: t_s,
+                    max_steps: limit,
+                });
+            }
         }
+        Ok(())
     }
     fn state(&self) -> &[f64] {
         match &self.engine {

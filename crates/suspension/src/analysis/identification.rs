@@ -312,6 +312,13 @@ impl StepData {
     }
 }
 
+/// The integrator steps one run of the residuals may take (one frequency point or the
+/// step test): a trial point far outside the physical range (say a 10 g body, whose
+/// periodic response needs millions of steps) then fails in well under a second and the
+/// fit rejects it, instead of stalling. The rig's own runs take at most a few ten
+/// thousand steps (RK4 at about 1 ms for up to a hundred periods).
+pub const MAX_STEPS_PER_RUN: usize = 400_000;
+
 /// How a parameter vector becomes a study (the caller maps configuration keys).
 pub type ApplyParameters<'a> = dyn Fn(&[f64]) -> Result<Study, String> + Sync + 'a;
 
@@ -422,7 +429,10 @@ impl<'a> RigResiduals<'a> {
             data,
             weights,
             labels,
-            settings: RunSettings::DEFAULT,
+            settings: RunSettings {
+                max_steps_per_run: Some(MAX_STEPS_PER_RUN),
+                ..RunSettings::DEFAULT
+            },
             periodic: PeriodicOptions {
                 tolerance_db: 1e-6,
                 ..PeriodicOptions::DEFAULT
