@@ -211,7 +211,7 @@ fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliE
                         "--bounds {text}: the {which} bound '{}' is not a finite number",
                         s.trim()
                     ))
-                    .with_hint(format!("give numbers in {}", p_unit(p.key)))
+                    .with_hint(format!("give numbers in {}", p.key.unit_label()))
                 })
         };
         let (lo, hi) = (number(lo, "lower")?, number(hi, "upper")?);
@@ -219,9 +219,9 @@ fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliE
             return Err(CliError::input(format!(
                 "--bounds {text}: the lower bound {} {} is not below the upper bound {} {}",
                 fmt_shortest(lo),
-                p_unit(p.key),
+                p.key.unit_label(),
                 fmt_shortest(hi),
-                p_unit(p.key)
+                p.key.unit_label()
             ))
             .with_hint("give LO < HI"));
         }
@@ -235,7 +235,7 @@ fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliE
                 "--params {}: its value {} {} is not positive, so it has no default range: it needs --bounds",
                 p.key.key,
                 fmt_shortest(v),
-                p_unit(p.key)
+                p.key.unit_label()
             ))
             .with_hint(format!("give --bounds {}=LO:HI", p.key.key)));
         }
@@ -250,10 +250,6 @@ fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliE
         p.parameter.scale = ParameterScale::auto(lo, hi);
     }
     Ok(out)
-}
-
-fn p_unit(key: &Key) -> &'static str {
-    crate::config::unit_label(key.unit)
 }
 
 /// Parse `--weight SIGNAL=W`.
@@ -350,7 +346,7 @@ fn warnings(result: &Fit, params: &[FitParameter]) -> Vec<String> {
                 p.key.key,
                 fmt_sig(p.parameter.lower, 4),
                 fmt_sig(p.parameter.upper, 4),
-                p_unit(p.key),
+                p.key.unit_label(),
                 p.key.key
             ));
         }
@@ -542,7 +538,7 @@ fn report_text(
         .map(|(i, p)| {
             vec![
                 p.key.key.to_string(),
-                p_unit(p.key).to_string(),
+                p.key.unit_label().to_string(),
                 fmt_sig(p.parameter.initial, 4),
                 fmt_sig(result.estimates[i], 6),
                 result.standard_errors[i]

@@ -449,10 +449,6 @@ impl<'a> RigResiduals<'a> {
     /// The model's value of each residual's signal (dB, m, N) for `study` (e.g. the
     /// configuration at the estimates), in residual order.
     pub fn predictions(&self, study: &Study) -> Result<Vec<f64>, AnalysisError> {
-        self.predict(study)
-    }
-
-    fn predict(&self, study: &Study) -> Result<Vec<f64>, AnalysisError> {
         let mut out = Vec::with_capacity(self.labels.len());
         let mut frequency_values = Vec::new();
         if let Some(f) = &self.data.frequency {
@@ -563,7 +559,7 @@ impl Residuals for RigResiduals<'_> {
 
     fn evaluate(&self, parameters: &[f64], residuals: &mut [f64]) -> Result<(), ResidualError> {
         let study = (self.apply)(parameters).map_err(|message| ResidualError { message })?;
-        let values = self.predict(&study).map_err(|e| ResidualError {
+        let values = self.predictions(&study).map_err(|e| ResidualError {
             message: e.to_string(),
         })?;
         for ((r, v), label) in residuals.iter_mut().zip(values).zip(&self.labels) {
