@@ -6,7 +6,8 @@ use suspension::analysis::parallel::{default_threads, parallel_map};
 fn results_are_in_input_order_for_any_thread_count() {
     let items: Vec<u64> = (0..97).collect();
     let serial: Vec<u64> = items.iter().map(|v| v * v + 1).collect();
-    for threads in [1, 2, 3, 8, 200] {
+    // Repeated: an ordering race between threads shows only on some runs.
+    for threads in [1, 2, 3, 8, 200].repeat(20) {
         let mut calls = 0;
         let mut last = 0;
         let r = parallel_map(
@@ -15,6 +16,8 @@ fn results_are_in_input_order_for_any_thread_count() {
             |_, v| v * v + 1,
             |done, total| {
                 calls += 1;
+                // `done` counts up by one per call, whichever thread finishes first.
+                assert_eq!(done, calls, "{threads} threads");
                 last = done;
                 assert_eq!(total, 97);
             },

@@ -13,7 +13,7 @@ pub fn default_threads() -> usize {
 
 /// `f(i, &items[i])` for every item, on up to `threads` threads (1 runs inline), results
 /// in input order. `progress(done, total)` is called after each finished item, from the
-/// thread that finished it (serialised by a lock).
+/// thread that finished it, serialised by a lock, with `done` = 1, 2, …, `total` in order.
 pub fn parallel_map<T, R, F, P>(items: &[T], threads: usize, f: F, progress: P) -> Vec<R>
 where
     T: Sync,
@@ -23,12 +23,15 @@ where
 {
     let total = items.len();
     let threads = threads.clamp(1, total.max(1));
-    let progress = Mutex::new(progress);
-    let done = AtomicUsize::new(0);
+    // The count lives under the same lock as the callback, so `done` reaches the callback
+    // in increasing order: a counter bumped outside the lock could let a thread holding
+    // count 96 report after the one holding 97.
+    let progress = Mutex::new((0usize, progress));
     let report = || {
-        let d = done.fetch_add(1, Ordering::SeqCst) + 1;
-        if let Ok(mut p) = progress.lock() {
-            p(d, total);
+        if let Ok(mut guard) = progress.lock() {
+            let (done, p) = &mut *guard;
+            *done += 1;
+            p(*done, total);
         }
     };
     if threads == 1 {
