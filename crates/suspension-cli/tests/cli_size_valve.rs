@@ -215,12 +215,12 @@ fn the_report_names_the_governing_criterion_and_the_verdict() {
 }
 
 #[test]
-fn no_check_is_fast() {
-    // The sizing alone is a design and a few hundred complex 4×4 solves (a few ms); the
-    // bound leaves a wide margin for a loaded test machine (process start included).
-    let start = std::time::Instant::now();
-    ok(&["size-valve", "--no-check", "--json"]);
-    assert!(start.elapsed().as_secs_f64() < 2.0, "{:?}", start.elapsed());
+fn no_check_runs_no_simulation() {
+    // With --no-check the JSON carries the sizing only; the simulated check (the slow
+    // part, measured by the benchmarks rather than by a timed test) is absent.
+    let skipped = json(&ok(&["size-valve", "--no-check", "--json"]));
+    assert!(skipped.get("check").is_none(), "{skipped}");
+    assert!(skipped["gain_factor"].as_f64().unwrap() > 1.0);
 }
 
 #[test]

@@ -344,7 +344,6 @@ fn the_recommended_valve_tracks_the_ideal_law_and_the_configured_does_not() {
     )
     .unwrap();
     let request = ValveCheckRequest::thesis(2);
-    let start = std::time::Instant::now();
     let good = check_valve(
         &study,
         &report,
@@ -353,14 +352,10 @@ fn the_recommended_valve_tracks_the_ideal_law_and_the_configured_does_not() {
         &request,
     )
     .unwrap();
-    let elapsed = start.elapsed();
     assert_eq!(good.points.len(), 15);
     assert!(good.tracks_ideal(), "{}", good.max_abs_difference_db);
     assert!(good.max_abs_difference_db < TRACKING_TOLERANCE_DB);
     assert_eq!(good.max_spool_saturated_fraction, 0.0);
-    // Fast: 15 periodic runs take about 20 ms in release; 5 s leaves room for a slow,
-    // loaded test machine while still catching an order-of-magnitude regression.
-    assert!(elapsed.as_secs_f64() < 5.0, "{elapsed:?}");
 
     let bad = check_valve(
         &study,
