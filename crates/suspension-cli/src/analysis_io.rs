@@ -8,10 +8,11 @@
 use std::io::IsTerminal;
 use std::path::Path;
 
-use suspension::analysis::hydraulic_runs::{IntegratorRequest, RunSettings};
+use suspension::analysis::actuator::desired_force;
+use suspension::analysis::hydraulic_runs::{rest_stability, IntegratorRequest, RunSettings};
 use suspension::analysis::{AnalysisError, Controller};
 use suspension::baseline::semi_active::SimulationError;
-use suspension::hydraulic::HydraulicError;
+use suspension::hydraulic::{HydraulicError, RestStability};
 use suspension::lqr::{design, DesignReport};
 use suspension::road::RoadError;
 
@@ -19,7 +20,7 @@ use crate::cli::{IntegratorArg, IntegratorArgs};
 use crate::config::Config;
 use crate::design_cmd::design_error;
 use crate::error::CliError;
-use crate::output::fmt_shortest;
+use crate::output::{fmt_shortest, fmt_sig};
 
 /// The accepted controller names, comma separated.
 pub fn controller_names(linear_only: bool) -> String {
@@ -301,6 +302,48 @@ pub fn progress_bar(label: String) -> impl FnMut(usize, usize) + Send {
         } else {
             eprint!("\r{line}");
         }
+    }
+}
+
+/// The one-line description of a closed loop that is unstable at rest (its
+/// fastest-growing mode), or `None` if no mode grows.
+pub fn unstable_at_rest(stability: &RestStability) -> Option<String> {
+    let mode = stability.growing_modes().next()?;
+    let what = if mode.damped_frequency_hz > 0.0 {
+        format!("the {} Hz mode", fmt_sig(mode.damped_frequency_hz, 4))
+    } else {
+        "a real mode".to_string()
+    };
+    let doubling = mode.doubling_time_s().map_or(String::new(), |t| {
+        format!(" (amplitude doubling every {} s)", fmt_sig(t, 3))
+    });
+    Some(format!(
+        "the closed loop is unstable at rest (linearised at null): {what} grows at {} /s{doubling}",
+        fmt_sig(mode.growth_rate_per_s, 3)
+    ))
+}
+
+/// Warn on standard error when `controller` through the configured hydraulic actuator is
+/// unstable at rest (`prefix` names the run, e.g. a sweep value). The check is a
+/// linearisation and an 8–16 state eigenvalue problem (microseconds); a configuration it
+/// cannot linearise is left to the run itself, which reports the error.
+pub fn warn_if_unstable_at_rest(
+    config: &Config,
+    report: &DesignReport,
+    controller: Controller,
+    prefix: &str,
+) {
+    let Ok(law) = desired_force(controller, config.study(), report) else {
+        return;
+    };
+    if let Some(line) = rest_stability(config.study(), law)
+        .ok()
+        .as_ref()
+        .and_then(unstable_at_rest)
+    {
+        warn(&format!(
+            "{prefix}{line}, so the response includes that growth or the limit cycle the spool limit makes of it; `suspension force-loop` lists every mode, and piston leakage (hydraulic.leakage) damps the hydraulic mode"
+        ));
     }
 }
 

@@ -1112,6 +1112,12 @@ factor by which the loop gain (Csp·Kf) must grow to bring c_eq to --fraction of
 damping is printed with the servo gain it implies; the thesis's \"about 50-fold\" is the
 increase from Csp·Kf = 3e-9 to 150e-9 (c_eq ≈ 0.022 of critical).
 
+The first-order loop cannot show what a lag in the error path does, so the whole closed
+loop, with every configured option, is also linearised at rest and listed mode by mode
+(eigenvalue, natural and damped frequency, damping ratio, growth rate), least damped
+first: for the rig the lock-up pair −4.01 ± 20.97i /s (3.40 Hz, ζ = 0.188); with
+--set hydraulic.drive_filter_cutoff=30 the 110 Hz hydraulic mode grows.
+
 --json prints every quantity with snake_case keys that end in their unit.";
 
 const FORCE_LOOP_EXAMPLES: &str = "\

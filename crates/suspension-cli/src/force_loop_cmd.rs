@@ -8,10 +8,15 @@
 
 use serde_json::{json, Value};
 use suspension::analysis::actuator::desired_force;
+use suspension::analysis::hydraulic_runs::rest_stability;
 use suspension::analysis::Controller;
-use suspension::hydraulic::{force_loop_diagnosis, ForceLoopDiagnosis};
+use suspension::hydraulic::{
+    force_loop_diagnosis, ForceLoopDiagnosis, Mode, RestStability, StabilityVerdict,
+};
 
-use crate::analysis_io::{analysis_error, design_report, hydraulic_error, parse_controller, table};
+use crate::analysis_io::{
+    analysis_error, design_report, hydraulic_error, parse_controller, table, unstable_at_rest,
+};
 use crate::cli::ForceLoopArgs;
 use crate::config::Config;
 use crate::config_cmd::load;
@@ -30,6 +35,8 @@ struct Diagnosis {
     fraction: f64,
     gain_factor: f64,
     damping_at_thesis_factor: f64,
+    /// The whole closed loop linearised at rest, mode by mode.
+    rest: RestStability,
 }
 
 /// Run `suspension force-loop` and return the text to print.
@@ -47,6 +54,7 @@ pub fn run(args: &ForceLoopArgs) -> Result<String, CliError> {
     let study = config.study();
     let law = desired_force(controller, study, &report).map_err(|e| analysis_error(&config, &e))?;
     let gamma = law.loop_factor(&study.vehicle);
+    let rest = rest_stability(study, law).map_err(|e| analysis_error(&config, &e))?;
     let loop_ = force_loop_diagnosis(&study.actuator, &study.vehicle, gamma)
         .map_err(|e| hydraulic_error(&config, &e))?;
     let gain_factor = loop_
@@ -59,6 +67,7 @@ pub fn run(args: &ForceLoopArgs) -> Result<String, CliError> {
         fraction: args.fraction,
         gain_factor,
         damping_at_thesis_factor: loop_.equivalent_damping_at_gain_factor(THESIS_GAIN_FACTOR),
+        rest,
     };
     Ok(if args.json {
         json_text(&diagnosis_json(&config, &d))
@@ -98,7 +107,142 @@ fn diagnosis_json(config: &Config, d: &Diagnosis) -> Value {
         "damping_ratio_at_thesis_gain_factor": num(
             d.damping_at_thesis_factor / l.body_critical_damping_n_s_per_m
         ),
+        "rest_stability": rest_json(&d.rest),
     })
+}
+
+fn verdict_name(v: StabilityVerdict) -> &'static str {
+    match v {
+        StabilityVerdict::Stable => "stable",
+        StabilityVerdict::Neutral => "neutral",
+        StabilityVerdict::Unstable => "unstable",
+    }
+}
+
+fn rest_json(rest: &RestStability) -> Value {
+    let modes: Vec<Value> = rest
+        .modes
+        .iter()
+        .map(|m| {
+            json!({
+                "eigenvalue_re_per_s": num(m.eigenvalue.re),
+                "eigenvalue_im_per_s": num(m.eigenvalue.im),
+                "natural_frequency_hz": num(m.natural_frequency_hz),
+                "damped_frequency_hz": num(m.damped_frequency_hz),
+                "damping_ratio": num(m.damping_ratio),
+                "growth_rate_per_s": num(m.growth_rate_per_s),
+                "neutral": m.neutral,
+                "doubling_time_s": m.doubling_time_s().map(num),
+            })
+        })
+        .collect();
+    json!({
+        "verdict": verdict_name(rest.verdict),
+        "max_growth_rate_per_s": num(rest.linearisation.max_real_part),
+        "neutral_allowance_per_s": num(rest.rounding_per_s),
+        "modes": modes,
+    })
+}
+
+fn capitalised(text: &str) -> String {
+    let mut chars = text.chars();
+    chars
+        .next()
+        .map_or(String::new(), |c| c.to_uppercase().chain(chars).collect())
+}
+
+/// λ as `re ± im i` for a pair, `re` for a real mode.
+pub fn eigenvalue_text(m: &Mode) -> String {
+    if m.damped_frequency_hz > 0.0 {
+        format!(
+            "{} ± {}i",
+            fmt_sig(m.eigenvalue.re, 4),
+            fmt_sig(m.eigenvalue.im, 4)
+        )
+    } else {
+        fmt_sig(m.eigenvalue.re, 4)
+    }
+}
+
+/// The columns of the mode table, and their units.
+pub const MODE_COLUMNS: [&str; 6] = [
+    "eigenvalue",
+    "natural freq.",
+    "damped freq.",
+    "damping ratio",
+    "growth rate",
+    "",
+];
+/// The units of [`MODE_COLUMNS`].
+pub const MODE_UNITS: [&str; 6] = ["1/s", "Hz", "Hz", "dimensionless", "1/s", ""];
+
+/// One row per mode, least damped first, in the columns of [`MODE_COLUMNS`].
+pub fn mode_rows(rest: &RestStability) -> Vec<Vec<String>> {
+    rest.modes
+        .iter()
+        .map(|m| {
+            let note = if m.neutral {
+                "neutral".to_string()
+            } else if let Some(t) = m.doubling_time_s() {
+                format!("GROWS: doubles every {} s", fmt_sig(t, 3))
+            } else {
+                String::new()
+            };
+            vec![
+                eigenvalue_text(m),
+                fmt_sig(m.natural_frequency_hz, 4),
+                fmt_sig(m.damped_frequency_hz, 4),
+                fmt_sig(m.damping_ratio, 4),
+                fmt_sig(m.growth_rate_per_s, 4),
+                note,
+            ]
+        })
+        .collect()
+}
+
+fn rest_text(rest: &RestStability) -> String {
+    let mut out = format!(
+        "\nThe whole closed loop at rest: the model with its configured options linearised at null ({} states), least damped first:\n",
+        rest.linearisation.eigenvalues.len()
+    );
+    let header = vec![
+        MODE_COLUMNS.iter().map(|c| c.to_string()).collect(),
+        MODE_UNITS.iter().map(|c| c.to_string()).collect(),
+    ];
+    let rows = mode_rows(rest);
+    out.push_str(&table(&header, &rows, &[0, 5], "  "));
+    let neutral = rest.modes.iter().filter(|m| m.neutral).count();
+    let neutral_note = if neutral > 0 {
+        format!(
+            " {neutral} neutral mode{} (|Re λ| ≤ {} /s; with a closed, leak-free valve the mean chamber pressure neither grows nor decays).",
+            if neutral == 1 { "" } else { "s" },
+            fmt_sig(rest.rounding_per_s, 2)
+        )
+    } else {
+        String::new()
+    };
+    match unstable_at_rest(rest) {
+        Some(line) => out.push_str(&format!(
+            "\n{}. A lag in the error path (hydraulic.drive_filter_cutoff, hydraulic.valve_time_constant) can turn the loop's damping of the hydraulic mode negative; piston leakage (hydraulic.leakage) damps it.{neutral_note}\n",
+            capitalised(&line)
+        )),
+        None => {
+            let least = rest
+                .least_damped()
+                .map(|m| {
+                    format!(
+                        " The least damped mode: {} Hz with damping ratio {}.",
+                        fmt_sig(m.natural_frequency_hz, 4),
+                        fmt_sig(m.damping_ratio, 3)
+                    )
+                })
+                .unwrap_or_default();
+            out.push_str(&format!(
+                "\nStable at rest: no mode grows.{least}{neutral_note}\n"
+            ));
+        }
+    }
+    out
 }
 
 fn report_text(config: &Config, d: &Diagnosis) -> String {
@@ -238,5 +382,6 @@ fn report_text(config: &Config, d: &Diagnosis) -> String {
         fmt_sig(d.damping_at_thesis_factor, 4),
         fmt_sig(d.damping_at_thesis_factor / l.body_critical_damping_n_s_per_m, 3)
     ));
+    out.push_str(&rest_text(&d.rest));
     out
 }

@@ -21,7 +21,8 @@ use suspension::lqr::DesignReport;
 
 use crate::analysis_io::{
     analysis_error, csv_field, csv_number, design_report, is_stdout, parse_controllers,
-    progress_bar, reject_integrator_args, run_settings, table, threads, write_file,
+    progress_bar, reject_integrator_args, run_settings, table, threads, warn_if_unstable_at_rest,
+    write_file,
 };
 use crate::cli::{ActuatorArg, FreqArgs};
 use crate::config::Config;
@@ -443,6 +444,12 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
     let mut responses = Vec::with_capacity(controllers.len());
     for &controller in &controllers {
         let label = format!("freq {} (hydraulic)", controller.name());
+        warn_if_unstable_at_rest(
+            config,
+            &report,
+            controller,
+            &format!("{}: ", controller.name()),
+        );
         let points = hydraulic_points(
             config,
             &report,

@@ -20,7 +20,7 @@ use suspension::road::{synthesize, IsoRoad, RoadClass, SynthesisMethod, Synthesi
 
 use crate::analysis_io::{
     analysis_error, csv_number, design_report, is_stdout, parse_controller, reject_integrator_args,
-    require_positive, road_error, run_settings, table, warn, write_file,
+    require_positive, road_error, run_settings, table, warn, warn_if_unstable_at_rest, write_file,
 };
 use crate::cli::{ActuatorArg, SimulateArgs};
 use crate::config::Config;
@@ -506,6 +506,9 @@ pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
     };
     if let Some(warning) = sim.plan.as_ref().and_then(|p| p.warning.as_deref()) {
         warn(warning);
+    }
+    if settings.is_some() {
+        warn_if_unstable_at_rest(&config, &report, controller, "");
     }
 
     let mut notes = Vec::new();

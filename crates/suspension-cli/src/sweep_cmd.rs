@@ -12,7 +12,8 @@ use suspension::analysis::hydraulic_runs::HydraulicPoint;
 use suspension::analysis::{Controller, Output};
 
 use crate::analysis_io::{
-    design_report, parse_controller, run_settings, table, threads, warn, write_file,
+    design_report, parse_controller, run_settings, table, threads, warn, warn_if_unstable_at_rest,
+    write_file,
 };
 use crate::cli::SweepArgs;
 use crate::config::{find_key, parse_key_value, unknown_key_error, Config, Key, KeyKind};
@@ -148,6 +149,8 @@ fn frequency_sweep(
             i + 1,
             values.len()
         );
+        let prefix = format!("{}: ", value_label(key, v.value));
+        warn_if_unstable_at_rest(&v.config, &report, controller, &prefix);
         let points = hydraulic_points(
             &v.config,
             &report,
@@ -333,6 +336,8 @@ fn time_sweep(
     let mut runs: Vec<SimRun> = Vec::with_capacity(values.len());
     for v in values {
         let report = design_report(&v.config)?;
+        let prefix = format!("{}: ", value_label(key, v.value));
+        warn_if_unstable_at_rest(&v.config, &report, controller, &prefix);
         let run = hydraulic_run(&v.config, &report, controller, spec, settings)?;
         if let Some(w) = run.plan.as_ref().and_then(|p| p.warning.as_deref()) {
             warn(&format!("{}: {w}", value_label(key, v.value)));

@@ -169,3 +169,105 @@ fn bad_inputs_are_input_errors() {
         &["hydraulic.bulk_modulus = -1 Pa"],
     );
 }
+
+#[test]
+fn the_whole_loop_at_rest_is_listed_mode_by_mode() {
+    // The preset: stable but for the neutral mean-pressure mode; the least damped mode is
+    // the lock-up pair −4.01 ± 20.97 /s (spec 03 section 3.6 gives −4.00 ± 20.96 at
+    // λ = 31 450 N/m; the preset designs at 31 500 N/m).
+    let v = json(&ok(&["force-loop", "--json"]));
+    let rest = &v["rest_stability"];
+    assert_eq!(rest["verdict"], "neutral");
+    let modes = rest["modes"].as_array().unwrap();
+    assert_eq!(modes[0]["neutral"], true);
+    assert_close(
+        number(&modes[1], "/eigenvalue_re_per_s"),
+        -4.01,
+        2e-3,
+        "Re λ",
+    );
+    assert_close(
+        number(&modes[1], "/eigenvalue_im_per_s"),
+        20.97,
+        1e-3,
+        "Im λ",
+    );
+    assert!(modes[1]["doubling_time_s"].is_null());
+    // Every mode is either neutral or decays.
+    for m in modes {
+        assert!(
+            m["neutral"] == true || number(m, "/growth_rate_per_s") < 0.0,
+            "{m}"
+        );
+    }
+    let text = ok(&["force-loop"]);
+    assert!(text.contains("Stable at rest: no mode grows."), "{text}");
+    assert!(text.contains("-4.010 ± 20.97i"), "{text}");
+}
+
+#[test]
+fn a_drive_filter_that_destabilises_the_hydraulic_mode_is_reported() {
+    // A 30 Hz third-order Butterworth in the drive, no leakage: the hydraulic mode near
+    // the relative frequency sqrt(k_h (1/M1 + 1/M2))/2π grows (library test:
+    // hydraulic_stability.rs, where a simulation confirms the growth rate).
+    let set = ["--set", "hydraulic.drive_filter_cutoff=30"];
+    let mut args = vec!["force-loop", "--json"];
+    args.extend(set);
+    let v = json(&ok(&args));
+    let rest = &v["rest_stability"];
+    assert_eq!(rest["verdict"], "unstable");
+    let first = &rest["modes"][0];
+    let relative = number(&v, "/hydraulic_natural_frequency_relative_hz");
+    assert_close(
+        number(first, "/natural_frequency_hz"),
+        relative,
+        0.05,
+        "mode",
+    );
+    let rate = number(first, "/growth_rate_per_s");
+    assert!(rate > 0.0);
+    assert_close(
+        number(first, "/doubling_time_s"),
+        std::f64::consts::LN_2 / rate,
+        1e-12,
+        "doubling",
+    );
+    let mut args = vec!["force-loop"];
+    args.extend(set);
+    let text = ok(&args);
+    assert!(
+        text.contains("The closed loop is unstable at rest"),
+        "{text}"
+    );
+    assert!(text.contains("GROWS"), "{text}");
+
+    // The runs warn on standard error (once), and still run; without the filter, no
+    // warning.
+    let mut args = vec!["simulate", "--actuator", "hydraulic", "--input", "sine:3"];
+    args.extend(set);
+    let r = run(&args);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(
+        r.stderr
+            .matches("the closed loop is unstable at rest")
+            .count(),
+        1,
+        "{}",
+        r.stderr
+    );
+    let r = run(&["simulate", "--actuator", "hydraulic", "--input", "sine:3"]);
+    assert!(!r.stderr.contains("unstable at rest"), "{}", r.stderr);
+    let r = run(&[
+        "sweep",
+        "--vary",
+        "hydraulic.drive_filter_cutoff=30",
+        "--input",
+        "step:0.001",
+    ]);
+    assert!(
+        r.stderr
+            .contains("hydraulic.drive_filter_cutoff = 30 Hz: the closed loop is unstable at rest"),
+        "{}",
+        r.stderr
+    );
+}

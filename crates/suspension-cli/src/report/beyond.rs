@@ -14,6 +14,7 @@ use suspension::analysis::compare::{
 use suspension::analysis::frequency::{
     frequency_response, magnitude_db, FrequencyGrid, FrequencyResponse, Spacing,
 };
+use suspension::analysis::hydraulic_runs::rest_stability;
 use suspension::analysis::parallel::parallel_map;
 use suspension::analysis::valve_sizing::{
     check_valve, rated_flow_m3_per_s, size_valve, ValveCheck, ValveCheckRequest, ValveSizing,
@@ -29,10 +30,10 @@ use suspension_plot::{
 };
 
 use super::{aligned_table, escape, figure_html, paragraph, table_html, Context, Section};
-use crate::analysis_io::{analysis_error, hydraulic_error, road_error};
+use crate::analysis_io::{analysis_error, hydraulic_error, road_error, unstable_at_rest};
 use crate::config::Config;
 use crate::error::CliError;
-use crate::force_loop_cmd::THESIS_GAIN_FACTOR;
+use crate::force_loop_cmd::{mode_rows, MODE_COLUMNS, MODE_UNITS, THESIS_GAIN_FACTOR};
 use crate::output::{fmt_shortest, fmt_sig};
 
 // ------------------------------------------------------------------------ shared helpers
@@ -130,6 +131,7 @@ pub fn force_loop_section(ctx: &Context<'_>) -> Result<Section, CliError> {
     let servo_gain = a.spool_flow_coefficient * a.spool_gain;
     body.push_str(&heading("4.1 The force loop linearised at null"));
     body.push_str(&diagnosis_table(&d, servo_gain));
+    body.push_str(&modes_text(ctx, d.damping_ratio_to_critical >= 0.5));
 
     // The sizing and the check; either may fail without failing the diagnosis.
     let request = ValveSizingRequest::DEFAULT;
@@ -284,6 +286,59 @@ fn diagnosis_table(d: &ForceLoopDiagnosis, servo_gain: f64) -> String {
         ),
     ];
     aligned_table(&["quantity", "symbol", "value", "unit"], &rows, &[0, 1, 3])
+}
+
+/// The whole closed loop's modes at rest (the lock-up pair as an eigenvalue, and any mode
+/// a lag in the drive makes grow), or a note if the linearisation fails.
+/// `locked`: c_eq is comparable to critical damping, so the least damped mode is the
+/// lock-up resonance.
+fn modes_text(ctx: &Context<'_>, locked: bool) -> String {
+    let config = ctx.config;
+    let study = config.study();
+    let rest = desired_force(RIG_CONTROLLER, study, ctx.design)
+        .and_then(|law| rest_stability(study, law))
+        .map_err(|e| analysis_error(config, &e));
+    let rest = match rest {
+        Ok(r) => r,
+        Err(e) => return not_computed("The closed loop's modes at rest", &e),
+    };
+    let mut out = String::new();
+    let states = rest.linearisation.eigenvalues.len();
+    let lead = match (unstable_at_rest(&rest), rest.least_damped()) {
+        (Some(line), _) => format!(
+            "The first-order loop above cannot show what a lag in the drive does; the whole closed loop can. Linearised at rest with every configured option ({states} states), {line}. A lag in the error path (hydraulic.drive_filter_cutoff, hydraulic.valve_time_constant) can turn the loop's damping of the hydraulic mode negative; piston leakage (hydraulic.leakage) damps it."
+        ),
+        (None, Some(m)) => format!(
+            "Linearised at rest with every configured option ({states} states), the whole closed loop is stable. Its least damped mode, λ = {} ± {}i /s, is {} Hz with damping ratio {}{}.",
+            fmt_sig(m.eigenvalue.re, 4),
+            fmt_sig(m.eigenvalue.im, 4),
+            fmt_sig(m.natural_frequency_hz, 3),
+            fmt_sig(m.damping_ratio, 3),
+            if locked {
+                ": the lock-up resonance as an eigenvalue pair (the thesis's rig locked up near 3.3–3.4 Hz)"
+            } else {
+                ""
+            }
+        ),
+        (None, None) => format!(
+            "Linearised at rest ({states} states), every mode of the closed loop is neutral."
+        ),
+    };
+    out.push_str(&paragraph(&lead));
+    let header: Vec<String> = MODE_COLUMNS
+        .iter()
+        .zip(MODE_UNITS)
+        .map(|(c, u)| {
+            if c.is_empty() {
+                String::new()
+            } else {
+                format!("{c} ({u})")
+            }
+        })
+        .collect();
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    out.push_str(&aligned_table(&header, &mode_rows(&rest), &[0, 5]));
+    out
 }
 
 /// The lock-up explanation, with the simulated peak of the configured valve when known.

@@ -16,7 +16,7 @@ use super::parallel::parallel_map;
 use super::periodic::{run_propagator_to_periodic, PeriodicOptions, PeriodicSignal, Propagator};
 use super::AnalysisError;
 use crate::hydraulic::{
-    rk4_stability_limit_s, DesiredForce, HydraulicModel, RoadInput, StateLayout,
+    rk4_stability_limit_s, DesiredForce, HydraulicModel, RestStability, RoadInput, StateLayout,
 };
 use crate::ode::{
     AdaptiveOptions, DormandPrince, FixedStepRk4, OdeError, OdeJacobian, Rodas4, Stepper,
@@ -481,6 +481,16 @@ pub const COLUMNS: [&str; 17] = [
 
 /// Largest number of output samples of one run.
 pub const MAX_RUN_SAMPLES: usize = 20_000_000;
+
+/// The closed loop of `law` through the study's actuator (with its configured options),
+/// linearised at rest ([`HydraulicModel::rest_stability`]): every mode of the rig with
+/// its frequency, damping ratio and growth rate. A run whose rest state is unstable
+/// shows the growth, or the limit cycle the spool limit makes of it, on top of the
+/// response to its input.
+pub fn rest_stability(study: &Study, law: DesiredForce) -> Result<RestStability, AnalysisError> {
+    let model = HydraulicModel::from_study(study, law, study.hydraulic_options, RoadInput::flat())?;
+    Ok(model.rest_stability()?)
+}
 
 /// Simulate the hydraulic actuator with the desired force `law` on `input` for
 /// `duration_s`, reporting every `output_step_s` (module documentation).

@@ -33,6 +33,9 @@
 //! - [`force_loop_diagnosis`]: the linearised force loop of spec 03 section 3.6
 //!   (Merritt 1967): flow gain, hydraulic stiffness, the equivalent damper c_eq that
 //!   locks the axle to the body, and the gain increase needed to avoid lock-up.
+//! - [`HydraulicModel::rest_stability`]: the whole closed loop linearised at rest, mode
+//!   by mode (frequency, damping ratio, growth rate), for the lags the first-order force
+//!   loop cannot show (a drive filter can destabilise the 110 Hz hydraulic mode).
 //!
 //! # Errors
 //!
@@ -48,6 +51,7 @@ mod linearise;
 mod model;
 mod options;
 mod road;
+mod stability;
 
 pub use force_law::DesiredForce;
 pub use force_loop::{force_loop_diagnosis, ForceLoopDiagnosis};
@@ -55,6 +59,7 @@ pub use linearise::{rk4_stability_limit_s, rk4_stability_radius, Linearisation};
 pub use model::{HydraulicModel, HydraulicOutputs, StateLayout, MAX_STATES};
 pub use options::{HydraulicOptions, LeakageForm, SupplyPressure, VelocityEstimation};
 pub use road::RoadInput;
+pub use stability::{classify, Mode, RestStability, StabilityVerdict};
 
 use crate::params::ParameterError;
 
