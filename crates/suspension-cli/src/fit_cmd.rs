@@ -56,7 +56,8 @@ a key whose value is ≤ 0 needs --bounds. A positive range spanning a factor 10
 searched in log coordinates.
 
 Output: the estimates with standard errors and confidence intervals from the Jacobian at
-the estimates (linearised; Bates & Watts 1988), the correlation matrix, the residual of
+the estimates (linearised; Bates & Watts 1988; for a parameter searched in log
+coordinates the interval is p·exp(±t·se/p), in ln p, so always positive), the correlation matrix, the residual of
 every data point, and warnings: a parameter the data do not depend on (for example the
 spool limit when the spool never reaches it), estimates that are not separately
 identifiable (without spool saturation only the product Csp·Kf matters, spec 02), an

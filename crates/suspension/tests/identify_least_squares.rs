@@ -286,6 +286,43 @@ fn exponential_decay_intervals_cover_the_truth_at_their_level() {
     }
 }
 
+#[test]
+fn intervals_of_logarithmic_parameters_are_wald_intervals_in_the_logarithm() {
+    // Both decay parameters are logarithmic (bounds over three decades). The interval is
+    // ln p̂ ± t·se/p̂ (delta method), so it is positive, lo·hi = p̂² and ln(hi/p̂) = t·se/p̂,
+    // to rounding of exp and ln (1e−14 relative). The same fit with linear scales gives
+    // the symmetric p̂ ± t·se. (Coverage with the logarithmic form: the test above.)
+    let (t, y) = decay_data(3.0, 0.8, 0.2, 77);
+    let result = fit(
+        &decay_model(t.clone(), y.clone()),
+        &decay_parameters(),
+        &FitOptions::DEFAULT,
+    )
+    .unwrap();
+    let dof = (result.residuals.len() - 2) as f64;
+    let quantile = student_t_quantile(0.975, dof);
+    for i in 0..2 {
+        let p = result.estimates[i];
+        let se = result.standard_errors[i].unwrap();
+        let (lo, hi) = result.confidence_intervals[i].unwrap();
+        assert!(lo > 0.0 && lo < p && p < hi, "{lo} {p} {hi}");
+        assert!(relative_error(lo * hi, p * p) < 1e-14, "{lo} {hi} {p}");
+        assert!(relative_error((hi / p).ln(), quantile * se / p) < 1e-13);
+    }
+    let linear_parameters: Vec<Parameter> = decay_parameters()
+        .into_iter()
+        .map(|p| linear(&p.name, p.initial, p.lower, p.upper))
+        .collect();
+    let result = fit(&decay_model(t, y), &linear_parameters, &FitOptions::DEFAULT).unwrap();
+    for i in 0..2 {
+        let p = result.estimates[i];
+        let se = result.standard_errors[i].unwrap();
+        let (lo, hi) = result.confidence_intervals[i].unwrap();
+        assert!(relative_error(0.5 * (lo + hi), p) < 1e-14);
+        assert!(relative_error(0.5 * (hi - lo), quantile * se) < 1e-13);
+    }
+}
+
 // 3. Product model: only a·b is determined.
 #[test]
 fn product_model_is_rank_deficient_but_the_product_is_recovered() {

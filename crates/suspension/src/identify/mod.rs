@@ -533,9 +533,13 @@ pub struct Fit {
     /// directions. A standard error of an estimate at a bound (see `at_bound`) is not a
     /// meaningful uncertainty.
     pub standard_errors: Vec<Option<f64>>,
-    /// p̂ⱼ ± t_{(1+level)/2, m−n} · seⱼ where the standard error exists. The intervals are
-    /// not clipped to the bounds, so an interval may extend beyond them (and below zero
-    /// for a logarithmic parameter): they are the linearised intervals as computed.
+    /// Linearised (Wald) intervals with t = t_{(1+level)/2, m−n}, where the standard error
+    /// exists, in the coordinate the parameter was fitted in: p̂ⱼ ± t·seⱼ for a linear
+    /// parameter; p̂ⱼ·exp(±t·seⱼ/p̂ⱼ) for a logarithmic one (ln p̂ⱼ ± t·se(ln p̂ⱼ) with the
+    /// delta method's se(ln p) = se/p: positive, and symmetric in ratio, lo·hi = p̂ⱼ²).
+    /// `None` where the bound is not finite (exp overflow of an undetermined parameter).
+    /// The intervals are not clipped to the bounds, so an interval may extend beyond
+    /// them.
     pub confidence_intervals: Vec<Option<(f64, f64)>>,
     /// n × n correlation matrix of the estimates; NaN in the rows and columns of
     /// parameters without a standard error.

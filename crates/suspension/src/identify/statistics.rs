@@ -5,7 +5,7 @@ use nalgebra::linalg::SVD;
 use nalgebra::DMatrix;
 
 use super::levenberg_marquardt::{dp_du, Failure, Problem, StartOutcome, SVD_MAX_ITERATIONS};
-use super::{student_t_quantile, FitError, FitOptions, Identifiability};
+use super::{student_t_quantile, FitError, FitOptions, Identifiability, ParameterScale};
 
 /// A column whose norm is at most this times the largest has no sensitivity.
 const NO_SENSITIVITY: f64 = 1e-10;
@@ -195,10 +195,19 @@ pub(super) fn compute(
         let se = (s2 * covariance[a][a]).sqrt() / scale_p;
         if se.is_finite() {
             standard_errors[j] = Some(se);
-            let half = t * se;
-            if half.is_finite() {
-                let p = chosen.estimates[j];
-                confidence_intervals[j] = Some((p - half, p + half));
+            let p = chosen.estimates[j];
+            let interval = match problem.parameters()[j].scale {
+                ParameterScale::Linear => (p - t * se, p + t * se),
+                // The Wald interval in ln p, the coordinate the fit moved in: by the
+                // delta method se(ln p) = se/p, so ln p ± t·se/p. Positive, and
+                // symmetric in ratio about p (lo·hi = p²).
+                ParameterScale::Logarithmic => {
+                    let factor = (t * se / p).exp();
+                    (p / factor, p * factor)
+                }
+            };
+            if interval.0.is_finite() && interval.1.is_finite() {
+                confidence_intervals[j] = Some(interval);
             }
         }
     }
