@@ -138,6 +138,16 @@ pub fn analysis_error(config: &Config, e: &AnalysisError) -> CliError {
         AnalysisError::NotPeriodic { .. } => CliError::input(e.to_string()).with_hint(
             "the response does not settle to a periodic one at that frequency: check the configuration (`suspension config`), or leave that frequency out of the grid",
         ),
+        AnalysisError::NotSettling { .. } => CliError::input(e.to_string()).with_hint(
+            if matches!(
+                config.study().hydraulic_options.supply,
+                suspension::hydraulic::SupplyPressure::AccumulatorCycle { .. }
+            ) {
+                "the accumulator's supply cycle (hydraulic.accumulator_period) is not a multiple of the road's period, so the response never repeats: give hydraulic.supply=constant for a frequency response, and use `simulate` to see the cycle's effect"
+            } else {
+                "`suspension force-loop` lists the closed loop's modes at rest: an undamped or growing one never settles; check the configuration (`suspension config`), or leave that frequency out of the grid"
+            },
+        ),
         AnalysisError::Integration(_) => CliError::input(format!(
             "the hydraulic run could not be integrated: {e}"
         ))
@@ -305,6 +315,26 @@ pub fn progress_bar(label: String) -> impl FnMut(usize, usize) + Send {
     }
 }
 
+/// The one-line description of a closed loop with undamped oscillations at rest (and no
+/// growing mode), or `None`.
+pub fn undamped_at_rest(stability: &RestStability) -> Option<String> {
+    if stability.growing_modes().next().is_some() {
+        return None;
+    }
+    let frequencies: Vec<String> = stability
+        .undamped_oscillations()
+        .map(|m| format!("{} Hz", fmt_sig(m.damped_frequency_hz, 4)))
+        .collect();
+    if frequencies.is_empty() {
+        return None;
+    }
+    Some(format!(
+        "the closed loop has undamped oscillations at rest (linearised at null, |Re λ| ≤ {} /s): {}; after any disturbance they ring on (a response from rest never settles; `freq` starts on the linearised periodic solution, and stops early if the nonlinear remainder keeps ringing)",
+        fmt_sig(stability.rounding_per_s, 2),
+        frequencies.join(", ")
+    ))
+}
+
 /// The one-line description of a closed loop that is unstable at rest (its
 /// fastest-growing mode), or `None` if no mode grows.
 pub fn unstable_at_rest(stability: &RestStability) -> Option<String> {
@@ -336,11 +366,13 @@ pub fn warn_if_unstable_at_rest(
     let Ok(law) = desired_force(controller, config.study(), report) else {
         return;
     };
-    if let Some(line) = rest_stability(config.study(), law)
-        .ok()
-        .as_ref()
-        .and_then(unstable_at_rest)
-    {
+    let Ok(rest) = rest_stability(config.study(), law) else {
+        return;
+    };
+    if let Some(line) = undamped_at_rest(&rest) {
+        warn(&format!("{prefix}{line}"));
+    }
+    if let Some(line) = unstable_at_rest(&rest) {
         warn(&format!(
             "{prefix}{line}, so the response includes that growth or the limit cycle the spool limit makes of it; `suspension force-loop` lists every mode, and piston leakage (hydraulic.leakage) damps the hydraulic mode"
         ));

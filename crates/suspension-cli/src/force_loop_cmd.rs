@@ -15,7 +15,8 @@ use suspension::hydraulic::{
 };
 
 use crate::analysis_io::{
-    analysis_error, design_report, hydraulic_error, parse_controller, table, unstable_at_rest,
+    analysis_error, design_report, hydraulic_error, parse_controller, table, undamped_at_rest,
+    unstable_at_rest,
 };
 use crate::cli::ForceLoopArgs;
 use crate::config::Config;
@@ -35,8 +36,9 @@ struct Diagnosis {
     fraction: f64,
     gain_factor: f64,
     damping_at_thesis_factor: f64,
-    /// The whole closed loop linearised at rest, mode by mode.
-    rest: RestStability,
+    /// The whole closed loop linearised at rest, mode by mode; the error (one line) if
+    /// the linearisation could not be formed, which leaves the diagnosis above valid.
+    rest: Result<RestStability, String>,
 }
 
 /// Run `suspension force-loop` and return the text to print.
@@ -54,7 +56,7 @@ pub fn run(args: &ForceLoopArgs) -> Result<String, CliError> {
     let study = config.study();
     let law = desired_force(controller, study, &report).map_err(|e| analysis_error(&config, &e))?;
     let gamma = law.loop_factor(&study.vehicle);
-    let rest = rest_stability(study, law).map_err(|e| analysis_error(&config, &e))?;
+    let rest = rest_stability(study, law).map_err(|e| analysis_error(&config, &e).message);
     let loop_ = force_loop_diagnosis(&study.actuator, &study.vehicle, gamma)
         .map_err(|e| hydraulic_error(&config, &e))?;
     let gain_factor = loop_
@@ -107,7 +109,8 @@ fn diagnosis_json(config: &Config, d: &Diagnosis) -> Value {
         "damping_ratio_at_thesis_gain_factor": num(
             d.damping_at_thesis_factor / l.body_critical_damping_n_s_per_m
         ),
-        "rest_stability": rest_json(&d.rest),
+        "rest_stability": d.rest.as_ref().map_or(Value::Null, rest_json),
+        "rest_stability_error": d.rest.as_ref().err(),
     })
 }
 
@@ -211,36 +214,37 @@ fn rest_text(rest: &RestStability) -> String {
     ];
     let rows = mode_rows(rest);
     out.push_str(&table(&header, &rows, &[0, 5], "  "));
-    let neutral = rest.modes.iter().filter(|m| m.neutral).count();
-    let neutral_note = if neutral > 0 {
-        format!(
-            " {neutral} neutral mode{} (|Re λ| ≤ {} /s; with a closed, leak-free valve the mean chamber pressure neither grows nor decays).",
-            if neutral == 1 { "" } else { "s" },
-            fmt_sig(rest.rounding_per_s, 2)
-        )
-    } else {
-        String::new()
-    };
-    match unstable_at_rest(rest) {
-        Some(line) => out.push_str(&format!(
-            "\n{}. A lag in the error path (hydraulic.drive_filter_cutoff, hydraulic.valve_time_constant) can turn the loop's damping of the hydraulic mode negative; piston leakage (hydraulic.leakage) damps it.{neutral_note}\n",
+    if let Some(line) = unstable_at_rest(rest) {
+        out.push_str(&format!(
+            "\n{}. A lag in the error path (hydraulic.drive_filter_cutoff, hydraulic.valve_time_constant) can turn the loop's damping of the hydraulic mode negative; piston leakage (hydraulic.leakage) damps it.\n",
             capitalised(&line)
-        )),
-        None => {
-            let least = rest
-                .least_damped()
-                .map(|m| {
-                    format!(
-                        " The least damped mode: {} Hz with damping ratio {}.",
-                        fmt_sig(m.natural_frequency_hz, 4),
-                        fmt_sig(m.damping_ratio, 3)
-                    )
-                })
-                .unwrap_or_default();
-            out.push_str(&format!(
-                "\nStable at rest: no mode grows.{least}{neutral_note}\n"
-            ));
-        }
+        ));
+    } else if let Some(line) = undamped_at_rest(rest) {
+        out.push_str(&format!("\nNo mode grows, but {line}.\n"));
+    } else {
+        let least = rest
+            .least_damped()
+            .map(|m| {
+                format!(
+                    " The least damped mode: {} Hz with damping ratio {}.",
+                    fmt_sig(m.natural_frequency_hz, 4),
+                    fmt_sig(m.damping_ratio, 3)
+                )
+            })
+            .unwrap_or_default();
+        let neutral = rest.modes.iter().filter(|m| m.neutral).count();
+        let neutral_note = if neutral > 0 {
+            format!(
+                " {neutral} neutral real mode{} (|Re λ| ≤ {} /s; with a closed, leak-free valve the mean chamber pressure neither grows nor decays).",
+                if neutral == 1 { "" } else { "s" },
+                fmt_sig(rest.rounding_per_s, 2)
+            )
+        } else {
+            String::new()
+        };
+        out.push_str(&format!(
+            "\nStable at rest: no mode grows.{least}{neutral_note}\n"
+        ));
     }
     out
 }
@@ -382,6 +386,11 @@ fn report_text(config: &Config, d: &Diagnosis) -> String {
         fmt_sig(d.damping_at_thesis_factor, 4),
         fmt_sig(d.damping_at_thesis_factor / l.body_critical_damping_n_s_per_m, 3)
     ));
-    out.push_str(&rest_text(&d.rest));
+    match &d.rest {
+        Ok(rest) => out.push_str(&rest_text(rest)),
+        Err(e) => out.push_str(&format!(
+            "\nThe whole closed loop at rest could not be linearised: {e}\n"
+        )),
+    }
     out
 }

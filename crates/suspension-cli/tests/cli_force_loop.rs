@@ -271,3 +271,49 @@ fn a_drive_filter_that_destabilises_the_hydraulic_mode_is_reported() {
         r.stderr
     );
 }
+
+#[test]
+fn undamped_modes_are_named_and_a_run_that_keeps_changing_stops_early() {
+    // A drive filter with a cut-off of 1e-308 Hz disconnects the valve: the masses ring
+    // on the oil column and the body spring with nothing to damp them (the rig model has
+    // no passive damper). force-loop names the undamped modes, and freq warns; freq still
+    // finds the periodic solution, since it starts on the linearised one.
+    let set = ["--set", "hydraulic.drive_filter_cutoff=1e-308"];
+    let mut args = vec!["force-loop"];
+    args.extend(set);
+    let text = ok(&args);
+    assert!(
+        text.contains("No mode grows, but the closed loop has undamped oscillations at rest"),
+        "{text}"
+    );
+    let grid = ["--from", "1", "--to", "2", "--points", "2"];
+    let mut args = vec!["freq", "--actuator", "hydraulic"];
+    args.extend(grid);
+    args.extend(set);
+    let r = run(&args);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("undamped oscillations at rest"),
+        "{}",
+        r.stderr
+    );
+    // The accumulator's 7.3 s supply cycle is not a multiple of the road's period, so the
+    // response never repeats: the settling check stops after 2 × 250 periods instead of
+    // running to 5000 (40 s before, under a second now).
+    let mut args = vec!["freq", "--actuator", "hydraulic"];
+    args.extend(grid);
+    args.extend(["--set", "hydraulic.supply=accumulator"]);
+    let r = run(&args);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("is not settling to a periodic one: after 501 periods"),
+        "{}",
+        r.stderr
+    );
+    assert!(
+        r.stderr.contains("hint: the accumulator's supply cycle"),
+        "{}",
+        r.stderr
+    );
+}

@@ -2,7 +2,9 @@
 //! values, checked on linear loops against their exact transfer functions.
 
 use suspension::analysis::frequency::transfer_at;
-use suspension::analysis::periodic::{run_to_periodic, PeriodicOptions, PeriodicSignal};
+use suspension::analysis::periodic::{
+    run_to_periodic, PeriodicOptions, PeriodicSignal, SETTLING_WINDOW,
+};
 use suspension::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
 use suspension::lqr::design;
 use suspension::ode::{AdaptiveOptions, DormandPrince, FixedStepRk4, OdeSystem};
@@ -189,4 +191,165 @@ fn a_response_that_never_settles_is_an_error() {
         |_, _, _| {}
     )
     .is_err());
+}
+
+/// The passive car's state matrix in [x1, x2, x3, x4], assembled by hand from
+/// `PassiveOnSine::derivative`.
+fn passive_state_matrix(car: &QuarterCar, cs: f64) -> suspension::DMatrix<f64> {
+    let (m1, m2, ks, kt) = (
+        car.axle_mass,
+        car.body_mass,
+        car.spring_stiffness,
+        car.tyre_stiffness,
+    );
+    suspension::DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            0.0,
+            0.0,
+            1.0,
+            0.0, //
+            0.0,
+            0.0,
+            0.0,
+            1.0, //
+            -(kt + ks) / m1,
+            ks / m1,
+            -cs / m1,
+            cs / m1, //
+            ks / m2,
+            -ks / m2,
+            cs / m2,
+            -cs / m2,
+        ],
+    )
+}
+
+#[test]
+fn an_undamped_loop_stops_early_instead_of_running_to_the_limit() {
+    // Without the damper the car's two modes ring for ever: the forced response beats and
+    // the cycle-to-cycle changes never shrink. The settling check stops after two windows
+    // (2 × 250 periods, plus the first period that has no change) rather than 5000: the
+    // window maxima are equal but for where the beat falls in each window, so either
+    // "not shrinking" or a projection far beyond the limit.
+    let study = Study::THESIS_RIG;
+    let mut system = PassiveOnSine {
+        car: study.vehicle,
+        cs: 0.0,
+        amplitude: 0.0041,
+        omega: 2.0 * std::f64::consts::PI * 5.0,
+    };
+    let mut stepper = FixedStepRk4::new(4, 1e-3).unwrap();
+    let r = run_to_periodic(
+        &mut system,
+        &mut stepper,
+        &[0.0; 4],
+        5.0,
+        &[BODY],
+        &PeriodicOptions::DEFAULT,
+        |_, _, _| {},
+    );
+    match r {
+        Err(AnalysisError::NotSettling {
+            periods,
+            projected_periods,
+            recent_relative_change,
+            earlier_relative_change,
+            ..
+        }) => {
+            assert_eq!(periods, 2 * SETTLING_WINDOW + 1);
+            assert!(
+                (recent_relative_change / earlier_relative_change - 1.0).abs() < 0.05,
+                "{recent_relative_change} {earlier_relative_change}"
+            );
+            if let Some(p) = projected_periods {
+                assert!(p > 100.0 * 5000.0, "{p}");
+            }
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_slow_transient_is_projected_from_its_decay_rate() {
+    // A weak damper (3 N·s/m) leaves the body mode decaying at σ ≈ −0.008 /s (the
+    // eigenvalues of the hand-built state matrix, by nalgebra's Schur form, not the
+    // library's routine). The run starts on the exact steady state at 5 Hz (the phasor
+    // solve (jωI − A) X = b X0) with the body moved 0.1 mm, 5 % of its steady peak to
+    // peak, so the peak-to-peak changes are linear in the transient and shrink by
+    // e^{σ·250·T} per window. The check reads σ from two windows (within 5 %: the window
+    // maxima fall up to one beat, 1.3 periods, from the window ends), and, with 1000
+    // periods allowed, projects about 6900 in all, beyond the margin of 3 × 1000.
+    let study = Study::THESIS_RIG;
+    let cs = 3.0;
+    let f = 5.0;
+    let omega = 2.0 * std::f64::consts::PI * f;
+    let amplitude = 0.0041;
+    let a = passive_state_matrix(&study.vehicle, cs);
+    let slowest = a
+        .clone()
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| z.re)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(slowest < 0.0 && slowest > -0.05, "{slowest}");
+    // x(t) = Im(X e^{jωt}) with (jωI − A) X = b X0, b = [0, 0, kt/M1, 0].
+    let j_omega = suspension::Complex::new(0.0, omega);
+    let lhs = suspension::DMatrix::from_fn(4, 4, |r, c| {
+        let diagonal = if r == c {
+            j_omega
+        } else {
+            suspension::Complex::new(0.0, 0.0)
+        };
+        diagonal - suspension::Complex::new(a[(r, c)], 0.0)
+    });
+    let mut rhs = suspension::DVector::from_element(4, suspension::Complex::new(0.0, 0.0));
+    rhs[2] = suspension::Complex::new(
+        study.vehicle.tyre_stiffness / study.vehicle.axle_mass * amplitude,
+        0.0,
+    );
+    let phasor = lhs.lu().solve(&rhs).unwrap();
+    let mut x0: Vec<f64> = phasor.iter().map(|z| z.im).collect();
+    x0[1] += 1e-4;
+    let mut system = PassiveOnSine {
+        car: study.vehicle,
+        cs,
+        amplitude,
+        omega,
+    };
+    let mut stepper = FixedStepRk4::new(4, 1e-3).unwrap();
+    let options = PeriodicOptions {
+        max_periods: 1000,
+        ..TIGHT
+    };
+    let r = run_to_periodic(
+        &mut system,
+        &mut stepper,
+        &x0,
+        f,
+        &[BODY],
+        &options,
+        |_, _, _| {},
+    );
+    match r {
+        Err(AnalysisError::NotSettling {
+            periods,
+            window,
+            projected_periods: Some(projected),
+            recent_relative_change,
+            earlier_relative_change,
+            ..
+        }) => {
+            assert_eq!(periods, 2 * window + 1);
+            let sigma = (recent_relative_change / earlier_relative_change).ln() * f / window as f64;
+            assert!(
+                (sigma / slowest - 1.0).abs() < 0.05,
+                "σ from the windows {sigma} /s, eigenvalue {slowest} /s"
+            );
+            println!("σ {sigma} /s against {slowest} /s; projected {projected} periods");
+            assert!(projected > 3000.0, "{projected}");
+        }
+        other => panic!("{other:?}"),
+    }
 }

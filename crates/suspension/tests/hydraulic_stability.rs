@@ -198,3 +198,43 @@ fn a_little_leakage_stabilises_the_10_hz_filter() {
     );
     assert_eq!(leaky.growing_modes().count(), 0);
 }
+
+#[test]
+fn the_eigenvalues_of_a_nine_state_jacobian_match_a_50_digit_reference() {
+    // The rig with a 5 ms valve lag (9 states). Its Jacobian couples Pa to m through
+    // entries near 1e10; unbalanced, the eigenvalue routine put the hydraulic pair at
+    // −32.0 ± 688i /s. The reference is mpmath's `eig` at 50 digits of this Jacobian
+    // (printed exactly, shortest round-trip), which numpy's balanced LAPACK dgeev matches
+    // to 1e−13. Tolerance: 1e−10 of max|λ| (the balanced backward error is ~1e−13).
+    let options = HydraulicOptions {
+        valve_time_constant_s: 0.005,
+        ..HydraulicOptions::THESIS
+    };
+    let m = model(actuator(3e-5, 1e-4), options, RoadInput::flat());
+    let s = m.rest_stability().unwrap();
+    let reference = [
+        (-128.157_445_590_837_23, 0.0),
+        (-30.593_535_106_025_865, -931.445_942_320_834_2),
+        (-30.593_535_106_025_865, 931.445_942_320_834_2),
+        (-19.486_814_489_315_85, 0.0),
+        (-3.943_117_551_804_792_5, -21.352_871_737_121_244),
+        (-3.943_117_551_804_792_5, 21.352_871_737_121_244),
+        (-2.769_419_572_045_655_4, 0.0),
+        (-0.513_015_032_139_945_6, 0.0),
+        (0.0, 0.0),
+    ];
+    let eigenvalues = &s.linearisation.eigenvalues;
+    assert_eq!(eigenvalues.len(), reference.len());
+    for (re, im) in reference {
+        let z = Complex::new(re, im);
+        let nearest = eigenvalues
+            .iter()
+            .map(|e| (e - z).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-10 * 931.45,
+            "{z}: nearest computed at {nearest}"
+        );
+    }
+    assert_eq!(s.verdict, StabilityVerdict::Neutral);
+}

@@ -30,7 +30,9 @@ use suspension_plot::{
 };
 
 use super::{aligned_table, escape, figure_html, paragraph, table_html, Context, Section};
-use crate::analysis_io::{analysis_error, hydraulic_error, road_error, unstable_at_rest};
+use crate::analysis_io::{
+    analysis_error, hydraulic_error, road_error, undamped_at_rest, unstable_at_rest,
+};
 use crate::config::Config;
 use crate::error::CliError;
 use crate::force_loop_cmd::{mode_rows, MODE_COLUMNS, MODE_UNITS, THESIS_GAIN_FACTOR};
@@ -305,6 +307,10 @@ fn modes_text(ctx: &Context<'_>, locked: bool) -> String {
     let mut out = String::new();
     let states = rest.linearisation.eigenvalues.len();
     let lead = match (unstable_at_rest(&rest), rest.least_damped()) {
+        (None, _) if undamped_at_rest(&rest).is_some() => format!(
+            "Linearised at rest with every configured option ({states} states), no mode of the closed loop grows, but {}.",
+            undamped_at_rest(&rest).unwrap_or_default()
+        ),
         (Some(line), _) => format!(
             "The first-order loop above cannot show what a lag in the drive does; the whole closed loop can. Linearised at rest with every configured option ({states} states), {line}. A lag in the error path (hydraulic.drive_filter_cutoff, hydraulic.valve_time_constant) can turn the loop's damping of the hydraulic mode negative; piston leakage (hydraulic.leakage) damps it."
         ),

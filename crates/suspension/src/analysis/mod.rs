@@ -116,6 +116,40 @@ pub enum AnalysisError {
         /// Tolerance (dB).
         tolerance_db: f64,
     },
+    /// A sinusoidal run stopped early: its cycle-to-cycle changes do not shrink, or shrink
+    /// too slowly to reach the tolerance within the allowed periods
+    /// ([`periodic`](crate::analysis::periodic) module documentation).
+    #[error(
+        "the response at {frequency_hz} Hz is not settling to a periodic one: after {periods} \
+         periods the largest cycle-to-cycle change of the peak-to-peak value over the last \
+         {window} periods is {recent_relative_change:.3e} of it, against \
+         {earlier_relative_change:.3e} over the {window} before{}, so the tolerance of \
+         {tolerance_db:e} dB would not be reached within the {max_periods} periods allowed",
+        match projected_periods {
+            Some(p) => format!(" (at that rate about {p:.0} periods in all would be needed)"),
+            None => ": the changes do not shrink (an undamped or growing mode)".to_string(),
+        }
+    )]
+    NotSettling {
+        /// Frequency (Hz).
+        frequency_hz: f64,
+        /// Periods run.
+        periods: usize,
+        /// Periods per window.
+        window: usize,
+        /// Largest absolute change of a peak-to-peak value over the last window, relative
+        /// to the current peak-to-peak value (dimensionless).
+        recent_relative_change: f64,
+        /// The same over the window before (dimensionless).
+        earlier_relative_change: f64,
+        /// The periods the geometric decay of the changes would need in all; `None` when
+        /// they do not shrink.
+        projected_periods: Option<f64>,
+        /// The periods allowed.
+        max_periods: usize,
+        /// Tolerance (dB).
+        tolerance_db: f64,
+    },
     /// A fixed RK4 step beyond the linearised stability limit, not allowed.
     #[error(
         "the RK4 step {step_s:e} s exceeds the linearised stability limit {limit_s:.3e} s \

@@ -15,12 +15,34 @@
 //! for two consecutive periods. A transient that decays as e^{σt} makes the changes a
 //! geometric sequence of ratio e^{σT}, so the bound is the tail of that sequence.
 //!
+//! A run that cannot reach the tolerance within the allowed periods stops early. Every
+//! [`SETTLING_WINDOW`] periods (from the second window on) the largest change of the last
+//! window, Δ_new = max |pp_k − pp_{k−1}| (absolute, per signal), is compared with that of
+//! the window before, Δ_old. For a transient e^{σt} the ratio is e^{σWT}, so the periods
+//! still needed are about W·ln(Δ_tol/Δ_new)/ln(Δ_new/Δ_old), with Δ_tol the change that
+//! is the tolerance in dB of the current pp. If Δ_new ≥ Δ_old (an undamped or growing
+//! mode: the changes beat or grow) or the projection ends beyond three times
+//! `max_periods` (a margin for the slower apparent decay while the transient dominates),
+//! the run stops with
+//! [`AnalysisError::NotSettling`] instead of running to `max_periods` for nothing.
+//!
 //! Extrema are found where the signal's velocity (another state) changes sign between
 //! two samples, by the cubic Hermite interpolant through the two samples' values and
 //! derivatives: its error is O(h⁴), so 64 samples per period leave ~1e−6 relative.
 
 use super::AnalysisError;
 use crate::ode::{OdeError, OdeJacobian, OdeSystem, Rodas4, Stepper};
+
+/// Periods per window of the settling check (module documentation): long enough to span
+/// many beat periods of lightly damped modes, short against the default 5000 periods.
+pub const SETTLING_WINDOW: usize = 250;
+
+/// A run whose projection ends within this many times `max_periods` goes on: while a
+/// transient is larger than the steady response its peak-to-peak changes shrink more
+/// slowly than e^{σt} (the extremes of the sum move with the transient's phase; on the
+/// passive car at 5 Hz the window ratio is 0.8 there against e^{σWT} = 0.67 once the
+/// transient is small), so an early projection can be about twice too long.
+const PROJECTION_MARGIN: f64 = 3.0;
 
 /// Something that advances a state to given times exactly: a system with its stepper.
 pub trait Propagator {
@@ -228,6 +250,7 @@ where
     let h = period / m as f64;
     let mut previous: Vec<f64> = Vec::new();
     let mut changes: Vec<f64> = Vec::new();
+    let mut steps: Vec<Vec<f64>> = Vec::new();
     let mut converged_runs = 0;
     let mut prev = propagator.state().to_vec();
     let mut extremes = vec![(f64::INFINITY, f64::NEG_INFINITY); signals.len()];
@@ -291,6 +314,13 @@ where
                 _ => f64::INFINITY,
             };
             changes.push(change);
+            steps.push(
+                pp.iter()
+                    .zip(&previous)
+                    .map(|(a, b)| (a - b).abs())
+                    .collect(),
+            );
+            settling_check(&changes, &steps, &pp, k + 1, frequency_hz, options)?;
             if k + 1 >= options.min_periods && change + remaining < options.tolerance_db {
                 converged_runs += 1;
             } else {
@@ -313,6 +343,79 @@ where
         frequency_hz,
         periods: options.max_periods,
         last_change_db: changes.last().copied().unwrap_or(f64::INFINITY),
+        tolerance_db: options.tolerance_db,
+    })
+}
+
+/// The early stop of the module documentation, after `periods` periods: `changes` holds
+/// the change in dB and `steps` the absolute change of each signal's peak-to-peak value,
+/// one entry per period from the second; `latest` is the last peak-to-peak per signal.
+///
+/// The decision uses the absolute changes: while a transient is larger than the steady
+/// response, the dB change measures the phase of the transient, not its size, and does
+/// not shrink although the transient decays; the absolute change shrinks as e^{σt}
+/// throughout.
+fn settling_check(
+    changes: &[f64],
+    steps: &[Vec<f64>],
+    latest: &[f64],
+    periods: usize,
+    frequency_hz: f64,
+    options: &PeriodicOptions,
+) -> Result<(), AnalysisError> {
+    let w = SETTLING_WINDOW;
+    if changes.len() < 2 * w || !changes.len().is_multiple_of(w) {
+        return Ok(());
+    }
+    let largest = |s: &[f64]| s.iter().copied().fold(0.0_f64, f64::max);
+    if largest(&changes[changes.len() - w..]) < options.tolerance_db {
+        return Ok(());
+    }
+    let recent_steps = &steps[steps.len() - w..];
+    let earlier_steps = &steps[steps.len() - 2 * w..steps.len() - w];
+    // The absolute change that is `tolerance_db` of the current peak-to-peak value.
+    let tolerance_factor = 10f64.powf(options.tolerance_db / 20.0) - 1.0;
+    let mut slowest_ratio = 0.0_f64;
+    let mut needed = 0.0_f64;
+    let (mut recent_relative, mut earlier_relative) = (0.0_f64, 0.0_f64);
+    for (s, &pp) in latest.iter().enumerate() {
+        let recent = recent_steps.iter().map(|d| d[s]).fold(0.0_f64, f64::max);
+        let earlier = earlier_steps.iter().map(|d| d[s]).fold(0.0_f64, f64::max);
+        let target = pp * tolerance_factor;
+        if !(recent > target) {
+            continue;
+        }
+        recent_relative = recent_relative.max(recent / pp);
+        earlier_relative = earlier_relative.max(earlier / pp);
+        let ratio = if earlier > 0.0 {
+            recent / earlier
+        } else {
+            f64::INFINITY
+        };
+        slowest_ratio = slowest_ratio.max(ratio);
+        if ratio < 1.0 {
+            needed = needed.max(w as f64 * (target / recent).ln() / ratio.ln());
+        }
+    }
+    if slowest_ratio == 0.0 {
+        return Ok(());
+    }
+    let projected = if slowest_ratio < 1.0 {
+        if periods as f64 + needed <= PROJECTION_MARGIN * options.max_periods as f64 {
+            return Ok(());
+        }
+        Some(periods as f64 + needed)
+    } else {
+        None
+    };
+    Err(AnalysisError::NotSettling {
+        frequency_hz,
+        periods,
+        window: w,
+        recent_relative_change: recent_relative,
+        earlier_relative_change: earlier_relative,
+        projected_periods: projected,
+        max_periods: options.max_periods,
         tolerance_db: options.tolerance_db,
     })
 }

@@ -279,14 +279,16 @@ impl HydraulicModel {
     }
 
     /// The linearisation at (t, x): the analytic Jacobian ([`jacobian`](Self::jacobian)),
-    /// its eigenvalues (by [`crate::linalg::eigenvalues`]), the stiffness ratio and the
+    /// its eigenvalues (by [`crate::linalg::balanced_eigenvalues`]), the stiffness ratio and the
     /// fastest eigenvalue.
     pub fn linearise(&self, t: f64, x: &[f64]) -> Result<Linearisation, HydraulicError> {
         let n = self.layout.dimension;
         let mut buffer = vec![0.0; n * n];
         self.jacobian(t, x, &mut buffer)?;
         let state_matrix = DMatrix::from_row_slice(n, n, &buffer);
-        let eigenvalues = crate::linalg::eigenvalues(&state_matrix)
+        // Balanced first: the Jacobian mixes Pa with m and m/s (entries from 1e−6 to
+        // 1e10), and the eigenvalue error is ε times the norm the routine sees.
+        let eigenvalues = crate::linalg::balanced_eigenvalues(&state_matrix)
             .ok_or(HydraulicError::Eigenvalues { dimension: n })?;
         let fastest_eigenvalue_magnitude = eigenvalues.iter().map(|z| z.norm()).fold(0.0, f64::max);
         let max_real_part = eigenvalues

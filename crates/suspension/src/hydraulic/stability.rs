@@ -82,6 +82,14 @@ impl RestStability {
         self.modes.iter().filter(|m| m.is_growing())
     }
 
+    /// The undamped oscillations: neutral modes with a frequency (Im λ > 0). After a
+    /// disturbance they ring on, so a sinusoidal response from rest never settles.
+    pub fn undamped_oscillations(&self) -> impl Iterator<Item = &Mode> {
+        self.modes
+            .iter()
+            .filter(|m| m.neutral && m.damped_frequency_hz > 0.0)
+    }
+
     /// The least-damped mode that is not neutral: the fastest-growing one if any grows,
     /// otherwise the decaying mode with the smallest damping ratio; `None` if every mode
     /// is neutral.

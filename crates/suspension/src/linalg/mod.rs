@@ -119,3 +119,67 @@ pub fn min_symmetric_eigenvalue(m: &DMatrix<f64>) -> f64 {
         .copied()
         .fold(f64::INFINITY, f64::min)
 }
+
+/// Diagonal balancing of a square matrix (Parlett & Reinsch 1969, "Balancing a matrix for
+/// calculation of eigenvalues and eigenvectors", Numer. Math. 13; the scaling step of
+/// LAPACK's dgebal): B = D⁻¹ A D with D diagonal in powers of 2, chosen so that each
+/// row and column (off the diagonal) have comparable 1-norms. B has A's eigenvalues
+/// exactly (powers of 2 scale without rounding), and a much smaller norm when A mixes
+/// units: the hydraulic Jacobian couples pressures (1e6 Pa) to displacements (1e−3 m)
+/// through entries near 1e10, so the eigenvalue error ε‖A‖ of an unbalanced matrix is
+/// ~1e−6 /s where the balanced one gives ~1e−12.
+///
+/// Returns B and the diagonal of D. A matrix with a non-finite entry is returned as is
+/// (the eigenvalue routines reject it).
+pub fn balance(a: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
+    let n = a.nrows();
+    let mut b = a.clone();
+    let mut d = vec![1.0; n];
+    if a.ncols() != n || a.iter().any(|v| !v.is_finite()) {
+        return (b, d);
+    }
+    const RADIX: f64 = 2.0;
+    // Parlett & Reinsch's acceptance: rescale only when the sum of the two norms drops
+    // below 0.95 of its value; at most 100 sweeps (convergence takes a few).
+    for _sweep in 0..100 {
+        let mut converged = true;
+        for i in 0..n {
+            let c: f64 = (0..n).filter(|&j| j != i).map(|j| b[(j, i)].abs()).sum();
+            let r: f64 = (0..n).filter(|&j| j != i).map(|j| b[(i, j)].abs()).sum();
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            let mut c_scaled = c;
+            let mut g = r / RADIX;
+            while c_scaled < g && f < 1e150 {
+                f *= RADIX;
+                c_scaled *= RADIX * RADIX;
+            }
+            g = r * RADIX;
+            while c_scaled >= g && f > 1e-150 {
+                f /= RADIX;
+                c_scaled /= RADIX * RADIX;
+            }
+            if (c_scaled + r) / f < 0.95 * s {
+                converged = false;
+                d[i] *= f;
+                for j in 0..n {
+                    b[(i, j)] /= f;
+                    b[(j, i)] *= f;
+                }
+            }
+        }
+        if converged {
+            break;
+        }
+    }
+    (b, d)
+}
+
+/// [`eigenvalues`] of the balanced matrix ([`balance`]): the same eigenvalues, computed
+/// with the error of the balanced norm.
+pub fn balanced_eigenvalues(a: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    eigenvalues(&balance(a).0)
+}

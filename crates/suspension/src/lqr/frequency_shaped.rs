@@ -204,9 +204,15 @@ pub fn design_frequency_shaped(
     let state_weight = frequency_shaped_state_weight(settings);
     check_weight_positive_semidefinite(DESIGN, &state_weight)?;
     let control_weight = settings.control;
-    let hint = "every undamped mode (the body's rigid-body motion, the axle and the integral \
-                state ∫(x2 − x1) dt) must be seen by the cost: make frequency_shaped.q2 > 0, \
-                or q3 > 0 with a filter whose ki ≠ 0";
+    let sees_every_mode = settings.suspension_travel > 0.0
+        || (settings.filtered_travel > 0.0 && settings.filter.integral != 0.0);
+    let hint = if sees_every_mode {
+        super::OUT_OF_RANGE_HINT
+    } else {
+        "every undamped mode (the body's rigid-body motion, the axle and the integral \
+         state ∫(x2 − x1) dt) must be seen by the cost: make frequency_shaped.q2 > 0, \
+         or q3 > 0 with a filter whose ki ≠ 0"
+    };
     let solution = solve_lqr(
         DESIGN,
         hint,

@@ -36,6 +36,13 @@ use crate::params::{ParameterError, Study};
 use crate::quarter_car::QuarterCar;
 use crate::riccati::CareError;
 
+/// The hint of a design whose cost sees every undamped mode and still fails: the numbers
+/// themselves are out of range.
+pub(crate) const OUT_OF_RANGE_HINT: &str = "the cost sees every undamped mode, so the \
+    numbers are out of range: vehicle values or weights many decades apart (a mass of \
+    1e308 kg, a weight of 1e-300) leave the Riccati equation without a computable \
+    stabilising solution; check them for typos";
+
 pub use five_signal::{
     design_five_signal, evaluate_five_signal, five_signal_coefficients,
     five_signal_equivalent_gain, FiveSignalCoefficients, FiveSignalDesign, FiveSignalLaw,

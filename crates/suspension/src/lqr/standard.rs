@@ -9,7 +9,7 @@ use nalgebra::DMatrix;
 
 use super::performance::evaluate_named;
 use super::poles::{eigenvalue_poles, ClosedLoopPole};
-use super::{check_weight_positive_semidefinite, DesignError};
+use super::{check_weight_positive_semidefinite, DesignError, OUT_OF_RANGE_HINT};
 use crate::params::LqrWeights;
 use crate::quarter_car::QuarterCar;
 use crate::riccati::{solve_care, CareOptions, CareSolution};
@@ -114,9 +114,14 @@ pub fn design_standard_with_matrices(
     let state_weight = standard_state_weight(weights);
     check_weight_positive_semidefinite(DESIGN, &state_weight)?;
     let control_weight = weights.control;
-    let hint = "every undamped mode of the quarter car must be seen by the cost: the body's \
-                rigid-body motion is weighted only through the suspension-travel weight, so \
-                make weights.q2 > 0";
+    let hint = if weights.suspension_travel == 0.0 {
+        "every undamped mode of the quarter car must be seen by the cost: the body's \
+         rigid-body motion is weighted only through the suspension-travel weight, so make \
+         weights.q2 > 0"
+    } else {
+        // q2 > 0: the cost sees every mode, so a failure comes from the numbers.
+        OUT_OF_RANGE_HINT
+    };
     let solution = solve_lqr(
         DESIGN,
         hint,
