@@ -139,17 +139,21 @@ fn fixed_step_rk4_gives_the_same_steady_state() {
     assert!((rk4.peak_to_peak[0] / dopri.peak_to_peak[0] - 1.0).abs() < 1e-6);
 }
 
-#[test]
-fn a_response_that_never_settles_is_an_error() {
-    // Undamped passive car (cs = 0) started at rest: the free oscillation never decays.
-    let study = Study::THESIS_RIG;
-    let mut system = PassiveOnSine {
-        car: study.vehicle,
+/// The undamped passive car (cs = 0) on the 4.1 mm road at 5 Hz, with RK4 at 1 ms.
+fn undamped_at_5_hz() -> (PassiveOnSine, FixedStepRk4) {
+    let system = PassiveOnSine {
+        car: Study::THESIS_RIG.vehicle,
         cs: 0.0,
         amplitude: 0.0041,
         omega: 2.0 * std::f64::consts::PI * 5.0,
     };
-    let mut stepper = FixedStepRk4::new(4, 1e-3).unwrap();
+    (system, FixedStepRk4::new(4, 1e-3).unwrap())
+}
+
+#[test]
+fn a_response_that_never_settles_is_an_error() {
+    // Undamped passive car (cs = 0) started at rest: the free oscillation never decays.
+    let (mut system, mut stepper) = undamped_at_5_hz();
     let options = PeriodicOptions {
         max_periods: 50,
         ..TIGHT
@@ -233,14 +237,7 @@ fn an_undamped_loop_stops_early_instead_of_running_to_the_limit() {
     // (2 × 250 periods, plus the first period that has no change) rather than 5000: the
     // window maxima are equal but for where the beat falls in each window, so either
     // "not shrinking" or a projection far beyond the limit.
-    let study = Study::THESIS_RIG;
-    let mut system = PassiveOnSine {
-        car: study.vehicle,
-        cs: 0.0,
-        amplitude: 0.0041,
-        omega: 2.0 * std::f64::consts::PI * 5.0,
-    };
-    let mut stepper = FixedStepRk4::new(4, 1e-3).unwrap();
+    let (mut system, mut stepper) = undamped_at_5_hz();
     let r = run_to_periodic(
         &mut system,
         &mut stepper,
