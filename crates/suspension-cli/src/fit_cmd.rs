@@ -16,7 +16,9 @@ use suspension::analysis::identification::{
     FrequencyData, RigData, RigResiduals, Signal, SignalWeights,
 };
 use suspension::analysis::Controller;
-use suspension::identify::{fit, Fit, FitError, FitOptions, Parameter, ParameterScale};
+use suspension::identify::{
+    fit, DeterminedCombination, Fit, FitError, FitOptions, Parameter, ParameterScale,
+};
 use suspension::params::Study;
 use suspension_plot::{render_figure_svg, Axis, Figure, LineStyle, Marker, Panel, Series};
 
@@ -57,7 +59,9 @@ searched in log coordinates.
 
 Output: the estimates with standard errors and confidence intervals from the Jacobian at
 the estimates (linearised; Bates & Watts 1988; for a parameter searched in log
-coordinates the interval is p·exp(±t·se/p), in ln p, so always positive), the correlation matrix, the residual of
+coordinates the interval is p·exp(±t·se/p), in ln p, so always positive), the combination
+a·b^β the data determine when two parameters are not separately identifiable (Csp·Kf
+while the spool stays inside its limit) with its own relative error, the correlation matrix, the residual of
 every data point, and warnings: a parameter the data do not depend on (for example the
 spool limit when the spool never reaches it), estimates that are not separately
 identifiable (without spool saturation only the product Csp·Kf matters, spec 02), an
@@ -530,7 +534,7 @@ fn report_text(
         "start".into(),
         "estimate".into(),
         "std error".into(),
-        level,
+        level.clone(),
         "range".into(),
     ]];
     let rows: Vec<Vec<String>> = params
@@ -591,6 +595,20 @@ fn report_text(
             out.push_str(&format!("  - {w}\n"));
         }
     }
+    for c in &result.combinations {
+        let d = describe_combination(c, params);
+        out.push_str(&format!(
+            "\nDetermined combination: {} = {} {} ± {} % ({level} {} … {}; exponent β = {}){}.\n",
+            d.name,
+            fmt_sig(c.value, 5),
+            d.unit,
+            fmt_sig(100.0 * c.relative_standard_error, 3),
+            fmt_sig(c.confidence_interval.0, 5),
+            fmt_sig(c.confidence_interval.1, 5),
+            fmt_sig(c.exponent, 4),
+            d.meaning.map_or(String::new(), |m| format!(": {m}"))
+        ));
+    }
     out.push_str("\nResiduals (model − measured; weighted: × the signal's weight):\n");
     let header = vec![vec![
         "file".to_string(),
@@ -645,6 +663,42 @@ fn rms(v: &[f64]) -> f64 {
         return 0.0;
     }
     (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+/// A determined combination in words: its name, unit and, for the servo gain, meaning.
+struct CombinationText {
+    name: String,
+    unit: String,
+    meaning: Option<&'static str>,
+}
+
+/// β within this of ±1 is named a product or a ratio.
+const SIMPLE_EXPONENT: f64 = 0.01;
+
+fn describe_combination(c: &DeterminedCombination, params: &[FitParameter]) -> CombinationText {
+    let (a, b) = (&params[c.first].key, &params[c.second].key);
+    let (ua, ub) = (a.unit_label(), b.unit_label());
+    let (name, unit) = if (c.exponent - 1.0).abs() <= SIMPLE_EXPONENT {
+        (format!("{}·{}", a.key, b.key), format!("{ua}·{ub}"))
+    } else if (c.exponent + 1.0).abs() <= SIMPLE_EXPONENT {
+        (format!("{}/{}", a.key, b.key), format!("{ua}/({ub})"))
+    } else {
+        let beta = fmt_sig(c.exponent, 4);
+        (
+            format!("{}·{}^{beta}", a.key, b.key),
+            format!("{ua}·({ub})^{beta}"),
+        )
+    };
+    let servo = [a.key, b.key].contains(&"hydraulic.flow_coefficient")
+        && [a.key, b.key].contains(&"hydraulic.spool_gain")
+        && (c.exponent - 1.0).abs() <= SIMPLE_EXPONENT;
+    CombinationText {
+        name,
+        unit,
+        meaning: servo.then_some(
+            "the servo gain Csp·Kf in m³/(s·V·√Pa), all that the data determine while the spool stays inside its limit",
+        ),
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -746,6 +800,18 @@ fn fit_json(
         "condition_number": num(result.condition_number),
         "at_bound": keyed(&|i| json!(result.at_bound[i])),
         "starts": starts,
+        "combinations": result.combinations.iter().map(|c| {
+            let d = describe_combination(c, params);
+            json!({
+                "parameters": [params[c.first].key.key, params[c.second].key.key],
+                "name": d.name,
+                "exponent": num(c.exponent),
+                "value": num(c.value),
+                "unit": d.unit,
+                "relative_standard_error": num(c.relative_standard_error),
+                "confidence_interval": [num(c.confidence_interval.0), num(c.confidence_interval.1)],
+            })
+        }).collect::<Vec<_>>(),
         "warnings": warnings,
         "elapsed_s": num(elapsed_s),
     })

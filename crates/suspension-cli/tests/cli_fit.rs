@@ -96,6 +96,48 @@ fn the_product_only_case_is_flagged_and_saturation_separates_the_gains() {
     let est = |v: &Value, k: &str| v["estimates"][k].as_f64().unwrap();
     let p = est(&product, "hydraulic.flow_coefficient") * est(&product, "hydraulic.spool_gain");
     assert!((p / 3e-9 - 1.0).abs() < 0.03, "product {p:e}");
+
+    // The determined combination is the servo gain Csp·Kf, with its own uncertainty. The
+    // independent route: fit Csp alone with Kf fixed at the preset 1e−4, where Csp·Kf is
+    // a one-parameter estimate. Same value to 1e−5 (both fits stop at a relative step of
+    // 1e−8; the periodic tolerance moves the model by ~1e−6 dB), and the same relative
+    // standard error once the residual deviation is put on the same degrees of freedom
+    // (m − 2 against m − 1, so × sqrt((m − 1)/(m − 2))): within 1 % (the Jacobians are
+    // central differences of simulated responses).
+    let c = &product["combinations"][0];
+    assert_eq!(c["name"], "hydraulic.flow_coefficient·hydraulic.spool_gain");
+    assert!((number(c, "/exponent") - 1.0).abs() < 1e-3, "{c}");
+    let alone = fit_json(&[
+        "--measured",
+        EXAMPLE_FREQ,
+        "--params",
+        "hydraulic.flow_coefficient",
+    ]);
+    let csp = est(&alone, "hydraulic.flow_coefficient");
+    let servo = csp * 1e-4;
+    assert!(
+        (number(c, "/value") / servo - 1.0).abs() < 1e-5,
+        "{c} against {servo:e}"
+    );
+    let m = alone["degrees_of_freedom"].as_f64().unwrap() + 1.0;
+    let relative_alone = alone["standard_errors"]["hydraulic.flow_coefficient"]
+        .as_f64()
+        .unwrap()
+        / csp;
+    let expected = relative_alone * ((m - 1.0) / (m - 2.0)).sqrt();
+    let relative = number(c, "/relative_standard_error");
+    assert!(
+        (relative / expected - 1.0).abs() < 0.01,
+        "{relative} against {expected}"
+    );
+    let interval = c["confidence_interval"].as_array().unwrap();
+    assert!(interval[0].as_f64().unwrap() < 3e-9 && 3e-9 < interval[1].as_f64().unwrap());
+    let text = ok(&["fit", "--measured", EXAMPLE_FREQ, "--params", params]);
+    assert!(
+        text.contains("Determined combination: hydraulic.flow_coefficient·hydraulic.spool_gain = ")
+            && text.contains("the servo gain Csp·Kf"),
+        "{text}"
+    );
     // The saturating example (Csp = 1e−5, Kf = 3e−4): both recovered, no warning.
     let both = fit_json(&[
         "--measured",
@@ -111,6 +153,7 @@ fn the_product_only_case_is_flagged_and_saturation_separates_the_gains() {
         "{}",
         both["warnings"]
     );
+    assert_eq!(both["combinations"].as_array().unwrap().len(), 0);
     assert_covers(&both, "hydraulic.flow_coefficient", 1e-5);
     assert_covers(&both, "hydraulic.spool_gain", 3e-4);
 }

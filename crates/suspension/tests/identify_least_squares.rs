@@ -234,6 +234,8 @@ fn exponential_decay_is_recovered_without_noise() {
     let parameters = decay_parameters();
     assert_eq!(parameters[0].scale, ParameterScale::Logarithmic);
     let result = fit(&decay_model(t, y), &parameters, &FitOptions::DEFAULT).unwrap();
+    // Both parameters identifiable: no combination is reported.
+    assert!(result.combinations.is_empty(), "{:?}", result.combinations);
     assert!(result.converged, "{:?}", result.termination);
     assert!(
         relative_error(result.estimates[0], 3.0) < 1e-7,
@@ -398,6 +400,35 @@ fn product_model_is_rank_deficient_but_the_product_is_recovered() {
         result.estimates[1],
         relative_error(product, slope)
     );
+
+    // The determined combination a·b^β: β = 1 (the null direction is (1, −1) in ln a,
+    // ln b to the 1e−8 noise of the singular vectors), the value is the slope, and its
+    // relative standard error is that of the one-parameter fit y = c x with the fit's
+    // m − 2 degrees of freedom: se(c)/c = s/(c sqrt(Σx²)), s² = Σr²/(m − 2). The route
+    // through the other singular directions avoids the cancellation of the huge
+    // variances of a and b; agreement to 1e−6 relative (the Jacobian's difference noise).
+    assert_eq!(result.combinations.len(), 1, "{:?}", result.combinations);
+    let c = &result.combinations[0];
+    assert_eq!((c.first, c.second), (0, 1));
+    assert!((c.exponent - 1.0).abs() < 1e-6, "{}", c.exponent);
+    assert!(
+        relative_error(c.value, slope) < 1e-6,
+        "{} vs {slope}",
+        c.value
+    );
+    let rss: f64 = x.iter().zip(&y).map(|(x, y)| (slope * x - y).powi(2)).sum();
+    let s = (rss / (x.len() - 2) as f64).sqrt();
+    let sum_x2: f64 = x.iter().map(|x| x * x).sum();
+    let expected = s / (slope * sum_x2.sqrt());
+    assert!(
+        relative_error(c.relative_standard_error, expected) < 1e-6,
+        "{} vs {expected}",
+        c.relative_standard_error
+    );
+    let (lo, hi) = c.confidence_interval;
+    let t = student_t_quantile(0.975, (x.len() - 2) as f64);
+    assert!(relative_error((hi / c.value).ln(), t * expected) < 1e-6);
+    assert!(relative_error(lo * hi, c.value * c.value) < 1e-12);
 }
 
 #[test]
@@ -424,6 +455,22 @@ fn a_ratio_is_named_as_a_ratio() {
         sentences.iter().any(|s| s.contains("ratio a/b")),
         "{sentences:?}"
     );
+    // The determined combination is a·b^−1 = a/b, with the one-parameter least-squares
+    // value c = 2 + Σ x e / Σ x² (e = 0.01 (i − 4.5)), to the Jacobian's 1e−6.
+    let c = &result.combinations[0];
+    assert!((c.exponent + 1.0).abs() < 1e-6, "{}", c.exponent);
+    let sum_xe: f64 = x
+        .iter()
+        .enumerate()
+        .map(|(i, x)| x * 0.01 * (i as f64 - 4.5))
+        .sum();
+    let sum_x2: f64 = x.iter().map(|x| x * x).sum();
+    let expected = 2.0 + sum_xe / sum_x2;
+    assert!(
+        relative_error(c.value, expected) < 1e-6,
+        "{} vs {expected}",
+        c.value
+    );
 }
 
 #[test]
@@ -442,6 +489,8 @@ fn a_sum_is_named_as_a_sum() {
     };
     let parameters = [linear("a", 0.0, -10.0, 10.0), linear("b", 0.0, -10.0, 10.0)];
     let result = fit(&model, &parameters, &FitOptions::DEFAULT).unwrap();
+    // A sum of linear parameters is named, but a·b^β is only formed for logarithmic ones.
+    assert!(result.combinations.is_empty(), "{:?}", result.combinations);
     let sentences = result.describe_identifiability();
     assert!(
         sentences.iter().any(|s| s.contains("sum a + b")),

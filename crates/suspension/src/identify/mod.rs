@@ -96,6 +96,7 @@ mod levenberg_marquardt;
 mod statistics;
 mod student_t;
 
+pub use statistics::DeterminedCombination;
 pub use student_t::student_t_quantile;
 
 use crate::analysis::parallel::parallel_map;
@@ -571,6 +572,11 @@ pub struct Fit {
     pub condition_number: f64,
     /// One report per start, in start order.
     pub starts: Vec<StartReport>,
+    /// The combination a·b^β the data determine when two logarithmic parameters are not
+    /// separately identifiable (at most one: that of the least-determined direction),
+    /// with its relative standard error and interval; empty when every parameter is
+    /// identifiable.
+    pub combinations: Vec<DeterminedCombination>,
     /// Scales of the parameters (for [`Fit::describe_identifiability`]).
     pub scales: Vec<ParameterScale>,
     /// Bounds (lower, upper) of the parameters.
@@ -888,6 +894,7 @@ pub fn fit(
             .collect(),
         identifiability: stats.identifiability,
         condition_number: stats.condition_number,
+        combinations: stats.combinations,
         starts: reports,
         scales: parameters.iter().map(|p| p.scale).collect(),
         bounds: parameters.iter().map(|p| (p.lower, p.upper)).collect(),

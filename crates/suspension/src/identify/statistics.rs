@@ -31,6 +31,33 @@ pub(super) struct Statistics {
     pub(super) correlation: Vec<Vec<f64>>,
     pub(super) identifiability: Vec<Identifiability>,
     pub(super) condition_number: f64,
+    pub(super) combinations: Vec<DeterminedCombination>,
+}
+
+/// The share of the least-determined direction's squared norm that two parameters must
+/// carry for it to be read as their combination (the rest on other parameters).
+const PAIR_SHARE: f64 = 0.99;
+
+/// A combination a·b^β of two logarithmic parameters that the data determine although a
+/// and b separately are not (strongly correlated or rank deficient): the exponent makes
+/// ln a + β ln b orthogonal to the least-determined direction, and its standard error is
+/// the linearised one over the other directions (the pseudo-inverse), so it does not
+/// inherit the huge variances of a and b.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DeterminedCombination {
+    /// Index of a.
+    pub first: usize,
+    /// Index of b.
+    pub second: usize,
+    /// β (dimensionless; 1 for a product, −1 for a ratio).
+    pub exponent: f64,
+    /// a·b^β at the estimates (in the units of a times those of b to the β).
+    pub value: f64,
+    /// Standard error of ln(a·b^β), i.e. the relative standard error of the value
+    /// (dimensionless).
+    pub relative_standard_error: f64,
+    /// value·exp(±t·relative_standard_error), the interval at the fit's confidence level.
+    pub confidence_interval: (f64, f64),
 }
 
 /// Euclidean norm without overflow or underflow (scaled by the largest entry).
@@ -100,6 +127,7 @@ pub(super) fn compute(
         correlation: vec![vec![f64::NAN; n]; n],
         identifiability: identifiability.clone(),
         condition_number: f64::INFINITY,
+        combinations: Vec::new(),
     };
     if sensitive.is_empty() {
         return Ok(undetermined);
@@ -173,6 +201,11 @@ pub(super) fn compute(
     }
 
     // Cov_ζ = V_r Σ_r⁻² V_rᵀ over the retained singular values (unit s²).
+    let s2 = 2.0 * chosen.cost / dof as f64;
+    let t = student_t_quantile(0.5 * (1.0 + options.confidence_level), dof as f64);
+    let combinations = determined_pair(problem, chosen, &sensitive, &norms_u, &sigma, &v_t, s2, t)
+        .into_iter()
+        .collect();
     let mut covariance = vec![vec![0.0; k]; k];
     for (i, &s) in sigma.iter().enumerate() {
         if !retained[i] {
@@ -185,8 +218,6 @@ pub(super) fn compute(
             }
         }
     }
-    let s2 = 2.0 * chosen.cost / dof as f64;
-    let t = student_t_quantile(0.5 * (1.0 + options.confidence_level), dof as f64);
     for (a, &j) in sensitive.iter().enumerate() {
         if !identifiable[j] {
             continue;
@@ -230,11 +261,94 @@ pub(super) fn compute(
             }
         }
     }
+    let combinations = if identifiability
+        .iter()
+        .any(|d| !matches!(d, Identifiability::NoSensitivity { .. }))
+    {
+        combinations
+    } else {
+        Vec::new()
+    };
     Ok(Statistics {
         standard_errors,
         confidence_intervals,
         correlation,
         identifiability,
         condition_number,
+        combinations,
+    })
+}
+
+/// The [`DeterminedCombination`] of the least-determined direction, when two logarithmic
+/// parameters carry it (module documentation of [`DeterminedCombination`]).
+///
+/// In the column-scaled coordinates ζ of the SVD, δ ln pⱼ = Dⱼ ζⱼ with
+/// Dⱼ = ln(hiⱼ/loⱼ)/‖∂r/∂uⱼ‖. Along the least-determined singular vector v, ln a + β ln b
+/// is unchanged when D_a v_a + β D_b v_b = 0; its gradient g = (D_a, β D_b) is then
+/// orthogonal to v, and var = s² Σ_{i ≠ min} (g·vᵢ)²/σᵢ² is computed without the
+/// cancellation that the full covariance of a and b would suffer.
+#[allow(clippy::too_many_arguments)]
+fn determined_pair(
+    problem: &Problem<'_>,
+    chosen: &StartOutcome,
+    sensitive: &[usize],
+    norms_u: &[f64],
+    sigma: &[f64],
+    v_t: &DMatrix<f64>,
+    s2: f64,
+    t: f64,
+) -> Option<DeterminedCombination> {
+    let k = sensitive.len();
+    if k < 2 {
+        return None;
+    }
+    let weakest = (0..sigma.len()).min_by(|&a, &b| sigma[a].total_cmp(&sigma[b]))?;
+    let v: Vec<f64> = (0..k).map(|c| v_t[(weakest, c)]).collect();
+    let mut order: Vec<usize> = (0..k).collect();
+    order.sort_by(|&a, &b| v[b].abs().total_cmp(&v[a].abs()));
+    let (ca, cb) = (order[0].min(order[1]), order[0].max(order[1]));
+    if !(v[ca] * v[ca] + v[cb] * v[cb] >= PAIR_SHARE) {
+        return None;
+    }
+    let parameters = problem.parameters();
+    let (ja, jb) = (sensitive[ca], sensitive[cb]);
+    let log_scale = |j: usize| {
+        let p = &parameters[j];
+        (p.scale == ParameterScale::Logarithmic).then(|| (p.upper / p.lower).ln() / norms_u[j])
+    };
+    let (d_a, d_b) = (log_scale(ja)?, log_scale(jb)?);
+    let exponent = -d_a * v[ca] / (d_b * v[cb]);
+    let mut g = vec![0.0; k];
+    g[ca] = d_a;
+    g[cb] = exponent * d_b;
+    let variance: f64 = (0..sigma.len())
+        .filter(|&i| i != weakest)
+        .map(|i| {
+            let projection: f64 = (0..k).map(|c| g[c] * v_t[(i, c)]).sum();
+            projection * projection / (sigma[i] * sigma[i])
+        })
+        .sum::<f64>()
+        * s2;
+    let relative_standard_error = variance.sqrt();
+    let (a, b) = (chosen.estimates[ja], chosen.estimates[jb]);
+    let value = (a.ln() + exponent * b.ln()).exp();
+    let factor = (t * relative_standard_error).exp();
+    let interval = (value / factor, value * factor);
+    [
+        exponent,
+        value,
+        relative_standard_error,
+        interval.0,
+        interval.1,
+    ]
+    .iter()
+    .all(|x| x.is_finite())
+    .then_some(DeterminedCombination {
+        first: ja,
+        second: jb,
+        exponent,
+        value,
+        relative_standard_error,
+        confidence_interval: interval,
     })
 }
