@@ -315,7 +315,12 @@ fn modes_text(ctx: &Context<'_>, locked: bool) -> String {
             "The first-order loop above cannot show what a lag in the drive does; the whole closed loop can. Linearised at rest with every configured option ({states} states), {line}. A lag in the error path (hydraulic.drive_filter_cutoff, hydraulic.valve_time_constant) can turn the loop's damping of the hydraulic mode negative; piston leakage (hydraulic.leakage) damps it."
         ),
         (None, Some(m)) => format!(
-            "Linearised at rest with every configured option ({states} states), the whole closed loop is stable. Its least damped mode, λ = {} ± {}i /s, is {} Hz with damping ratio {}{}.",
+            "Linearised at rest with every configured option ({states} states), no mode of the whole closed loop grows{}. Its least damped mode, λ = {} ± {}i /s, is {} Hz with damping ratio {}{}.",
+            if rest.modes.iter().any(|m| m.neutral) {
+                " (the neutral real mode is the mean chamber pressure, which a closed, leak-free valve neither raises nor lowers)"
+            } else {
+                ""
+            },
             fmt_sig(m.eigenvalue.re, 4),
             fmt_sig(m.eigenvalue.im, 4),
             fmt_sig(m.natural_frequency_hz, 3),
