@@ -201,11 +201,6 @@ pub(super) fn compute(
     }
 
     // Cov_ζ = V_r Σ_r⁻² V_rᵀ over the retained singular values (unit s²).
-    let s2 = 2.0 * chosen.cost / dof as f64;
-    let t = student_t_quantile(0.5 * (1.0 + options.confidence_level), dof as f64);
-    let combinations = determined_pair(problem, chosen, &sensitive, &norms_u, &sigma, &v_t, s2, t)
-        .into_iter()
-        .collect();
     let mut covariance = vec![vec![0.0; k]; k];
     for (i, &s) in sigma.iter().enumerate() {
         if !retained[i] {
@@ -218,6 +213,8 @@ pub(super) fn compute(
             }
         }
     }
+    let s2 = 2.0 * chosen.cost / dof as f64;
+    let t = student_t_quantile(0.5 * (1.0 + options.confidence_level), dof as f64);
     for (a, &j) in sensitive.iter().enumerate() {
         if !identifiable[j] {
             continue;
@@ -261,11 +258,14 @@ pub(super) fn compute(
             }
         }
     }
+    // Only where a pair is flagged (strongly correlated or rank deficient).
     let combinations = if identifiability
         .iter()
         .any(|d| !matches!(d, Identifiability::NoSensitivity { .. }))
     {
-        combinations
+        determined_pair(problem, chosen, &sensitive, &norms_u, &sigma, &v_t, s2, t)
+            .into_iter()
+            .collect()
     } else {
         Vec::new()
     };
