@@ -22,7 +22,9 @@ use suspension::analysis::valve_sizing::{
 };
 use suspension::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
 use suspension::comfort::{magnitude, ComfortReaction, Weighting};
-use suspension::hydraulic::{force_loop_diagnosis, ForceLoopDiagnosis, HydraulicError};
+use suspension::hydraulic::{
+    force_loop_diagnosis, DesiredForce, ForceLoopDiagnosis, HydraulicError,
+};
 use suspension::road::{IsoRoad, RoadClass};
 use suspension_plot::{
     render_figure_svg, Axis, Color, Figure, LegendPosition, LineStyle, Marker, Panel, Series,
@@ -121,10 +123,11 @@ pub fn force_loop_section(ctx: &Context<'_>) -> Result<Section, CliError> {
         .map_err(|e| analysis_error(config, &e))
         .and_then(|law| {
             force_loop_diagnosis(a, &study.vehicle, law.loop_factor(&study.vehicle))
+                .map(|d| (law, d))
                 .map_err(|e| hydraulic_error(config, &e))
         });
-    let d = match diagnosis {
-        Ok(d) => d,
+    let (law, d) = match diagnosis {
+        Ok(pair) => pair,
         Err(e) => {
             body.push_str(&not_computed("The force-loop diagnosis", &e));
             return Ok(force_loop(body, 0));
@@ -133,7 +136,7 @@ pub fn force_loop_section(ctx: &Context<'_>) -> Result<Section, CliError> {
     let servo_gain = a.spool_flow_coefficient * a.spool_gain;
     body.push_str(&heading("4.1 The force loop linearised at null"));
     body.push_str(&diagnosis_table(&d, servo_gain));
-    body.push_str(&modes_text(ctx, d.damping_ratio_to_critical >= 0.5));
+    body.push_str(&modes_text(ctx, law, d.damping_ratio_to_critical >= 0.5));
 
     // The sizing and the check; either may fail without failing the diagnosis.
     let request = ValveSizingRequest::DEFAULT;
@@ -294,27 +297,27 @@ fn diagnosis_table(d: &ForceLoopDiagnosis, servo_gain: f64) -> String {
 /// a lag in the drive makes grow), or a note if the linearisation fails.
 /// `locked`: c_eq is comparable to critical damping, so the least damped mode is the
 /// lock-up resonance.
-fn modes_text(ctx: &Context<'_>, locked: bool) -> String {
+fn modes_text(ctx: &Context<'_>, law: DesiredForce, locked: bool) -> String {
     let config = ctx.config;
-    let study = config.study();
-    let rest = desired_force(RIG_CONTROLLER, study, ctx.design)
-        .and_then(|law| rest_stability(study, law))
-        .map_err(|e| analysis_error(config, &e));
+    let rest = rest_stability(config.study(), law).map_err(|e| analysis_error(config, &e));
     let rest = match rest {
         Ok(r) => r,
         Err(e) => return not_computed("The closed loop's modes at rest", &e),
     };
     let mut out = String::new();
     let states = rest.linearisation.eigenvalues.len();
-    let lead = match (unstable_at_rest(&rest), rest.least_damped()) {
-        (None, _) if undamped_at_rest(&rest).is_some() => format!(
-            "Linearised at rest with every configured option ({states} states), no mode of the closed loop grows, but {}.",
-            undamped_at_rest(&rest).unwrap_or_default()
+    let lead = match (
+        unstable_at_rest(&rest),
+        undamped_at_rest(&rest),
+        rest.least_damped(),
+    ) {
+        (None, Some(undamped), _) => format!(
+            "Linearised at rest with every configured option ({states} states), no mode of the closed loop grows, but {undamped}."
         ),
-        (Some(line), _) => format!(
+        (Some(line), _, _) => format!(
             "The first-order loop above cannot show what a lag in the drive does; the whole closed loop can. Linearised at rest with every configured option ({states} states), {line}. A lag in the error path (hydraulic.drive_filter_cutoff, hydraulic.valve_time_constant) can turn the loop's damping of the hydraulic mode negative; piston leakage (hydraulic.leakage) damps it."
         ),
-        (None, Some(m)) => format!(
+        (None, None, Some(m)) => format!(
             "Linearised at rest with every configured option ({states} states), no mode of the whole closed loop grows{}. Its least damped mode, λ = {} ± {}i /s, is {} Hz with damping ratio {}{}.",
             if rest.modes.iter().any(|m| m.neutral) {
                 " (the neutral real mode is the mean chamber pressure, which a closed, leak-free valve neither raises nor lowers)"
@@ -331,7 +334,7 @@ fn modes_text(ctx: &Context<'_>, locked: bool) -> String {
                 ""
             }
         ),
-        (None, None) => format!(
+        (None, None, None) => format!(
             "Linearised at rest ({states} states), every mode of the closed loop is neutral."
         ),
     };
