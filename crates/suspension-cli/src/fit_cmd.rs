@@ -170,7 +170,7 @@ fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliE
             return Err(CliError::input(format!("--params names {dotted} twice"))
                 .with_hint("give each key once"));
         }
-        let value = (key.get)(config.settings());
+        let value = key.raw(config.study());
         let (lower, upper) = if value > 0.0 {
             (value / 10.0, value * 10.0)
         } else {

@@ -65,7 +65,7 @@ pub fn run(args: &ForceLoopArgs) -> Result<String, CliError> {
     let d = Diagnosis {
         controller,
         loop_,
-        servo_gain: study.actuator.spool_flow_coefficient * study.actuator.spool_gain,
+        servo_gain: study.actuator.flow_coefficient * study.actuator.spool_gain,
         fraction: args.fraction,
         gain_factor,
         damping_at_thesis_factor: loop_.equivalent_damping_at_gain_factor(THESIS_GAIN_FACTOR),
@@ -80,7 +80,7 @@ pub fn run(args: &ForceLoopArgs) -> Result<String, CliError> {
 
 fn diagnosis_json(config: &Config, d: &Diagnosis) -> Value {
     let l = &d.loop_;
-    let csp = config.study().actuator.spool_flow_coefficient;
+    let csp = config.study().actuator.flow_coefficient;
     json!({
         "controller": d.controller.name(),
         "loop_factor_gamma": num(l.loop_factor_gamma),
@@ -377,7 +377,7 @@ fn report_text(config: &Config, d: &Diagnosis) -> String {
         fmt_sig(d.fraction * l.body_critical_damping_n_s_per_m, 4),
         fmt_sig(d.gain_factor, 4),
         fmt_sig(d.gain_factor * d.servo_gain, 3),
-        fmt_sig(d.gain_factor * study.actuator.spool_flow_coefficient, 3),
+        fmt_sig(d.gain_factor * study.actuator.flow_coefficient, 3),
         fmt_shortest(study.actuator.spool_gain)
     ));
     out.push_str(&format!(

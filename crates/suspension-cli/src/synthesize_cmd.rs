@@ -159,15 +159,14 @@ fn changed_values(config: &Config) -> Vec<String> {
     let base = Config::load(None, None, &[]).ok();
     KEYS.iter()
         .filter(|k| {
-            base.as_ref().is_none_or(|b| {
-                (k.get)(b.settings()).to_bits() != (k.get)(config.settings()).to_bits()
-            })
+            base.as_ref()
+                .is_none_or(|b| k.raw(b.study()).to_bits() != k.raw(config.study()).to_bits())
         })
         .map(|k| {
             format!(
                 "{} = {} {}",
                 k.key,
-                k.display((k.get)(config.settings())),
+                k.display(k.raw(config.study())),
                 k.unit
             )
             .trim_end()

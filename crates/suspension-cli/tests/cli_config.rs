@@ -4,10 +4,9 @@
 mod common;
 
 use common::{arg, assert_input_error, ok, run, temp_file};
-use suspension::hydraulic::{SupplyPressure, VelocityEstimation};
 use suspension::params::Study;
 
-const PRESET: &str = include_str!("../presets/thesis-rig.toml");
+const PRESET: &str = include_str!("../../suspension/presets/thesis-rig.toml");
 
 fn value(table: &toml::Table, section: &str, key: &str) -> f64 {
     match table.get(section).and_then(|s| s.get(key)) {
@@ -23,25 +22,18 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
     let f = &s.frequency_shaped;
     let b = &s.baselines;
     let o = &s.hydraulic_options;
-    // The thesis's values of the options that are off in the rig (Figure 3.5, section 5.2).
-    let VelocityEstimation::BandPass {
-        gain,
-        damping_rate_alpha,
-        beta,
-    } = VelocityEstimation::THESIS_FIGURE_3_5
-    else {
-        unreachable!("the thesis's integrator is a band-pass")
-    };
-    let band_pass = [gain, damping_rate_alpha, beta];
-    let SupplyPressure::AccumulatorCycle {
-        min_pa,
-        max_pa,
-        period_s,
-    } = SupplyPressure::THESIS_ACCUMULATOR
-    else {
-        unreachable!("the thesis's accumulator cycles")
-    };
-    let accumulator = [min_pa, max_pa, period_s];
+    // The band-pass integrator and the accumulator cycle are kept in the options whether
+    // or not they are switched on (off in the rig: Figure 3.5, section 5.2).
+    let band_pass = [
+        o.velocity_filter.gain,
+        o.velocity_filter.damping_rate_alpha,
+        o.velocity_filter.beta,
+    ];
+    let accumulator = [
+        o.accumulator.min_pa,
+        o.accumulator.max_pa,
+        o.accumulator.period_s,
+    ];
     vec![
         ("vehicle", "axle_mass", s.vehicle.axle_mass),
         ("vehicle", "body_mass", s.vehicle.body_mass),
@@ -70,7 +62,7 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
             "initial_chamber_pressure",
             a.initial_chamber_pressure,
         ),
-        ("hydraulic", "flow_coefficient", a.spool_flow_coefficient),
+        ("hydraulic", "flow_coefficient", a.flow_coefficient),
         ("hydraulic", "spool_gain", a.spool_gain),
         ("hydraulic", "spool_limit", a.spool_limit),
         ("hydraulic", "piston_area_y", a.piston_area_y),

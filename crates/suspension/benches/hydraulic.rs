@@ -18,7 +18,7 @@ fn main() {
 
 fn sweep(flow_coefficient: f64, threads: usize) {
     let mut study = Study::THESIS_RIG;
-    study.actuator.spool_flow_coefficient = flow_coefficient;
+    study.actuator.flow_coefficient = flow_coefficient;
     let report = design(&study).unwrap();
     let law = desired_force(Controller::SubOptimal, &study, &report).unwrap();
     let grid: Vec<f64> = (1..=15).map(f64::from).collect();

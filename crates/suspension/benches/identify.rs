@@ -23,7 +23,7 @@ fn main() {
 #[divan::bench(args = [1, 2], sample_count = 5)]
 fn fit_csp_kf_to_15_points(bencher: divan::Bencher, threads: usize) {
     let mut truth = Study::THESIS_RIG;
-    truth.actuator.spool_flow_coefficient = 1e-5;
+    truth.actuator.flow_coefficient = 1e-5;
     truth.actuator.spool_gain = 3e-4;
     let law = desired_force(Controller::SubOptimal, &truth, &design(&truth).unwrap()).unwrap();
     let frequencies: Vec<f64> = (1..=15).map(f64::from).collect();
@@ -49,7 +49,7 @@ fn fit_csp_kf_to_15_points(bencher: divan::Bencher, threads: usize) {
     };
     let apply = move |p: &[f64]| -> Result<Study, String> {
         let mut s = truth;
-        s.actuator.spool_flow_coefficient = p[0];
+        s.actuator.flow_coefficient = p[0];
         s.actuator.spool_gain = p[1];
         Ok(s)
     };

@@ -13,6 +13,7 @@ pub mod analysis;
 pub mod baseline;
 pub mod carex;
 pub mod comfort;
+pub mod config;
 pub mod hydraulic;
 pub mod identify;
 pub mod linalg;

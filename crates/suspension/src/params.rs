@@ -161,7 +161,7 @@ pub struct HydraulicActuator {
     /// Py0 = Pz0, initial chamber pressure (Pa).
     pub initial_chamber_pressure: f64,
     /// Csp, spool flow coefficient (m³/s per m of spool opening per √Pa).
-    pub spool_flow_coefficient: f64,
+    pub flow_coefficient: f64,
     /// Kf, spool displacement per volt of force error (m/V).
     pub spool_gain: f64,
     /// Xmax, spool travel limit (m).
@@ -195,7 +195,7 @@ impl HydraulicActuator {
         supply_pressure: 9.93e6,
         return_pressure: 0.1e6,
         initial_chamber_pressure: 4.915e6,
-        spool_flow_coefficient: 3.0e-5,
+        flow_coefficient: 3.0e-5,
         spool_gain: 1.0e-4,
         spool_limit: 1.0e-3,
         piston_area_y: 0.285e-3,
@@ -234,7 +234,7 @@ impl HydraulicActuator {
         )?;
         require_positive(
             &k("flow_coefficient"),
-            self.spool_flow_coefficient,
+            self.flow_coefficient,
             "m³/s/(m·√Pa)",
         )?;
         require_positive(&k("spool_gain"), self.spool_gain, "m/V")?;

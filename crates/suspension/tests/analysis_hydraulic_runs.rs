@@ -73,7 +73,7 @@ fn a_stiff_force_loop_tracks_the_ideal_law_within_0_75_db() {
     // Spec 02 section 2.5 and the issue: with Csp·Kf = 150e−9 the responses are within
     // about 0.75 dB of the ideal linear sub-optimal loop from 1 to 15 Hz.
     let mut study = Study::THESIS_RIG;
-    study.actuator.spool_flow_coefficient = 1.5e-3;
+    study.actuator.flow_coefficient = 1.5e-3;
     let report = design(&study).unwrap();
     let law = desired_force(Controller::SubOptimal, &study, &report).unwrap();
     let ideal = linear_closed_loop(Controller::SubOptimal, &study, &report).unwrap();
@@ -215,8 +215,7 @@ fn small_signals_follow_the_linearisation() {
     .unwrap();
     // Independent route: linearise at rest with the pressures centred, b by differencing.
     use suspension::ode::OdeSystem;
-    let model = HydraulicModel::from_study(&study, law, study.hydraulic_options, RoadInput::flat())
-        .unwrap();
+    let model = HydraulicModel::from_study(&study, law, RoadInput::flat()).unwrap();
     let mut rest = model.initial_state_sine();
     let mean = 0.5 * (study.actuator.supply_pressure + study.actuator.return_pressure);
     rest[0] = mean;
@@ -260,10 +259,9 @@ fn small_signals_follow_the_linearisation() {
 fn an_rk4_step_beyond_the_stability_limit_is_refused_unless_allowed() {
     // Spec 02 section 2.6: at Csp·Kf = 150e−9 RK4 needs h < 28 µs.
     let mut study = Study::THESIS_RIG;
-    study.actuator.spool_flow_coefficient = 1.5e-3;
+    study.actuator.flow_coefficient = 1.5e-3;
     let law = sub_optimal(&study);
-    let model = HydraulicModel::from_study(&study, law, study.hydraulic_options, RoadInput::flat())
-        .unwrap();
+    let model = HydraulicModel::from_study(&study, law, RoadInput::flat()).unwrap();
     let x0 = model.initial_state_sine();
     let ask = |allow| RunSettings {
         integrator: IntegratorRequest::Rk4 { step_s: Some(1e-4) },
@@ -284,7 +282,6 @@ fn an_rk4_step_beyond_the_stability_limit_is_refused_unless_allowed() {
     let rig = HydraulicModel::from_study(
         &Study::THESIS_RIG,
         sub_optimal(&Study::THESIS_RIG),
-        Default::default(),
         RoadInput::flat(),
     )
     .unwrap();
@@ -301,7 +298,7 @@ fn the_other_reading_of_the_valve_saturates_between_2_5_and_4_hz() {
     // split (Kf = 1e−4, Csp = 3e−5) never reaches it (tested above).
     let mut study = Study::THESIS_RIG;
     study.actuator.spool_gain = 3e-4;
-    study.actuator.spool_flow_coefficient = 1e-5;
+    study.actuator.flow_coefficient = 1e-5;
     let law = sub_optimal(&study);
     let grid = [1.5, 3.0, 3.4, 6.0];
     let r = hydraulic_frequency_response(

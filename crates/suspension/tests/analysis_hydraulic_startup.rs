@@ -118,9 +118,8 @@ fn the_soft_start_leaves_the_law_unchanged_after_its_ramp() {
     let law = frequency_shaped(&base);
     let road = RoadInput::sine(0.0041, 3.0).unwrap();
     let soft = study(0.5, 0.0, 0.0);
-    let mut plain =
-        HydraulicModel::from_study(&base, law, base.hydraulic_options, road.clone()).unwrap();
-    let mut ramped = HydraulicModel::from_study(&soft, law, soft.hydraulic_options, road).unwrap();
+    let mut plain = HydraulicModel::from_study(&base, law, road.clone()).unwrap();
+    let mut ramped = HydraulicModel::from_study(&soft, law, road).unwrap();
     let mut x = plain.initial_state_startup(5.0).unwrap();
     x[3] = 2e-3;
     x[5] = 0.05;

@@ -27,7 +27,7 @@ fn frequencies() -> Vec<f64> {
 /// Csp, Kf, Xmax of a study.
 fn with_valve(csp: f64, kf: f64, xmax: f64) -> Study {
     let mut s = Study::THESIS_RIG;
-    s.actuator.spool_flow_coefficient = csp;
+    s.actuator.flow_coefficient = csp;
     s.actuator.spool_gain = kf;
     s.actuator.spool_limit = xmax;
     s
@@ -56,7 +56,7 @@ fn fit_valve(
         let mut s = base;
         for (name, v) in names.iter().zip(p) {
             match *name {
-                "csp" => s.actuator.spool_flow_coefficient = *v,
+                "csp" => s.actuator.flow_coefficient = *v,
                 "kf" => s.actuator.spool_gain = *v,
                 "xmax" => s.actuator.spool_limit = *v,
                 other => return Err(format!("unknown {other}")),
@@ -68,7 +68,7 @@ fn fit_valve(
     let truth_values: Vec<f64> = names
         .iter()
         .map(|n| match *n {
-            "csp" => truth.actuator.spool_flow_coefficient,
+            "csp" => truth.actuator.flow_coefficient,
             "kf" => truth.actuator.spool_gain,
             _ => truth.actuator.spool_limit,
         })

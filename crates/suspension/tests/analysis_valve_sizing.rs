@@ -42,7 +42,7 @@ fn rig_equivalent_damping(study: &Study, report: &DesignReport) -> f64 {
     let a = &study.actuator;
     let area = 0.5 * (a.piston_area_y + a.piston_area_z);
     let d = (0.5 * (a.supply_pressure - a.return_pressure)).sqrt();
-    area / (gamma(study, report) * a.spool_gain * a.spool_flow_coefficient * d * a.load_cell_gain)
+    area / (gamma(study, report) * a.spool_gain * a.flow_coefficient * d * a.load_cell_gain)
 }
 
 fn critical(study: &Study) -> f64 {
@@ -132,7 +132,7 @@ fn the_factor_brings_the_diagnosed_damping_to_the_target() {
             )
             .unwrap();
             let mut scaled = s.actuator;
-            scaled.spool_flow_coefficient *= sizing.damping_gain_factor;
+            scaled.flow_coefficient *= sizing.damping_gain_factor;
             let g = gamma(&s, &report);
             let d = force_loop_diagnosis(&scaled, &s.vehicle, g).unwrap();
             let target = fraction * d.body_critical_damping_n_s_per_m;
@@ -177,7 +177,7 @@ fn the_bandwidth_factor_closed_form() {
         assert_eq!(s.bandwidth_binding, closed_form > 1.0);
         // Residual route: the diagnosis of the valve scaled by m_bw has bandwidth f_bw.
         let mut scaled = study.actuator;
-        scaled.spool_flow_coefficient *= s.bandwidth_gain_factor;
+        scaled.flow_coefficient *= s.bandwidth_gain_factor;
         let d = force_loop_diagnosis(&scaled, &study.vehicle, g).unwrap();
         assert!((d.force_bandwidth_hz - f_bw).abs() <= 1e-12 * f_bw);
     }
@@ -272,7 +272,7 @@ fn the_flow_capacity_against_a_direct_computation() {
         // Fully open at the governing frequency, Csp_flow passes exactly Q_L.
         let open = fc.required_flow_coefficient * s.spool_limit_m * fc.edge_drop_pa.sqrt();
         assert!((open - fc.load_flow_m3_per_s).abs() <= 1e-12 * open);
-        let ratio = fc.required_flow_coefficient / study.actuator.spool_flow_coefficient;
+        let ratio = fc.required_flow_coefficient / study.actuator.flow_coefficient;
         assert!((s.flow_capacity_gain_factor - ratio).abs() <= 1e-15 * ratio);
     }
     // On the rig the ideal law needs about 4.2 L/min at 8.25 Hz, a little more than the

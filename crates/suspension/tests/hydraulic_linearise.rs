@@ -7,9 +7,9 @@ mod hydraulic_common;
 
 use hydraulic_common::{actuator, model, random_state, rig_vehicle, Rng};
 use suspension::hydraulic::{
-    rk4_stability_limit_s, rk4_stability_radius, DesiredForce, HydraulicError, HydraulicModel,
-    HydraulicOptions, LeakageForm, Linearisation, RoadInput, StateLayout, SupplyPressure,
-    VelocityEstimation,
+    rk4_stability_limit_s, rk4_stability_radius, AccumulatorCycle, BandPassIntegrator,
+    DesiredForce, HydraulicError, HydraulicModel, HydraulicOptions, LeakageForm, Linearisation,
+    RoadInput, StateLayout, SupplyPressure, VelocityEstimation,
 };
 use suspension::ode::{rk4_step, OdeSystem, Rk4Workspace};
 use suspension::params::HydraulicActuator;
@@ -148,8 +148,10 @@ fn jacobian_matches_central_differences_at_random_states() {
             actuator(3e-5, 1e-4),
             HydraulicOptions {
                 drive_filter_cutoff_hz: Some(10.0),
-                velocity_estimation: VelocityEstimation::THESIS_MEASURED_GAIN,
-                supply: SupplyPressure::THESIS_ACCUMULATOR,
+                velocity_estimation: VelocityEstimation::BandPass,
+                velocity_filter: BandPassIntegrator::THESIS_MEASURED_GAIN,
+                supply: SupplyPressure::AccumulatorCycle,
+                accumulator: AccumulatorCycle::THESIS,
                 drive_limit_m: Some(0.6e-3),
                 flow_smoothing_pressure_pa: 1e3,
                 ..t
@@ -159,7 +161,8 @@ fn jacobian_matches_central_differences_at_random_states() {
         (
             actuator(3e-5, 1e-4),
             HydraulicOptions {
-                velocity_estimation: VelocityEstimation::THESIS_FIGURE_3_5,
+                velocity_estimation: VelocityEstimation::BandPass,
+                velocity_filter: BandPassIntegrator::THESIS_FIGURE_3_5,
                 ..t
             },
             DesiredForce {
@@ -634,7 +637,8 @@ fn velocity_band_pass_has_the_thesis_break_frequency() {
     // Figure 3.5: K s/(s² + 0.5 s + 0.0625), a double pole at −0.25 rad/s (0.04 Hz).
     // A double eigenvalue is computed to ~sqrt(ε)·|λ| ≈ 4e−9: tolerance 1e−6.
     let options = HydraulicOptions {
-        velocity_estimation: VelocityEstimation::THESIS_FIGURE_3_5,
+        velocity_estimation: VelocityEstimation::BandPass,
+        velocity_filter: BandPassIntegrator::THESIS_FIGURE_3_5,
         ..HydraulicOptions::THESIS
     };
     let m = model(actuator(3e-5, 1e-4), options, RoadInput::flat());

@@ -6,8 +6,8 @@ mod hydraulic_common;
 
 use hydraulic_common::{actuator, model, random_state, rig_vehicle, thesis_law, Rng};
 use suspension::hydraulic::{
-    DesiredForce, HydraulicError, HydraulicModel, HydraulicOptions, LeakageForm, RoadInput,
-    StateLayout, SupplyPressure, VelocityEstimation,
+    AccumulatorCycle, BandPassIntegrator, DesiredForce, HydraulicError, HydraulicModel,
+    HydraulicOptions, LeakageForm, RoadInput, StateLayout, SupplyPressure, VelocityEstimation,
 };
 use suspension::ode::OdeSystem;
 use suspension::params::HydraulicActuator;
@@ -186,8 +186,10 @@ fn option_sets() -> Vec<HydraulicOptions> {
         },
         HydraulicOptions {
             drive_filter_cutoff_hz: Some(10.0),
-            velocity_estimation: VelocityEstimation::THESIS_MEASURED_GAIN,
-            supply: SupplyPressure::THESIS_ACCUMULATOR,
+            velocity_estimation: VelocityEstimation::BandPass,
+            velocity_filter: BandPassIntegrator::THESIS_MEASURED_GAIN,
+            supply: SupplyPressure::AccumulatorCycle,
+            accumulator: AccumulatorCycle::THESIS,
             drive_limit_m: Some(0.6e-3),
             flow_smoothing_pressure_pa: 1e3,
             ..t
@@ -497,7 +499,8 @@ fn accumulator_cycle_is_a_triangle_about_the_mean() {
     let m = model(
         actuator(3e-5, 1e-4),
         HydraulicOptions {
-            supply: SupplyPressure::THESIS_ACCUMULATOR,
+            supply: SupplyPressure::AccumulatorCycle,
+            accumulator: AccumulatorCycle::THESIS,
             ..HydraulicOptions::THESIS
         },
         RoadInput::flat(),
@@ -555,7 +558,8 @@ fn estimated_velocities_replace_the_true_ones() {
     let mut m = model(
         actuator(3e-5, 1e-4),
         HydraulicOptions {
-            velocity_estimation: VelocityEstimation::THESIS_MEASURED_GAIN,
+            velocity_estimation: VelocityEstimation::BandPass,
+            velocity_filter: BandPassIntegrator::THESIS_MEASURED_GAIN,
             ..HydraulicOptions::THESIS
         },
         RoadInput::flat(),
@@ -738,7 +742,7 @@ fn parameter_errors_name_the_hydraulic_key() {
     };
     assert_eq!(key_of(build(negative_beta, t)), "hydraulic.bulk_modulus");
     let zero_csp = HydraulicActuator {
-        spool_flow_coefficient: 0.0,
+        flow_coefficient: 0.0,
         ..a
     };
     assert!(key_of(build(zero_csp, t)).starts_with("hydraulic."));
@@ -774,10 +778,11 @@ fn parameter_errors_name_the_hydraulic_key() {
     );
     assert_eq!(
         bad(HydraulicOptions {
-            velocity_estimation: VelocityEstimation::BandPass {
+            velocity_estimation: VelocityEstimation::BandPass,
+            velocity_filter: BandPassIntegrator {
                 gain: 1.0,
                 damping_rate_alpha: -0.5,
-                beta: 0.0625
+                beta: 0.0625,
             },
             ..t
         }),
@@ -785,10 +790,11 @@ fn parameter_errors_name_the_hydraulic_key() {
     );
     assert_eq!(
         bad(HydraulicOptions {
-            supply: SupplyPressure::AccumulatorCycle {
+            supply: SupplyPressure::AccumulatorCycle,
+            accumulator: AccumulatorCycle {
                 min_pa: 10e6,
                 max_pa: 9e6,
-                period_s: 7.3
+                period_s: 7.3,
             },
             ..t
         }),
@@ -796,10 +802,11 @@ fn parameter_errors_name_the_hydraulic_key() {
     );
     assert_eq!(
         bad(HydraulicOptions {
-            supply: SupplyPressure::AccumulatorCycle {
+            supply: SupplyPressure::AccumulatorCycle,
+            accumulator: AccumulatorCycle {
                 min_pa: 0.05e6,
                 max_pa: 9e6,
-                period_s: 7.3
+                period_s: 7.3,
             },
             ..t
         }),
@@ -807,10 +814,11 @@ fn parameter_errors_name_the_hydraulic_key() {
     );
     assert_eq!(
         bad(HydraulicOptions {
-            supply: SupplyPressure::AccumulatorCycle {
+            supply: SupplyPressure::AccumulatorCycle,
+            accumulator: AccumulatorCycle {
                 min_pa: 9e6,
                 max_pa: 10e6,
-                period_s: 0.0
+                period_s: 0.0,
             },
             ..t
         }),

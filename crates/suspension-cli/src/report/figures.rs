@@ -495,7 +495,7 @@ impl HydraulicFigure {
     /// Csp·Kf (m³/(s·V·√Pa)).
     fn product(&self) -> f64 {
         let a = &self.config.study().actuator;
-        a.spool_flow_coefficient * a.spool_gain
+        a.flow_coefficient * a.spool_gain
     }
 
     fn svg(&self, title: &str) -> Result<String, CliError> {
@@ -646,7 +646,7 @@ fn reading_label(config: &Config, what: &str) -> String {
     format!(
         "hydraulic, Kf = {} m/V, Csp = {} ({what})",
         sig(a.spool_gain),
-        sig(a.spool_flow_coefficient)
+        sig(a.flow_coefficient)
     )
 }
 
@@ -656,14 +656,14 @@ fn split_text(config: &Config) -> String {
     format!(
         "Kf = {} m/V, Csp = {} m³/s/(m·√Pa)",
         sig(a.spool_gain),
-        sig(a.spool_flow_coefficient)
+        sig(a.flow_coefficient)
     )
 }
 
 /// The flow of the fully open valve at its rated drop (L/min): Csp·Xmax·sqrt(Δp/2).
 fn open_valve_l_per_min(config: &Config) -> f64 {
     let a = &config.study().actuator;
-    6e4 * a.spool_flow_coefficient * a.spool_limit * (0.5 * RATED_VALVE_DROP_PA).sqrt()
+    6e4 * a.flow_coefficient * a.spool_limit * (0.5 * RATED_VALVE_DROP_PA).sqrt()
 }
 
 /// The largest |change| of the axle response between two hydraulic runs, at the
@@ -689,9 +689,9 @@ fn gains_text(config: &Config) -> String {
     let a = &config.study().actuator;
     format!(
         "Csp = {} m³/s/(m·√Pa), Kf = {} m/V, Csp·Kf = {} m³/(s·V·√Pa)",
-        sig(a.spool_flow_coefficient),
+        sig(a.flow_coefficient),
         sig(a.spool_gain),
-        sig(a.spool_flow_coefficient * a.spool_gain)
+        sig(a.flow_coefficient * a.spool_gain)
     )
 }
 
@@ -735,7 +735,7 @@ fn damping_text(d: &ForceLoopDiagnosis) -> String {
 fn hydraulic_figures(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
     let base = ctx.config;
     let kf = base.study().actuator.spool_gain;
-    let csp = base.study().actuator.spool_flow_coefficient;
+    let csp = base.study().actuator.flow_coefficient;
     let run = |config: Result<Config, CliError>, controller| {
         or_note(config.and_then(|c| hydraulic_figure(ctx, c, controller)))
     };
@@ -1023,7 +1023,7 @@ fn hydraulic_table(runs: &[(&str, &HydraulicFigure)]) -> String {
             vec![
                 number.to_string(),
                 f.controller.name().to_string(),
-                sig(a.spool_flow_coefficient),
+                sig(a.flow_coefficient),
                 sig(a.spool_gain),
                 sig(f.product()),
                 n.body_peak.map_or("—".into(), |p| db(p.1)),
@@ -1240,7 +1240,7 @@ fn figures_5_12_5_13(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
     let spec = step_spec();
     let settings = RunSettings::DEFAULT;
     let controller = Controller::SubOptimal;
-    let csp = base.study().actuator.spool_flow_coefficient;
+    let csp = base.study().actuator.flow_coefficient;
     let kf = base.study().actuator.spool_gain;
     let mut runs: Vec<(f64, SimRun)> = Vec::with_capacity(CSP_FACTORS.len());
     for factor in CSP_FACTORS {

@@ -248,7 +248,7 @@ fn poles_table(poles: &[ClosedLoopPole]) -> String {
 
 /// The value of the key called `dotted` for people, if the key exists.
 fn key_value(config: &Config, dotted: &str) -> Option<String> {
-    find_key(dotted).map(|(_, k)| k.display((k.get)(config.settings())))
+    find_key(dotted).map(|(_, k)| k.display(k.raw(config.study())))
 }
 
 // -------------------------------------------------------------------------------- Section 1
@@ -317,8 +317,8 @@ fn key_table(config: &Config, preset: &Config, section: &str) -> String {
         .enumerate()
         .filter(|(_, k)| k.section() == section)
         .map(|(i, key)| {
-            let value = (key.get)(config.settings());
-            let base = (key.get)(preset.settings());
+            let value = key.raw(config.study());
+            let base = key.raw(preset.study());
             let origin = escape(&origin_text(config.origins.get(i)));
             let differs = if value.to_bits() == base.to_bits() {
                 format!("same{origin}")
@@ -470,9 +470,7 @@ pub fn model_section(ctx: &Context<'_>) -> Result<Section, CliError> {
     body.push_str(&h3("1.3 Every configuration key"));
     let differing = KEYS
         .iter()
-        .filter(|k| {
-            (k.get)(ctx.config.settings()).to_bits() != (k.get)(preset.settings()).to_bits()
-        })
+        .filter(|k| k.raw(ctx.config.study()).to_bits() != k.raw(preset.study()).to_bits())
         .count();
     body.push_str(&paragraph(&format!(
         "The effective configuration ({}): {} keys, of which {} differ from the preset {}. \

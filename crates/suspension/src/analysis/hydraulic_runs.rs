@@ -488,7 +488,7 @@ pub const MAX_RUN_SAMPLES: usize = 20_000_000;
 /// shows the growth, or the limit cycle the spool limit makes of it, on top of the
 /// response to its input.
 pub fn rest_stability(study: &Study, law: DesiredForce) -> Result<RestStability, AnalysisError> {
-    let model = HydraulicModel::from_study(study, law, study.hydraulic_options, RoadInput::flat())?;
+    let model = HydraulicModel::from_study(study, law, RoadInput::flat())?;
     Ok(model.rest_stability()?)
 }
 
@@ -548,7 +548,7 @@ pub fn simulate_hydraulic(
         });
     }
     let steps = steps as usize;
-    let mut model = HydraulicModel::from_study(study, law, study.hydraulic_options, road)?;
+    let mut model = HydraulicModel::from_study(study, law, road)?;
     let x0 = match input {
         RunInput::ThesisStep {
             axle_offset_m,
@@ -688,7 +688,7 @@ where
     // The model at rest is the same for every frequency (x0(0) = 0): one plan and one
     // linearisation serve the whole sweep.
     let road = RoadInput::sine(amplitude, first)?;
-    let model = HydraulicModel::from_study(study, law, study.hydraulic_options, road)?;
+    let model = HydraulicModel::from_study(study, law, road)?;
     let rest = model.initial_state_sine();
     let plan = plan_integrator(&model, &rest, settings)?;
     // The sine steady state self-centres the mean chamber pressure to about (Ps + Pe)/2
@@ -781,7 +781,7 @@ fn sine_point(
     periodic: &PeriodicOptions,
 ) -> Result<HydraulicPoint, AnalysisError> {
     let road = RoadInput::sine(amplitude, f)?;
-    let mut model = HydraulicModel::from_study(study, law, study.hydraulic_options, road)?;
+    let mut model = HydraulicModel::from_study(study, law, road)?;
     let probe = model.clone();
     let mut prop = ModelPropagator::new(&mut model, plan, settings)?;
     let signals = [

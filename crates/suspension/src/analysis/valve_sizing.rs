@@ -94,11 +94,11 @@ pub const TRACKING_TOLERANCE_DB: f64 = 1.0;
 /// Litres per minute in one m³/s.
 pub const LPM_PER_M3_PER_S: f64 = 60_000.0;
 
-/// The rated flow (m³/s) of a valve with flow coefficient `spool_flow_coefficient` (Csp,
+/// The rated flow (m³/s) of a valve with flow coefficient `flow_coefficient` (Csp,
 /// m³/s per m of spool per √Pa) fully open at `spool_limit_m` (Xmax, m), at the Moog
 /// rating: Q_R = Csp·Xmax·sqrt([`RATED_EDGE_DROP_PA`]).
-pub fn rated_flow_m3_per_s(spool_flow_coefficient: f64, spool_limit_m: f64) -> f64 {
-    spool_flow_coefficient * spool_limit_m * RATED_EDGE_DROP_PA.sqrt()
+pub fn rated_flow_m3_per_s(flow_coefficient: f64, spool_limit_m: f64) -> f64 {
+    flow_coefficient * spool_limit_m * RATED_EDGE_DROP_PA.sqrt()
 }
 
 /// What to size the valve for.
@@ -348,7 +348,7 @@ pub fn size_valve(
 
     // 3. Flow capacity on the sweep.
     let flow_capacity = flow_capacity(study, report, controller, &diagnosis, &sweep)?;
-    let csp = actuator.spool_flow_coefficient;
+    let csp = actuator.flow_coefficient;
     let flow_capacity_gain_factor = finite(
         "the flow-capacity gain factor",
         flow_capacity.required_flow_coefficient / csp,
@@ -465,7 +465,7 @@ fn flow_capacity(
                 piston_flow_m3_per_s: x0 * v.norm() * area,
                 load_flow_m3_per_s: flow,
                 edge_drop_pa: edge_drop,
-                configured_open_flow_m3_per_s: a.spool_flow_coefficient * open,
+                configured_open_flow_m3_per_s: a.flow_coefficient * open,
                 required_flow_coefficient: required,
                 max_load_pressure_pa: 0.0,
                 max_load_flow_m3_per_s: 0.0,
@@ -592,7 +592,7 @@ impl ValveCheck {
     }
 }
 
-/// Simulate the valve with flow coefficient `spool_flow_coefficient` (Csp, m³/s per m
+/// Simulate the valve with flow coefficient `flow_coefficient` (Csp, m³/s per m
 /// of spool per √Pa; Kf and Xmax as configured) on the sine road `road.amplitude` at each
 /// frequency of `request`: the nonlinear response
 /// ([`hydraulic_frequency_response`]) beside the ideal linear loop's exact response.
@@ -600,7 +600,7 @@ pub fn check_valve(
     study: &Study,
     report: &DesignReport,
     controller: Controller,
-    spool_flow_coefficient: f64,
+    flow_coefficient: f64,
     request: &ValveCheckRequest,
 ) -> Result<ValveCheck, AnalysisError> {
     if request.frequencies_hz.is_empty() {
@@ -609,7 +609,7 @@ pub fn check_valve(
         ));
     }
     let mut valve = *study;
-    valve.actuator.spool_flow_coefficient = spool_flow_coefficient;
+    valve.actuator.flow_coefficient = flow_coefficient;
     valve.actuator.validate("hydraulic")?;
     let closed_loop = linear_closed_loop(controller, &valve, report)?;
     let ideal = frequency_response(
@@ -679,8 +679,8 @@ pub fn check_valve(
             }
         });
     Ok(ValveCheck {
-        flow_coefficient: spool_flow_coefficient,
-        flow_gain: spool_flow_coefficient * valve.actuator.spool_gain,
+        flow_coefficient: flow_coefficient,
+        flow_gain: flow_coefficient * valve.actuator.spool_gain,
         max_abs_body_difference_db,
         max_abs_axle_difference_db,
         max_abs_difference_db: max_abs_body_difference_db.max(max_abs_axle_difference_db),

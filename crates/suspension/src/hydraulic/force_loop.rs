@@ -79,7 +79,7 @@ pub fn force_loop_diagnosis(
     let area = 0.5 * (a.piston_area_y + a.piston_area_z);
     let total_volume = a.chamber_volume_y + a.chamber_volume_z;
     let d = (0.5 * (a.supply_pressure - a.return_pressure)).sqrt();
-    let kq = a.spool_flow_coefficient * d;
+    let kq = a.flow_coefficient * d;
     let kce = a.leakage_coefficient;
     let loop_gain = kq * a.spool_gain * a.load_cell_gain;
     let k_h = a.bulk_modulus

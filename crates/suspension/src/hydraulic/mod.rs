@@ -57,7 +57,10 @@ pub use force_law::DesiredForce;
 pub use force_loop::{force_loop_diagnosis, ForceLoopDiagnosis};
 pub use linearise::{rk4_stability_limit_s, rk4_stability_radius, Linearisation};
 pub use model::{HydraulicModel, HydraulicOutputs, StateLayout, MAX_STATES};
-pub use options::{HydraulicOptions, LeakageForm, SupplyPressure, VelocityEstimation};
+pub use options::{
+    AccumulatorCycle, BandPassIntegrator, HydraulicOptions, LeakageForm, SupplyPressure,
+    VelocityEstimation,
+};
 pub use road::RoadInput;
 pub use stability::{classify, Mode, RestStability, StabilityVerdict};
 

@@ -2,7 +2,8 @@
 //! Figure 4.1 a, eq 4.11–4.25).
 
 use super::options::{
-    soft_start_factor, HydraulicOptions, LeakageForm, SupplyPressure, VelocityEstimation,
+    soft_start_factor, AccumulatorCycle, HydraulicOptions, LeakageForm, SupplyPressure,
+    VelocityEstimation,
 };
 use super::{DesiredForce, HydraulicError, RoadInput};
 use crate::ode::OdeSystem;
@@ -78,10 +79,7 @@ impl StateLayout {
         let integral = (law.relative_displacement_integral_gain != 0.0).then(|| take(1));
         let spool = (options.valve_time_constant_s > 0.0).then(|| take(1));
         let drive_filter = options.drive_filter_cutoff_hz.map(|_| take(3));
-        let estimating = matches!(
-            options.velocity_estimation,
-            VelocityEstimation::BandPass { .. }
-        );
+        let estimating = options.velocity_estimation == VelocityEstimation::BandPass;
         let axle_velocity_filter = (estimating && law.axle_velocity_gain != 0.0).then(|| take(2));
         let body_velocity_filter = (estimating && law.body_velocity_gain != 0.0).then(|| take(2));
         Self {
@@ -383,13 +381,19 @@ impl HydraulicModel {
     }
 
     /// As [`new`](Self::new), with the vehicle and actuator of a [`Study`].
+    /// The options are the study's own (`study.hydraulic_options`).
     pub fn from_study(
         study: &Study,
         law: DesiredForce,
-        options: HydraulicOptions,
         road: RoadInput,
     ) -> Result<Self, HydraulicError> {
-        Self::new(study.actuator, study.vehicle, law, options, road)
+        Self::new(
+            study.actuator,
+            study.vehicle,
+            law,
+            study.hydraulic_options,
+            road,
+        )
     }
 
     /// As [`new`](Self::new), with the configuration sections used in error keys:
@@ -420,7 +424,8 @@ impl HydraulicModel {
             )
             .into());
         }
-        if let SupplyPressure::AccumulatorCycle { min_pa, .. } = options.supply {
+        if options.supply == SupplyPressure::AccumulatorCycle {
+            let min_pa = options.accumulator.min_pa;
             if !(min_pa > actuator.return_pressure) {
                 return Err(ParameterError::new(
                     &format!("{hydraulic_prefix}.accumulator_min_pressure"),
@@ -456,23 +461,26 @@ impl HydraulicModel {
     ) -> Constants {
         let (bp_gain, bp_alpha, bp_beta) = match o.velocity_estimation {
             VelocityEstimation::Ideal => (1.0, 0.0, 0.0),
-            VelocityEstimation::BandPass {
-                gain,
-                damping_rate_alpha,
-                beta,
-            } => (gain, damping_rate_alpha, beta),
+            VelocityEstimation::BandPass => (
+                o.velocity_filter.gain,
+                o.velocity_filter.damping_rate_alpha,
+                o.velocity_filter.beta,
+            ),
         };
         let accumulator = match o.supply {
             SupplyPressure::Constant => None,
-            SupplyPressure::AccumulatorCycle {
-                min_pa,
-                max_pa,
-                period_s,
-            } => Some((
-                0.5 * (min_pa + max_pa),
-                0.5 * (max_pa - min_pa),
-                1.0 / period_s,
-            )),
+            SupplyPressure::AccumulatorCycle => {
+                let AccumulatorCycle {
+                    min_pa,
+                    max_pa,
+                    period_s,
+                } = o.accumulator;
+                Some((
+                    0.5 * (min_pa + max_pa),
+                    0.5 * (max_pa - min_pa),
+                    1.0 / period_s,
+                ))
+            }
         };
         Constants {
             ay: a.piston_area_y,
@@ -482,7 +490,7 @@ impl HydraulicModel {
             beta: a.bulk_modulus,
             ps: a.supply_pressure,
             pe: a.return_pressure,
-            csp: a.spool_flow_coefficient,
+            csp: a.flow_coefficient,
             kf: a.spool_gain,
             klc: a.load_cell_gain,
             klp: a.position_gain,

@@ -25,36 +25,43 @@ pub enum LeakageForm {
 }
 
 /// How the velocities x3, x4 in the desired force are obtained (thesis section 3.3,
-/// Figure 3.5, eq 3.3).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Figure 3.5, eq 3.3). The band-pass parameters are
+/// [`HydraulicOptions::velocity_filter`], kept whichever method is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum VelocityEstimation {
     /// The true velocities x3, x4 (the thesis model: "these characteristics were ignored
     /// as negligible", section 4.2.2).
+    #[default]
     Ideal,
     /// Each velocity is the measured acceleration through the band-pass "integrator"
-    /// `v̂ = K s/(s² + α s + β) · a` (thesis eq 3.3, Figure 3.5). Two states per
-    /// estimated velocity: q1' = q2, q2' = a − α q2 − β q1, v̂ = K q2 (q1 in m, q2 in m/s).
-    /// A velocity whose gain in the [`DesiredForce`](super::DesiredForce) is zero is not
-    /// estimated (no states).
-    BandPass {
-        /// K, the high-frequency gain relative to a perfect integrator (dimensionless:
-        /// v̂ ≈ K ∫a dt well above the break frequency). 1 = calibrated chain.
-        gain: f64,
-        /// α, the s coefficient of the denominator (rad/s), > 0.
-        damping_rate_alpha: f64,
-        /// β, the constant coefficient of the denominator (rad²/s²), > 0; √β is the
-        /// break frequency (rad/s).
-        beta: f64,
-    },
+    /// `v̂ = K s/(s² + α s + β) · a` of [`HydraulicOptions::velocity_filter`] (thesis
+    /// eq 3.3, Figure 3.5). Two states per estimated velocity: q1' = q2,
+    /// q2' = a − α q2 − β q1, v̂ = K q2 (q1 in m, q2 in m/s). A velocity whose gain in the
+    /// [`DesiredForce`](super::DesiredForce) is zero is not estimated (no states).
+    BandPass,
 }
 
-impl VelocityEstimation {
+/// The band-pass "integrator" `K s/(s² + α s + β)` that turns a measured acceleration
+/// into a velocity estimate (thesis eq 3.3, Figure 3.5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BandPassIntegrator {
+    /// K, the high-frequency gain relative to a perfect integrator (dimensionless:
+    /// v̂ ≈ K ∫a dt well above the break frequency). 1 = calibrated chain.
+    pub gain: f64,
+    /// α, the s coefficient of the denominator (rad/s), > 0.
+    pub damping_rate_alpha: f64,
+    /// β, the constant coefficient of the denominator (rad²/s²), > 0; √β is the
+    /// break frequency (rad/s).
+    pub beta: f64,
+}
+
+impl BandPassIntegrator {
     /// The thesis's integrator (Figure 3.5): R = 2 MΩ and C = 2 µF in both stages, so
     /// G·K = 1/(RC) = 0.25 1/s, α = G1 (K1 + K2) = 0.5 rad/s and
     /// β = G1 K1 G2 K2 = 0.0625 rad²/s²: a double pole at √β = 0.25 rad/s = 0.04 Hz
     /// (the thesis's break frequency), critically damped. The gain K = 1 assumes the
     /// signal chain was scaled for the design value, so that v̂ → ∫a dt above 1 Hz.
-    pub const THESIS_FIGURE_3_5: Self = Self::BandPass {
+    pub const THESIS_FIGURE_3_5: Self = Self {
         gain: 1.0,
         damping_rate_alpha: 0.5,
         beta: 0.0625,
@@ -63,37 +70,44 @@ impl VelocityEstimation {
     /// As [`THESIS_FIGURE_3_5`](Self::THESIS_FIGURE_3_5) with the measured gain error:
     /// the thesis measured a gain constant of 0.26 against the design value 0.25
     /// (section 3.4, eq 3.6), so K = 0.26/0.25 = 1.04 if the chain was scaled for 0.25.
-    pub const THESIS_MEASURED_GAIN: Self = Self::BandPass {
+    pub const THESIS_MEASURED_GAIN: Self = Self {
         gain: 1.04,
         damping_rate_alpha: 0.5,
         beta: 0.0625,
     };
 }
 
-/// The supply pressure Ps(t) at the valve (spec 02 section 2.5; thesis section 5.2).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Where the supply pressure Ps(t) at the valve comes from (spec 02 section 2.5; thesis
+/// section 5.2). The accumulator's parameters are [`HydraulicOptions::accumulator`],
+/// kept whichever supply is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SupplyPressure {
     /// Ps = `HydraulicActuator::supply_pressure` at all times (the thesis model).
+    #[default]
     Constant,
-    /// The accumulator charging cycle observed on the rig (9.3–10.5 MPa, period about
-    /// 7.3 s; not modelled in the thesis). Modelled as a symmetric triangle wave, which is
-    /// continuous (so a fixed-step integrator keeps its order except at the corners):
-    /// Ps(0) is the mean (min + max)/2, falling to `min_pa` at a quarter period, rising to
-    /// `max_pa` at three quarters, back to the mean at the full period. The true
-    /// discharge/recharge shape was not recorded.
-    AccumulatorCycle {
-        /// Lowest supply pressure (Pa).
-        min_pa: f64,
-        /// Highest supply pressure (Pa).
-        max_pa: f64,
-        /// Period of the cycle (s).
-        period_s: f64,
-    },
+    /// The accumulator charging cycle of [`HydraulicOptions::accumulator`].
+    AccumulatorCycle,
 }
 
-impl SupplyPressure {
+/// The accumulator charging cycle observed on the rig (9.3–10.5 MPa, period about 7.3 s;
+/// not modelled in the thesis). Modelled as a symmetric triangle wave, which is
+/// continuous (so a fixed-step integrator keeps its order except at the corners): Ps(0)
+/// is the mean (min + max)/2, falling to `min_pa` at a quarter period, rising to `max_pa`
+/// at three quarters, back to the mean at the full period. The true discharge/recharge
+/// shape was not recorded.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AccumulatorCycle {
+    /// Lowest supply pressure (Pa).
+    pub min_pa: f64,
+    /// Highest supply pressure (Pa).
+    pub max_pa: f64,
+    /// Period of the cycle (s).
+    pub period_s: f64,
+}
+
+impl AccumulatorCycle {
     /// The rig's accumulator cycle: 9.3–10.5 MPa, 7.3 s (thesis sections 3.2, 5.2).
-    pub const THESIS_ACCUMULATOR: Self = Self::AccumulatorCycle {
+    pub const THESIS: Self = Self {
         min_pa: 9.3e6,
         max_pa: 10.5e6,
         period_s: 7.3,
@@ -125,8 +139,14 @@ pub struct HydraulicOptions {
     pub drive_filter_cutoff_hz: Option<f64>,
     /// How the velocities in the desired force are measured.
     pub velocity_estimation: VelocityEstimation,
-    /// The supply pressure Ps(t).
+    /// The band-pass integrator of [`VelocityEstimation::BandPass`] (validated and kept
+    /// whichever method is chosen).
+    pub velocity_filter: BandPassIntegrator,
+    /// Where the supply pressure Ps(t) comes from.
     pub supply: SupplyPressure,
+    /// The cycle of [`SupplyPressure::AccumulatorCycle`] (validated and kept whichever
+    /// supply is chosen).
+    pub accumulator: AccumulatorCycle,
     /// Limit of the drive (the spool command Kf·Vdrive, in m of spool) before the spool's
     /// own travel clamp ±Xmax, e.g. the amplifier's current limit; `None` = only Xmax.
     pub drive_limit_m: Option<f64>,
@@ -174,7 +194,9 @@ impl HydraulicOptions {
         spool_lap_m: 0.0,
         drive_filter_cutoff_hz: None,
         velocity_estimation: VelocityEstimation::Ideal,
+        velocity_filter: BandPassIntegrator::THESIS_FIGURE_3_5,
         supply: SupplyPressure::Constant,
+        accumulator: AccumulatorCycle::THESIS,
         drive_limit_m: None,
         coulomb_friction_n: 0.0,
         friction_velocity_scale_m_per_s: 1e-3,
@@ -202,34 +224,33 @@ impl HydraulicOptions {
         if let Some(fc) = self.drive_filter_cutoff_hz {
             require_positive(&k("drive_filter_cutoff"), fc, "Hz")?;
         }
-        if let VelocityEstimation::BandPass {
+        // The parameters of the band-pass integrator and of the accumulator are checked
+        // whether or not their option is on, so a configuration may set them in any
+        // order with the choice, and switching the option on never meets a bad value.
+        let BandPassIntegrator {
             gain,
             damping_rate_alpha,
             beta,
-        } = self.velocity_estimation
-        {
-            require_positive(&k("velocity_filter_gain"), gain, "")?;
-            require_positive(&k("velocity_filter_alpha"), damping_rate_alpha, "rad/s")?;
-            require_positive(&k("velocity_filter_beta"), beta, "rad²/s²")?;
-        }
-        if let SupplyPressure::AccumulatorCycle {
+        } = self.velocity_filter;
+        require_positive(&k("velocity_filter_gain"), gain, "")?;
+        require_positive(&k("velocity_filter_alpha"), damping_rate_alpha, "rad/s")?;
+        require_positive(&k("velocity_filter_beta"), beta, "rad²/s²")?;
+        let AccumulatorCycle {
             min_pa,
             max_pa,
             period_s,
-        } = self.supply
-        {
-            require_positive(&k("accumulator_min_pressure"), min_pa, "Pa")?;
-            require_positive(&k("accumulator_max_pressure"), max_pa, "Pa")?;
-            if !(max_pa > min_pa) {
-                return Err(ParameterError::new(
-                    &k("accumulator_max_pressure"),
-                    max_pa,
-                    "Pa",
-                    format!("a pressure above {prefix}.accumulator_min_pressure = {min_pa} Pa"),
-                ));
-            }
-            require_positive(&k("accumulator_period"), period_s, "s")?;
+        } = self.accumulator;
+        require_positive(&k("accumulator_min_pressure"), min_pa, "Pa")?;
+        require_positive(&k("accumulator_max_pressure"), max_pa, "Pa")?;
+        if !(max_pa > min_pa) {
+            return Err(ParameterError::new(
+                &k("accumulator_max_pressure"),
+                max_pa,
+                "Pa",
+                format!("a pressure above {prefix}.accumulator_min_pressure = {min_pa} Pa"),
+            ));
         }
+        require_positive(&k("accumulator_period"), period_s, "s")?;
         if let Some(limit) = self.drive_limit_m {
             require_positive(&k("drive_limit"), limit, "m")?;
         }

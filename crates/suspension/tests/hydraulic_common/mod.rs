@@ -33,7 +33,7 @@ pub fn thesis_law() -> ActuatorForceLaw {
 /// The rig's actuator with a chosen Csp (m³/s/(m·√Pa)) and Kf (m/V).
 pub fn actuator(csp: f64, kf: f64) -> HydraulicActuator {
     HydraulicActuator {
-        spool_flow_coefficient: csp,
+        flow_coefficient: csp,
         spool_gain: kf,
         ..HydraulicActuator::THESIS_RIG
     }

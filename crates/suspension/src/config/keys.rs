@@ -1,0 +1,745 @@
+//! The registry of configuration keys: every parameter of a [`Study`] by its dotted name
+//! (`section.name`), with its SI unit, its meaning and where the thesis gives it.
+//!
+//! [`KEYS`] is the single source of every key's name and unit: the TOML reader and
+//! writer, the key list, the documentation table and the error messages all read it.
+//! Most keys are numbers. A few are named choices ([`KeyKind::Choice`]): their TOML value
+//! is a string (`supply = "accumulator"`). The typed API ([`Key::value`], [`Key::set`])
+//! speaks [`Value`]; underneath, a choice is stored as the index of its name, so that
+//! every key also reads and writes a plain number ([`Key::raw`], [`Key::set_raw`]) for
+//! sweeps over a key.
+
+use crate::hydraulic::{LeakageForm, SupplyPressure, VelocityEstimation};
+use crate::params::Study;
+
+use super::{format_number, toml_float, ConfigError, Expected};
+
+/// What values a key takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeyKind {
+    /// A number in the key's unit.
+    Number,
+    /// A number in the key's unit where 0 means "none" (the option is off).
+    NumberOrNone,
+    /// One of the named choices (name, meaning); the value is the index of the name.
+    Choice(&'static [(&'static str, &'static str)]),
+}
+
+/// One configuration key: its dotted name, its unit, what it means, where the thesis
+/// gives it, and how to read and write it in a [`Study`].
+pub struct Key {
+    /// Dotted name, `section.name`.
+    pub key: &'static str,
+    /// SI unit; empty for a dimensionless value or a choice.
+    pub unit: &'static str,
+    /// What the value is.
+    pub description: &'static str,
+    /// Where the thesis gives the preset value.
+    pub source: &'static str,
+    /// Number or named choice.
+    pub kind: KeyKind,
+    /// Read the value (a choice: the index of its name). Use [`Key::value`] or
+    /// [`Key::number`] from outside.
+    pub(crate) get: fn(&Study) -> f64,
+    /// Write the value (a choice: the index of its name). Use [`Key::set`] from outside.
+    pub(crate) set: fn(&mut Study, f64),
+}
+
+impl Key {
+    /// The section, the part before the dot.
+    pub fn section(&self) -> &'static str {
+        self.key.split_once('.').map_or(self.key, |(s, _)| s)
+    }
+
+    /// The name inside the section, the part after the dot.
+    pub fn name(&self) -> &'static str {
+        self.key.split_once('.').map_or(self.key, |(_, n)| n)
+    }
+
+    /// The unit for people: `dimensionless` when there is none, `choice` for a choice.
+    pub fn unit_label(&self) -> &'static str {
+        match self.kind {
+            KeyKind::Choice(_) => "choice",
+            _ => unit_label(self.unit),
+        }
+    }
+
+    /// The named choices, if the key is a choice.
+    pub fn choices(&self) -> Option<&'static [(&'static str, &'static str)]> {
+        match self.kind {
+            KeyKind::Choice(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// The choice names, `|`-separated, quoted (`"constant" | "accumulator"`).
+    pub fn choice_list(&self) -> String {
+        self.choices()
+            .unwrap_or(&[])
+            .iter()
+            .map(|(n, _)| format!("\"{n}\""))
+            .collect::<Vec<_>>()
+            .join(" | ")
+    }
+
+    /// The name of choice `index`, if the key is a choice and the index is one of its.
+    pub fn choice_name(&self, index: f64) -> Option<&'static str> {
+        let choices = self.choices()?;
+        (index >= 0.0 && index.fract() == 0.0)
+            .then(|| choices.get(index as usize).map(|(n, _)| *n))
+            .flatten()
+    }
+
+    /// The index of the choice called `name` (case-insensitive), if there is one.
+    pub fn choice_index(&self, name: &str) -> Option<f64> {
+        self.choices()?
+            .iter()
+            .position(|(n, _)| n.eq_ignore_ascii_case(name.trim()))
+            .map(|i| i as f64)
+    }
+
+    /// A value for people: the shortest decimal, or the choice's name.
+    pub fn display(&self, value: f64) -> String {
+        match self.choice_name(value) {
+            Some(name) => name.to_string(),
+            None => format_number(value),
+        }
+    }
+
+    /// A value as a TOML literal: a float, or the choice's name as a string.
+    pub fn toml_value(&self, value: f64) -> String {
+        match self.choice_name(value) {
+            Some(name) => format!("\"{name}\""),
+            None => toml_float(value),
+        }
+    }
+
+    /// The value of this key in the `thesis-rig` study.
+    pub fn preset_value(&self) -> f64 {
+        (self.get)(&Study::THESIS_RIG)
+    }
+
+    /// The value in `study` as a plain number (a choice: the index of its name). Every
+    /// key has one; it is what the TOML writer, sweeps and fits read.
+    pub fn raw(&self, study: &Study) -> f64 {
+        (self.get)(study)
+    }
+
+    /// The value in `study`, typed: a number in [`Key::unit`], or the choice's name.
+    pub fn value(&self, study: &Study) -> Value<'static> {
+        let v = (self.get)(study);
+        match self.choice_name(v) {
+            Some(name) => Value::Choice(name),
+            None => Value::Number(v),
+        }
+    }
+
+    /// The value in `study` if the key is a number (in [`Key::unit`]); `None` for a choice.
+    pub fn number(&self, study: &Study) -> Option<f64> {
+        match self.kind {
+            KeyKind::Choice(_) => None,
+            _ => Some((self.get)(study)),
+        }
+    }
+
+    /// Write a plain number into `study` (a choice: the index of its name, which must be
+    /// one of its indices). Nothing else is checked here; [`validate`](super::validate)
+    /// checks the whole study.
+    pub fn set_raw(&self, study: &mut Study, value: f64) -> Result<(), ConfigError> {
+        if self.choices().is_some() && self.choice_name(value).is_none() {
+            return Err(ConfigError::NotAChoice {
+                key: self.key,
+                text: format_number(value),
+                place: String::new(),
+            });
+        }
+        (self.set)(study, value);
+        Ok(())
+    }
+
+    /// Write a typed value into `study`: a number for a number key, a choice's name
+    /// (case-insensitive) for a choice key.
+    pub fn set(&self, study: &mut Study, value: Value) -> Result<(), ConfigError> {
+        match (self.kind, value) {
+            (KeyKind::Choice(_), Value::Choice(name)) => {
+                let index = self
+                    .choice_index(name)
+                    .ok_or_else(|| ConfigError::NotAChoice {
+                        key: self.key,
+                        text: name.to_string(),
+                        place: String::new(),
+                    })?;
+                (self.set)(study, index);
+                Ok(())
+            }
+            (KeyKind::Choice(_), Value::Number(v)) => Err(ConfigError::WrongType {
+                key: self.key,
+                place: String::new(),
+                expected: Expected::Choice,
+                found: describe_number(v),
+            }),
+            (_, Value::Number(v)) => {
+                (self.set)(study, v);
+                Ok(())
+            }
+            (_, Value::Choice(name)) => Err(ConfigError::NotANumber {
+                key: self.key,
+                text: name.to_string(),
+                flag: self.key.to_string(),
+            }),
+        }
+    }
+}
+
+/// The typed value of a key: a number in the key's unit, or the name of a choice.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value<'a> {
+    /// A number in the key's unit (SI).
+    Number(f64),
+    /// The name of one of the key's choices.
+    Choice(&'a str),
+}
+
+impl From<f64> for Value<'_> {
+    fn from(v: f64) -> Self {
+        Value::Number(v)
+    }
+}
+
+impl<'a> From<&'a str> for Value<'a> {
+    fn from(name: &'a str) -> Self {
+        Value::Choice(name)
+    }
+}
+
+fn describe_number(_: f64) -> &'static str {
+    "a number"
+}
+
+/// A unit for people: `dimensionless` for the empty unit (and for `1`, which some library
+/// errors use for a pure number).
+pub fn unit_label(unit: &str) -> &str {
+    if unit.is_empty() || unit == "1" {
+        "dimensionless"
+    } else {
+        unit
+    }
+}
+
+macro_rules! key {
+    ($key:literal, $unit:literal, $description:literal, $source:literal, $($field:ident).+) => {
+        Key {
+            key: $key,
+            unit: $unit,
+            description: $description,
+            source: $source,
+            kind: KeyKind::Number,
+            get: |s: &Study| s.$($field).+,
+            set: |s: &mut Study, v: f64| s.$($field).+ = v,
+        }
+    };
+}
+
+/// A number of the hydraulic options where 0 means none (`Option<f64>` in the library).
+macro_rules! optional_key {
+    ($key:literal, $unit:literal, $description:literal, $source:literal, $field:ident) => {
+        Key {
+            key: $key,
+            unit: $unit,
+            description: $description,
+            source: $source,
+            kind: KeyKind::NumberOrNone,
+            get: |s: &Study| s.hydraulic_options.$field.unwrap_or(0.0),
+            set: |s: &mut Study, v: f64| s.hydraulic_options.$field = (v != 0.0).then_some(v),
+        }
+    };
+}
+
+/// The names of `hydraulic.leakage_form`.
+pub const LEAKAGE_FORMS: &[(&str, &str)] = &[
+    (
+        "mass-conserving",
+        "Ql = Cp (Py − Pz) leaves chamber y and enters chamber z",
+    ),
+    (
+        "thesis-figure-5.11",
+        "as the thesis's Figure 5.11 code: Ql added to both chambers (creates fluid)",
+    ),
+];
+
+/// The names of `hydraulic.velocity_estimation`.
+pub const VELOCITY_ESTIMATIONS: &[(&str, &str)] = &[
+    ("ideal", "the true velocities x3, x4"),
+    (
+        "band-pass",
+        "each velocity is the measured acceleration through K s/(s² + α s + β)",
+    ),
+];
+
+/// The names of `hydraulic.supply`.
+pub const SUPPLIES: &[(&str, &str)] = &[
+    ("constant", "Ps = hydraulic.supply_pressure at all times"),
+    (
+        "accumulator",
+        "Ps cycles between the accumulator minimum and maximum (triangle wave)",
+    ),
+];
+
+/// Every configuration key, in the order of the configuration file.
+pub static KEYS: &[Key] = &[
+    key!(
+        "vehicle.axle_mass",
+        "kg",
+        "M1, axle (unsprung) mass",
+        "Figure 3.1 d",
+        vehicle.axle_mass
+    ),
+    key!(
+        "vehicle.body_mass",
+        "kg",
+        "M2, body (sprung) mass",
+        "Figure 3.1 d",
+        vehicle.body_mass
+    ),
+    key!(
+        "vehicle.tyre_stiffness",
+        "N/m",
+        "λ, tyre stiffness",
+        "chapter 3, 4.1.1 (Figure 4.1 b simulates with 31 450)",
+        vehicle.tyre_stiffness
+    ),
+    key!(
+        "vehicle.spring_stiffness",
+        "N/m",
+        "ks, body spring stiffness",
+        "chapter 4 (17 500 measured)",
+        vehicle.spring_stiffness
+    ),
+    key!(
+        "weights.q1",
+        "1/m²",
+        "q1, LQR weight on the tyre deflection (x1 − x0)²",
+        "eq 4.1",
+        weights.road_holding
+    ),
+    key!(
+        "weights.q2",
+        "1/m²",
+        "q2, LQR weight on the suspension travel (x1 − x2)²",
+        "eq 4.1",
+        weights.suspension_travel
+    ),
+    key!(
+        "weights.r",
+        "1/N²",
+        "r, LQR weight on the control force u²",
+        "eq 4.1",
+        weights.control
+    ),
+    key!(
+        "sub_optimal.spring_stiffness",
+        "N/m",
+        "ks chosen for the sub-optimal realisation",
+        "eq 4.4, 4.5",
+        sub_optimal_spring_stiffness
+    ),
+    key!(
+        "frequency_shaped.kp",
+        "",
+        "Kp, proportional coefficient of the PID filter",
+        "eq 4.8",
+        frequency_shaped.filter.proportional
+    ),
+    key!(
+        "frequency_shaped.ki",
+        "1/s",
+        "Ki, integral coefficient of the PID filter",
+        "eq 4.8",
+        frequency_shaped.filter.integral
+    ),
+    key!(
+        "frequency_shaped.kd",
+        "s",
+        "Kd, derivative coefficient of the PID filter",
+        "eq 4.8",
+        frequency_shaped.filter.derivative
+    ),
+    key!(
+        "frequency_shaped.q1",
+        "1/m²",
+        "q1, weight on (x1 − x0)²",
+        "eq 4.9",
+        frequency_shaped.road_holding
+    ),
+    key!(
+        "frequency_shaped.q2",
+        "1/m²",
+        "q2, weight on (x2 − x1)²",
+        "eq 4.9",
+        frequency_shaped.suspension_travel
+    ),
+    key!(
+        "frequency_shaped.q3",
+        "1/m²",
+        "q3, weight on the filter output y2²",
+        "eq 4.9",
+        frequency_shaped.filtered_travel
+    ),
+    key!(
+        "frequency_shaped.r",
+        "1/N²",
+        "R, weight on u²",
+        "eq 4.10 (exponent lost in the OCR; the printed gains imply 1e-7)",
+        frequency_shaped.control
+    ),
+    key!(
+        "hydraulic.bulk_modulus",
+        "Pa",
+        "β, oil bulk modulus",
+        "Figure 4.1 b",
+        actuator.bulk_modulus
+    ),
+    key!(
+        "hydraulic.supply_pressure",
+        "Pa",
+        "Ps, supply pressure",
+        "Figure 4.1 b",
+        actuator.supply_pressure
+    ),
+    key!(
+        "hydraulic.return_pressure",
+        "Pa",
+        "Pe, return pressure",
+        "Figure 4.1 b",
+        actuator.return_pressure
+    ),
+    key!(
+        "hydraulic.initial_chamber_pressure",
+        "Pa",
+        "Py0 = Pz0, initial chamber pressure",
+        "Figure 4.1 b (as coded)",
+        actuator.initial_chamber_pressure
+    ),
+    key!(
+        "hydraulic.flow_coefficient",
+        "m³/s/(m·√Pa)",
+        "Csp, spool flow coefficient",
+        "Figure 4.1 b, eq 4.20",
+        actuator.flow_coefficient
+    ),
+    key!(
+        "hydraulic.spool_gain",
+        "m/V",
+        "Kf, spool displacement per volt of force error",
+        "Figure 4.1 b, eq 4.18",
+        actuator.spool_gain
+    ),
+    key!(
+        "hydraulic.spool_limit",
+        "m",
+        "Xmax, spool travel limit",
+        "Figure 4.1 b, eq 4.18",
+        actuator.spool_limit
+    ),
+    key!(
+        "hydraulic.piston_area_y",
+        "m²",
+        "Ay, piston area on the y side",
+        "Figure 4.1 b",
+        actuator.piston_area_y
+    ),
+    key!(
+        "hydraulic.piston_area_z",
+        "m²",
+        "Az, piston area on the z side",
+        "Figure 4.1 b",
+        actuator.piston_area_z
+    ),
+    key!(
+        "hydraulic.chamber_volume_y",
+        "m³",
+        "Vy0, y chamber volume at zero deflection",
+        "Figure 4.1 b",
+        actuator.chamber_volume_y
+    ),
+    key!(
+        "hydraulic.chamber_volume_z",
+        "m³",
+        "Vz0, z chamber volume at zero deflection",
+        "Figure 4.1 b",
+        actuator.chamber_volume_z
+    ),
+    key!(
+        "hydraulic.leakage",
+        "m³/s/Pa",
+        "Cp, leakage across the piston",
+        "Figure 5.11 (0 in Figure 4.1 b)",
+        actuator.leakage_coefficient
+    ),
+    key!(
+        "hydraulic.load_cell_gain",
+        "V/N",
+        "Klc, load-cell gain",
+        "Figure 4.1 b, eq 4.13",
+        actuator.load_cell_gain
+    ),
+    key!(
+        "hydraulic.position_gain",
+        "V/m",
+        "Klp, body-position transducer gain (as coded)",
+        "Figure 4.1 b, eq 4.14",
+        actuator.position_gain
+    ),
+    key!(
+        "hydraulic.position_filter_gain",
+        "",
+        "Klpfilter, gain of the position filter",
+        "Figure 4.1 b",
+        actuator.position_filter_gain
+    ),
+    key!(
+        "hydraulic.position_filter_a1",
+        "1/s",
+        "a1 of the position filter 1/(s² + a1 s + a2)",
+        "Figure 4.1 b",
+        actuator.position_filter_a1
+    ),
+    key!(
+        "hydraulic.position_filter_a2",
+        "1/s²",
+        "a2 of the position filter 1/(s² + a1 s + a2)",
+        "Figure 4.1 b",
+        actuator.position_filter_a2
+    ),
+    Key {
+        key: "hydraulic.leakage_form",
+        unit: "",
+        description: "Ql form: how the piston leakage enters the pressure equations",
+        source: "spec 02 section 2.2; Figure 5.11 (the thesis's own form, labelled)",
+        kind: KeyKind::Choice(LEAKAGE_FORMS),
+        get: |s: &Study| match s.hydraulic_options.leakage_form {
+            LeakageForm::MassConserving => 0.0,
+            LeakageForm::ThesisFigure511 => 1.0,
+        },
+        set: |s: &mut Study, v: f64| {
+            s.hydraulic_options.leakage_form = if v == 1.0 {
+                LeakageForm::ThesisFigure511
+            } else {
+                LeakageForm::MassConserving
+            }
+        },
+    },
+    key!(
+        "hydraulic.valve_time_constant",
+        "s",
+        "τ, first-order servo-valve lag (0 = none)",
+        "section 4.2.2 (tried, found negligible; off)",
+        hydraulic_options.valve_time_constant_s
+    ),
+    key!(
+        "hydraulic.spool_lap",
+        "m",
+        "u, equal lap of the spool lands (> 0 overlap, < 0 underlap, 0 critically centred)",
+        "spec 02 section 2.5 (0: critically centred, as the thesis)",
+        hydraulic_options.spool_lap_m
+    ),
+    optional_key!(
+        "hydraulic.drive_filter_cutoff",
+        "Hz",
+        "fc, cut-off of the third-order Butterworth low-pass in the valve drive (0 = none)",
+        "spec 02 section 2.5 (the thesis's −42 dB at 50 Hz implies 10 Hz); off in the model",
+        drive_filter_cutoff_hz
+    ),
+    Key {
+        key: "hydraulic.velocity_estimation",
+        unit: "",
+        description: "Velocities of the desired force: ideal sensors or band-pass integrators",
+        source: "Figure 3.5, eq 3.3 (ideal in the thesis model, section 4.2.2)",
+        kind: KeyKind::Choice(VELOCITY_ESTIMATIONS),
+        get: |s: &Study| match s.hydraulic_options.velocity_estimation {
+            VelocityEstimation::Ideal => 0.0,
+            VelocityEstimation::BandPass => 1.0,
+        },
+        set: |s: &mut Study, v: f64| {
+            s.hydraulic_options.velocity_estimation = if v == 1.0 {
+                VelocityEstimation::BandPass
+            } else {
+                VelocityEstimation::Ideal
+            }
+        },
+    },
+    key!(
+        "hydraulic.velocity_filter_gain",
+        "",
+        "K, gain of the band-pass integrator K s/(s² + α s + β) (1: calibrated)",
+        "Figure 3.5",
+        hydraulic_options.velocity_filter.gain
+    ),
+    key!(
+        "hydraulic.velocity_filter_alpha",
+        "rad/s",
+        "α, damping coefficient of the band-pass integrator",
+        "Figure 3.5 (R = 2 MΩ, C = 2 µF)",
+        hydraulic_options.velocity_filter.damping_rate_alpha
+    ),
+    key!(
+        "hydraulic.velocity_filter_beta",
+        "rad²/s²",
+        "β, constant coefficient of the band-pass integrator (√β = 0.25 rad/s, 0.04 Hz)",
+        "Figure 3.5 (R = 2 MΩ, C = 2 µF)",
+        hydraulic_options.velocity_filter.beta
+    ),
+    Key {
+        key: "hydraulic.supply",
+        unit: "",
+        description: "Ps(t): constant, or the accumulator's charging cycle",
+        source: "sections 3.2, 5.2 (constant in the thesis model)",
+        kind: KeyKind::Choice(SUPPLIES),
+        get: |s: &Study| match s.hydraulic_options.supply {
+            SupplyPressure::Constant => 0.0,
+            SupplyPressure::AccumulatorCycle => 1.0,
+        },
+        set: |s: &mut Study, v: f64| {
+            s.hydraulic_options.supply = if v == 1.0 {
+                SupplyPressure::AccumulatorCycle
+            } else {
+                SupplyPressure::Constant
+            }
+        },
+    },
+    key!(
+        "hydraulic.accumulator_min_pressure",
+        "Pa",
+        "Ps,min, lowest supply pressure of the accumulator cycle",
+        "sections 3.2, 5.2 (9.3 MPa)",
+        hydraulic_options.accumulator.min_pa
+    ),
+    key!(
+        "hydraulic.accumulator_max_pressure",
+        "Pa",
+        "Ps,max, highest supply pressure of the accumulator cycle",
+        "sections 3.2, 5.2 (10.5 MPa)",
+        hydraulic_options.accumulator.max_pa
+    ),
+    key!(
+        "hydraulic.accumulator_period",
+        "s",
+        "T_acc, period of the accumulator cycle",
+        "section 5.2 (about 7.3 s)",
+        hydraulic_options.accumulator.period_s
+    ),
+    optional_key!(
+        "hydraulic.drive_limit",
+        "m",
+        "Xcmd, limit of the spool command Kf·Vdrive before the spool clamp (0 = none)",
+        "spec 02 section 2.5 (drive-current limit; none in the thesis)",
+        drive_limit_m
+    ),
+    key!(
+        "hydraulic.coulomb_friction",
+        "N",
+        "Fc, Coulomb friction between piston and cylinder (0 = none)",
+        "spec 02 section 2.5 (hydrostatic bearings: too low to measure, under 5 N); 0 in the model",
+        hydraulic_options.coulomb_friction_n
+    ),
+    key!(
+        "hydraulic.friction_velocity_scale",
+        "m/s",
+        "v_ε, velocity scale of the friction regularisation Fc·tanh(v/v_ε)",
+        "toolkit option (not in the thesis)",
+        hydraulic_options.friction_velocity_scale_m_per_s
+    ),
+    key!(
+        "hydraulic.flow_smoothing_pressure",
+        "Pa",
+        "p_ε, smoothing of the sgnsqrt flow law (0 = the exact thesis law)",
+        "toolkit option (0: eq 4.19–4.21 exactly, as the thesis)",
+        hydraulic_options.flow_smoothing_pressure_pa
+    ),
+    key!(
+        "hydraulic.integrator_soft_start",
+        "s",
+        "T_soft, soft start of the integral term: its gain rises smoothly from 0 at t = 0 to full at T_soft (0 = none)",
+        "thesis section 5.2 (\"a reduced gain on the integral ... at least during system start up\"); 0 in the model",
+        hydraulic_options.integrator_soft_start_s
+    ),
+    key!(
+        "hydraulic.integrator_anti_windup",
+        "s",
+        "T_t, tracking time of back-calculation anti-windup on the integral while the spool command is clamped (0 = none)",
+        "toolkit option (Åström & Hägglund 2006, section 3.5); not in the thesis",
+        hydraulic_options.integrator_anti_windup_s
+    ),
+    key!(
+        "hydraulic.integrator_offset",
+        "m",
+        "δ, offset of the integrator's input (transducer zero error or integrator drift): it integrates x2 − x1 + δ",
+        "thesis section 5.2 (drift of the valve and integrator); 0 in the model",
+        hydraulic_options.integrator_offset_m
+    ),
+    key!(
+        "baseline.passive_damping",
+        "N·s/m",
+        "cs, passive damper between the masses of the linear baselines",
+        "toolkit default (not in the thesis)",
+        baselines.passive_damping
+    ),
+    key!(
+        "baseline.sky_damping",
+        "N·s/m",
+        "c_sky, skyhook damping to an inertial reference",
+        "toolkit default (not in the thesis)",
+        baselines.sky_damping
+    ),
+    key!(
+        "baseline.ground_damping",
+        "N·s/m",
+        "c_gnd, groundhook damping from the axle to the ground",
+        "toolkit default (not in the thesis)",
+        baselines.ground_damping
+    ),
+    key!(
+        "baseline.hybrid_blend",
+        "",
+        "α of the hybrid law, in [0, 1] (1 skyhook, 0 groundhook)",
+        "toolkit default (not in the thesis)",
+        baselines.hybrid_blend
+    ),
+    key!(
+        "baseline.semi_active_min_damping",
+        "N·s/m",
+        "c_min, softest setting of the semi-active damper",
+        "toolkit default (not in the thesis)",
+        baselines.semi_active_min_damping
+    ),
+    key!(
+        "baseline.semi_active_max_damping",
+        "N·s/m",
+        "c_max, hardest setting of the semi-active damper",
+        "toolkit default (not in the thesis)",
+        baselines.semi_active_max_damping
+    ),
+    key!(
+        "road.amplitude",
+        "m",
+        "X0, amplitude of the sinusoidal road of the nonlinear runs",
+        "Figure 4.1 b (X0 = 4.1 mm, 8.2 mm peak to peak)",
+        road.amplitude
+    ),
+];
+
+/// The sections, in the order of [`KEYS`].
+pub fn sections() -> Vec<&'static str> {
+    let mut out: Vec<&'static str> = Vec::new();
+    for k in KEYS {
+        if !out.contains(&k.section()) {
+            out.push(k.section());
+        }
+    }
+    out
+}
+
+/// The key called `dotted` and its index in [`KEYS`], if there is one.
+pub fn find_key(dotted: &str) -> Option<(usize, &'static Key)> {
+    KEYS.iter().enumerate().find(|(_, k)| k.key == dotted)
+}
