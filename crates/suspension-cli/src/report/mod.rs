@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
+use suspension::analysis::parallel::{parallel_map, with_pool};
 use suspension::lqr::DesignReport;
 
 use crate::analysis_io::{design_report, threads};
@@ -266,30 +267,31 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
     };
     let terminal = std::io::stderr().is_terminal();
     let total = SECTIONS.len();
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let results: Vec<Result<Section, CliError>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = SECTIONS
-            .iter()
-            .map(|(name, f)| {
-                let context = &context;
-                let done = &done;
-                scope.spawn(move || {
-                    let r = f(context);
-                    let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+    // The count of finished sections, under a lock with the progress line so the line
+    // counts up in order whichever section finishes first.
+    let done = std::sync::Mutex::new(0usize);
+    // One pool of `--threads` threads for the whole page: the six sections run on it and
+    // so does every sweep inside them, so at most that many threads compute at once (the
+    // sections once ran on six threads of their own, each sweeping on all the cores).
+    let results: Vec<Result<Section, CliError>> = with_pool(context.threads, || {
+        parallel_map(
+            &SECTIONS,
+            context.threads,
+            |_, (name, f)| {
+                // A section that panics is reported as an internal error instead of
+                // taking the page down with it.
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(&context)))
+                    .unwrap_or_else(|_| Err(CliError::internal("a report section panicked")));
+                if let Ok(mut k) = done.lock() {
+                    *k += 1;
                     if terminal {
                         eprint!("\r\x1b[2Kreport: {k}/{total} sections ({name} done)");
                     }
-                    r
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| {
-                h.join()
-                    .unwrap_or_else(|_| Err(CliError::internal("a report section panicked")))
-            })
-            .collect()
+                }
+                r
+            },
+            |_, _| {},
+        )
     });
     if terminal {
         eprintln!();
