@@ -2,9 +2,8 @@
 //! independent transcription of the thesis's Pascal code (Figure 4.1 a, 5.11), fluid
 //! conservation, initial conditions, options, state guards and validation errors.
 
-mod hydraulic_common;
-
-use hydraulic_common::{actuator, model, random_state, rig_vehicle, thesis_law, Rng};
+use crate::support::hydraulic::{actuator, model, random_state, rig_vehicle, thesis_law};
+use crate::support::Rng;
 use suspension::hydraulic::{
     DesiredForce, HydraulicError, HydraulicModel, HydraulicOptions, LeakageForm, RoadInput,
     StateLayout, SupplyPressure, VelocityEstimation,
@@ -126,12 +125,12 @@ fn derivative_matches_the_thesis_pascal_code() {
             let mut x = random_state(&mut rng, &layout, 1e-3);
             // Half the states have a small load pressure and slow motion, so that the
             // spool is inside its limit; the others mostly saturate it.
-            if rng.uniform(0.0, 1.0) < 0.5 {
-                x[1] = x[0] + rng.uniform(-3e5, 3e5);
+            if rng.uniform_in(0.0, 1.0) < 0.5 {
+                x[1] = x[0] + rng.uniform_in(-3e5, 3e5);
                 x[4] *= 0.2;
                 x[5] *= 0.2;
             }
-            let t = rng.uniform(0.0, 2.0);
+            let t = rng.uniform_in(0.0, 2.0);
             let mut dxdt = vec![0.0; 8];
             m.derivative(t, &x, &mut dxdt);
             let reference = pascal_derivs(t, &x, 3.4, cp, form == LeakageForm::ThesisFigure511);
@@ -218,7 +217,7 @@ fn mass_conserving_leakage_conserves_fluid_and_figure_511_does_not() {
             let layout = m.state_layout();
             for _ in 0..200 {
                 let x = random_state(&mut rng, &layout, a.spool_limit);
-                let t = rng.uniform(0.0, 10.0);
+                let t = rng.uniform_in(0.0, 10.0);
                 let mut dxdt = vec![0.0; layout.dimension];
                 m.derivative(t, &x, &mut dxdt);
                 let out = m.outputs(t, &x).unwrap();
@@ -290,7 +289,7 @@ fn body_acceleration_is_zero_at_rest_with_equal_pressures() {
         x[StateLayout::PZ] = x[StateLayout::PY];
         x[StateLayout::X2] = x[StateLayout::X1];
         let mut dxdt = vec![0.0; 8];
-        m.derivative(rng.uniform(0.0, 1.0), &x, &mut dxdt);
+        m.derivative(rng.uniform_in(0.0, 1.0), &x, &mut dxdt);
         assert_eq!(dxdt[StateLayout::X4], 0.0);
     }
 }
@@ -956,7 +955,7 @@ fn outputs_report_power_and_forces() {
     let mut rng = Rng::new(0x5eed_0004);
     for _ in 0..50 {
         let x = random_state(&mut rng, &m.state_layout(), 1e-3);
-        let t = rng.uniform(0.0, 1.0);
+        let t = rng.uniform_in(0.0, 1.0);
         let out = m.outputs(t, &x).unwrap();
         let fa = x[0] * 0.285e-3 - x[1] * 0.285e-3;
         assert!((out.fa_n - fa).abs() <= 1e-12 * 3000.0);

@@ -8,6 +8,7 @@
 //! (The order conditions of the coefficients themselves are checked by the unit tests of
 //! the module, which can see the tableau.)
 
+use crate::support::{max_abs_difference, scaled_error, PiecewiseInput};
 use suspension::ode::{
     integrate_adaptive, integrate_stiff, integrate_stiff_at, AdaptiveOptions,
     FiniteDifferenceJacobian, OdeError, OdeJacobian, OdeSystem, Rodas4, Stepper, StiffStatistics,
@@ -52,21 +53,6 @@ impl<P: OdeJacobian> OdeJacobian for Counted<P> {
     fn time_derivative(&mut self, t_s: f64, x: &[f64], dfdt: &mut [f64]) -> bool {
         self.problem.time_derivative(t_s, x, dfdt)
     }
-}
-
-fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max)
-}
-
-/// max_i |x_i − exact_i| / (atol + rtol |exact_i|).
-fn scaled_error(x: &[f64], exact: &[f64], rtol: f64, atol: f64) -> f64 {
-    x.iter()
-        .zip(exact)
-        .map(|(x, e)| (x - e).abs() / (atol + rtol * e.abs()))
-        .fold(0.0, f64::max)
 }
 
 fn tolerances(rtol: f64, atol: f64) -> AdaptiveOptions {
@@ -664,23 +650,6 @@ fn dense_output_is_accurate_between_steps() {
     ));
     stepper.dense_output(0.5, &mut out).unwrap();
     assert_eq!(out.as_slice(), stepper.state());
-}
-
-/// x' = a_k (piecewise constant input), y' = x: stops at the breakpoints k τ.
-struct PiecewiseInput {
-    slopes: Vec<f64>,
-    segment: usize,
-    latest_time: f64,
-}
-impl OdeSystem for PiecewiseInput {
-    fn dimension(&self) -> usize {
-        2
-    }
-    fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
-        self.latest_time = self.latest_time.max(t);
-        dxdt[0] = self.slopes[self.segment];
-        dxdt[1] = x[0];
-    }
 }
 
 #[test]

@@ -3,9 +3,7 @@
 // Index loops walk several parallel arrays (expected vs computed) at once.
 #![allow(clippy::needless_range_loop)]
 
-mod lqr_support;
-
-use lqr_support::{assert_printed, assert_relative, cost_by_rk4, riccati_residual};
+use crate::support::lqr::{assert_printed, assert_relative, cost_by_rk4, riccati_residual};
 use suspension::lqr::{
     design_frequency_shaped, evaluate_state_feedback, filter_output_vector,
     frequency_shaped_input_matrix, frequency_shaped_state_matrix, frequency_shaped_state_weight,

@@ -1,8 +1,6 @@
 //! Shared statistics for the road tests: the sampling error of a Welch estimate, from
 //! the window alone (no library code).
 
-#![allow(dead_code)]
-
 use std::f64::consts::TAU;
 
 /// Number of standard errors allowed for a statistic of a correct implementation. With

@@ -3,9 +3,7 @@
 // Index loops walk several parallel arrays (expected vs computed) at once.
 #![allow(clippy::needless_range_loop)]
 
-mod lqr_support;
-
-use lqr_support::{assert_printed, assert_relative, standard_cost_by_rk4};
+use crate::support::lqr::{assert_printed, assert_relative, standard_cost_by_rk4};
 use suspension::lqr::{
     design_standard, design_sub_optimal, sub_optimal_coefficients, sub_optimal_equivalent_gain,
     thesis, DesignError, StandardLqr, SubOptimalCoefficients,

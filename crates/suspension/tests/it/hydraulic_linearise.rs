@@ -3,9 +3,8 @@
 //! leakage damping ratios, the stiff fast pole at high servo gain, the RK4 limits (also
 //! confirmed by stepping), the drive filter and the velocity band-pass.
 
-mod hydraulic_common;
-
-use hydraulic_common::{actuator, model, random_state, rig_vehicle, Rng};
+use crate::support::hydraulic::{actuator, model, random_state, rig_vehicle};
+use crate::support::Rng;
 use suspension::hydraulic::{
     rk4_stability_limit_s, rk4_stability_radius, DesiredForce, HydraulicError, HydraulicModel,
     HydraulicOptions, LeakageForm, Linearisation, RoadInput, StateLayout, SupplyPressure,
@@ -118,12 +117,12 @@ fn jacobian_matches_central_differences_at_random_states() {
         (
             actuator(3e-5, 1e-4),
             t,
-            DesiredForce::from_actuator_law(&hydraulic_common::thesis_law()),
+            DesiredForce::from_actuator_law(&crate::support::hydraulic::thesis_law()),
         ),
         (
             leaky,
             t,
-            DesiredForce::from_actuator_law(&hydraulic_common::thesis_law()),
+            DesiredForce::from_actuator_law(&crate::support::hydraulic::thesis_law()),
         ),
         (
             leaky,
@@ -132,7 +131,7 @@ fn jacobian_matches_central_differences_at_random_states() {
                 spool_lap_m: -2e-5,
                 ..t
             },
-            DesiredForce::from_actuator_law(&hydraulic_common::thesis_law()),
+            DesiredForce::from_actuator_law(&crate::support::hydraulic::thesis_law()),
         ),
         (
             actuator(1.5e-3, 1e-4),
@@ -142,7 +141,7 @@ fn jacobian_matches_central_differences_at_random_states() {
                 coulomb_friction_n: 5.0,
                 ..t
             },
-            DesiredForce::from_actuator_law(&hydraulic_common::thesis_law()),
+            DesiredForce::from_actuator_law(&crate::support::hydraulic::thesis_law()),
         ),
         (
             actuator(3e-5, 1e-4),
@@ -154,7 +153,7 @@ fn jacobian_matches_central_differences_at_random_states() {
                 flow_smoothing_pressure_pa: 1e3,
                 ..t
             },
-            DesiredForce::from_actuator_law(&hydraulic_common::thesis_law()),
+            DesiredForce::from_actuator_law(&crate::support::hydraulic::thesis_law()),
         ),
         (
             actuator(3e-5, 1e-4),
@@ -214,8 +213,8 @@ fn jacobian_matches_central_differences_at_random_states() {
             assert!(tried < 400, "too many states near kinks ({options:?})");
             let mut x = random_state(&mut rng, &layout, a.spool_limit);
             // Mostly small load pressures, so that the spool is often inside its limit.
-            if rng.uniform(0.0, 1.0) < 0.7 {
-                x[1] = x[0] + rng.uniform(-3e5, 3e5);
+            if rng.uniform_in(0.0, 1.0) < 0.7 {
+                x[1] = x[0] + rng.uniform_in(-3e5, 3e5);
                 x[4] *= 0.1;
                 x[5] *= 0.1;
             }

@@ -1,8 +1,6 @@
 //! Performance index of any law given as an equivalent state feedback.
 
-mod lqr_support;
-
-use lqr_support::{assert_relative, standard_cost_by_rk4};
+use crate::support::lqr::{assert_relative, standard_cost_by_rk4};
 use suspension::lqr::{
     closed_loop_state_matrix, design_standard, evaluate_state_feedback, increase_percent,
     DesignError,

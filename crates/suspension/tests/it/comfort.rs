@@ -10,6 +10,7 @@
 
 use std::f64::consts::{PI, SQRT_2, TAU};
 
+use crate::support::Rng;
 use suspension::comfort::{
     comfort_label, comfort_reactions, frequency_response, magnitude,
     maximum_transient_vibration_value, rms, vdv, weight_series, weighted_rms_of_sine, ComfortError,
@@ -27,24 +28,6 @@ fn log_grid(lo: f64, hi: f64, points: usize) -> Vec<f64> {
     (0..points)
         .map(|i| lo * (hi / lo).powf(i as f64 / (points - 1) as f64))
         .collect()
-}
-
-/// xorshift64* (Vigna 2016): reproducible samples without a dependency.
-struct Rng(u64);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-    /// Uniform on [-1, 1).
-    fn uniform(&mut self) -> f64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
 }
 
 // ---------------------------------------------------------------------------------------

@@ -2,9 +2,7 @@
 //! numbers, a reduced 5-state model with the equivalent damper against the 8-state
 //! linearisation's lock-up poles, and the gain factor of the thesis's "50-fold".
 
-mod hydraulic_common;
-
-use hydraulic_common::{actuator, model, rig_vehicle, thesis_law};
+use crate::support::hydraulic::{actuator, model, rig_vehicle, thesis_law};
 use suspension::hydraulic::{
     force_loop_diagnosis, DesiredForce, HydraulicError, HydraulicOptions, RoadInput,
 };

@@ -3,8 +3,8 @@
 //! `tests/data/carex_reference.tsv` (produced by `tools/carex_reference.py`), and unit
 //! tests of the `carex` module itself.
 //!
-//! Run `cargo test -p suspension --test riccati_carex -- --nocapture` to see the table of
-//! residuals.
+//! Run `cargo test --release -p suspension --test it riccati_carex -- --nocapture` to see
+//! the table of residuals.
 
 use std::collections::BTreeSet;
 
@@ -15,7 +15,10 @@ use suspension::carex::{
 use suspension::riccati::{solve_care, CareError, CareOptions};
 use suspension::{Complex, DMatrix};
 
-const REFERENCE_TSV: &str = include_str!("data/carex_reference.tsv");
+const REFERENCE_TSV: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/data/carex_reference.tsv"
+));
 
 /// Unit roundoff of IEEE double precision, 2⁻⁵³.
 const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;

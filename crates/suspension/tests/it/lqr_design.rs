@@ -1,8 +1,6 @@
 //! The `design` entry point: the whole report for a study, and its error paths.
 
-mod lqr_support;
-
-use lqr_support::{assert_printed, assert_relative};
+use crate::support::lqr::{assert_printed, assert_relative};
 use suspension::lqr::{check_weight_positive_semidefinite, design, DesignError};
 use suspension::params::Study;
 use suspension::DMatrix;

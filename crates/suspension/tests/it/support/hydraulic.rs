@@ -1,9 +1,8 @@
 //! Shared fixtures of the hydraulic tests: the thesis rig as simulated (spec 02 table 2.3,
-//! λ = 31 450 N/m), the sub-optimal law's force gains, a seeded generator and random
-//! states.
+//! λ = 31 450 N/m), the sub-optimal law's force gains, and random physical states (drawn with
+//! [`super::Rng`]).
 
-#![allow(dead_code)]
-
+use super::Rng;
 use suspension::hydraulic::{
     DesiredForce, HydraulicModel, HydraulicOptions, RoadInput, StateLayout,
 };
@@ -55,57 +54,35 @@ pub fn model(
     .expect("valid rig model")
 }
 
-/// xorshift64* generator (fixed seeds, reproducible).
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Self(seed.max(1))
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * u
-    }
-}
-
 /// A random, physical state for `layout`: pressures 1–9 MPa, displacements ±20 mm,
 /// velocities ±0.3 m/s, filter and optional states of their typical sizes.
 pub fn random_state(rng: &mut Rng, layout: &StateLayout, spool_limit_m: f64) -> Vec<f64> {
     let mut x = vec![0.0; layout.dimension];
-    x[StateLayout::PY] = rng.uniform(1.0e6, 9.0e6);
-    x[StateLayout::PZ] = rng.uniform(1.0e6, 9.0e6);
-    x[StateLayout::X1] = rng.uniform(-0.02, 0.02);
-    x[StateLayout::X2] = rng.uniform(-0.02, 0.02);
-    x[StateLayout::X3] = rng.uniform(-0.3, 0.3);
-    x[StateLayout::X4] = rng.uniform(-0.3, 0.3);
-    x[StateLayout::VLPD] = rng.uniform(-0.01, 0.01);
-    x[StateLayout::VLPOUT] = rng.uniform(-0.05, 0.05);
+    x[StateLayout::PY] = rng.uniform_in(1.0e6, 9.0e6);
+    x[StateLayout::PZ] = rng.uniform_in(1.0e6, 9.0e6);
+    x[StateLayout::X1] = rng.uniform_in(-0.02, 0.02);
+    x[StateLayout::X2] = rng.uniform_in(-0.02, 0.02);
+    x[StateLayout::X3] = rng.uniform_in(-0.3, 0.3);
+    x[StateLayout::X4] = rng.uniform_in(-0.3, 0.3);
+    x[StateLayout::VLPD] = rng.uniform_in(-0.01, 0.01);
+    x[StateLayout::VLPOUT] = rng.uniform_in(-0.05, 0.05);
     if let Some(i) = layout.integral {
-        x[i] = rng.uniform(-1e-3, 1e-3);
+        x[i] = rng.uniform_in(-1e-3, 1e-3);
     }
     if let Some(i) = layout.spool {
-        x[i] = rng.uniform(-0.9, 0.9) * spool_limit_m;
+        x[i] = rng.uniform_in(-0.9, 0.9) * spool_limit_m;
     }
     if let Some(i) = layout.drive_filter {
         for k in 0..3 {
-            x[i + k] = rng.uniform(-5.0, 5.0);
+            x[i + k] = rng.uniform_in(-5.0, 5.0);
         }
     }
     for i in [layout.axle_velocity_filter, layout.body_velocity_filter]
         .into_iter()
         .flatten()
     {
-        x[i] = rng.uniform(-0.02, 0.02);
-        x[i + 1] = rng.uniform(-0.3, 0.3);
+        x[i] = rng.uniform_in(-0.02, 0.02);
+        x[i + 1] = rng.uniform_in(-0.3, 0.3);
     }
     x
 }

@@ -4,13 +4,14 @@
 
 #![allow(clippy::needless_range_loop)]
 
+use crate::support::passive_state_matrix;
 use suspension::baseline::semi_active::{
     simulate_semi_active, Integrator, RoadInterpolation, SampledRoad, SemiActiveKind,
     SemiActiveResponse, SemiActiveSkyhook, SimulationError, SwitchingUpdate,
 };
 use suspension::ode::{AdaptiveOptions, OdeError};
 use suspension::quarter_car::QuarterCar;
-use suspension::{Complex, DMatrix, DVector};
+use suspension::{Complex, DVector};
 
 const VEHICLE: QuarterCar = QuarterCar::THESIS_RIG;
 const TAU: f64 = 2.0 * std::f64::consts::PI;
@@ -144,38 +145,6 @@ fn equal_damping_limits_reproduce_the_passive_transfer_function() {
     }
 }
 
-/// Passive state matrix in physical coordinates [x1, x2, x3, x4] (road input excluded).
-fn passive_state_matrix(c: f64) -> DMatrix<f64> {
-    let (m1, m2, lambda, ks) = (
-        VEHICLE.axle_mass,
-        VEHICLE.body_mass,
-        VEHICLE.tyre_stiffness,
-        VEHICLE.spring_stiffness,
-    );
-    DMatrix::from_row_slice(
-        4,
-        4,
-        &[
-            0.0,
-            0.0,
-            1.0,
-            0.0, //
-            0.0,
-            0.0,
-            0.0,
-            1.0, //
-            -(lambda + ks) / m1,
-            ks / m1,
-            -c / m1,
-            c / m1, //
-            ks / m2,
-            -ks / m2,
-            c / m2,
-            -c / m2,
-        ],
-    )
-}
-
 #[test]
 fn step_road_matches_the_exact_zero_order_hold_recursion() {
     // With x0 = d_k held on [t_k, t_k+1) the passive car's equilibrium is e_k =
@@ -191,7 +160,7 @@ fn step_road_matches_the_exact_zero_order_hold_recursion() {
             _ => 0.01 * ((k / 100) % 3) as f64,
         })
         .collect();
-    let phi = (passive_state_matrix(c) * dt).exp();
+    let phi = (passive_state_matrix(&VEHICLE, c) * dt).exp();
     let mut x = DVector::from_column_slice(&[0.001, -0.002, 0.05, 0.0]);
     let initial = [x[0], x[1], x[2], x[3]];
     let mut exact = vec![x.clone()];

@@ -1,8 +1,6 @@
 //! Optimal five-signal law (spec 01 section 1.4; thesis eq 2.22–2.25, 4.6, 4.7).
 
-mod lqr_support;
-
-use lqr_support::{assert_printed, assert_relative, standard_cost_by_rk4};
+use crate::support::lqr::{assert_printed, assert_relative, standard_cost_by_rk4};
 use suspension::lqr::{
     design_five_signal, design_standard, design_sub_optimal, five_signal_coefficients,
     five_signal_equivalent_gain, thesis, DesignError, FiveSignalCoefficients, StandardLqr,

@@ -1,8 +1,8 @@
 //! Standard-form LQR (spec 01 section 1.2; thesis eq 2.5–2.12, 4.1–4.3).
 
-mod lqr_support;
-
-use lqr_support::{assert_printed, assert_relative, riccati_residual, standard_cost_by_rk4};
+use crate::support::lqr::{
+    assert_printed, assert_relative, riccati_residual, standard_cost_by_rk4,
+};
 use suspension::linalg::lyapunov::solve_lyapunov;
 use suspension::lqr::{
     design_standard, design_standard_with_matrices, standard_state_weight, thesis,

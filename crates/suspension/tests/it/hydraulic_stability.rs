@@ -4,9 +4,7 @@
 //! hydraulic frequency), the growth rate against a nonlinear simulation from a small
 //! perturbation, and the leakage that restores stability.
 
-mod hydraulic_common;
-
-use hydraulic_common::{actuator, model, rig_vehicle};
+use crate::support::hydraulic::{actuator, model, rig_vehicle};
 use suspension::hydraulic::{
     classify, force_loop_diagnosis, HydraulicModel, HydraulicOptions, Linearisation, RoadInput,
     StabilityVerdict, StateLayout,

@@ -1,6 +1,7 @@
 //! Periodic steady state: the period-by-period detection and the unbiased peak-to-peak
 //! values, checked on linear loops against their exact transfer functions.
 
+use crate::support::passive_state_matrix;
 use suspension::analysis::frequency::transfer_at;
 use suspension::analysis::periodic::{
     run_to_periodic, PeriodicOptions, PeriodicSignal, SETTLING_WINDOW,
@@ -195,39 +196,6 @@ fn a_response_that_never_settles_is_an_error() {
         |_, _, _| {}
     )
     .is_err());
-}
-
-/// The passive car's state matrix in [x1, x2, x3, x4], assembled by hand from
-/// `PassiveOnSine::derivative`.
-fn passive_state_matrix(car: &QuarterCar, cs: f64) -> suspension::DMatrix<f64> {
-    let (m1, m2, ks, kt) = (
-        car.axle_mass,
-        car.body_mass,
-        car.spring_stiffness,
-        car.tyre_stiffness,
-    );
-    suspension::DMatrix::from_row_slice(
-        4,
-        4,
-        &[
-            0.0,
-            0.0,
-            1.0,
-            0.0, //
-            0.0,
-            0.0,
-            0.0,
-            1.0, //
-            -(kt + ks) / m1,
-            ks / m1,
-            -cs / m1,
-            cs / m1, //
-            ks / m2,
-            -ks / m2,
-            cs / m2,
-            -cs / m2,
-        ],
-    )
 }
 
 #[test]

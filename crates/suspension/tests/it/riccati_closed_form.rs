@@ -1,9 +1,7 @@
 //! CARE solver against closed forms, the defining equation's residual, a second
 //! algorithm (Kleinman vs direct) on seeded random systems, and every error path.
 
-mod support;
-
-use support::{care_relative_residual, Rng};
+use crate::support::{care_relative_residual, Rng};
 use suspension::riccati::{solve_care, CareError, CareMethod, CareOptions};
 use suspension::DMatrix;
 

@@ -1,8 +1,6 @@
 //! Lyapunov solver: closed forms, the residual of the defining equation, and errors.
 
-mod support;
-
-use support::Rng;
+use crate::support::Rng;
 use suspension::linalg::lyapunov::{solve_lyapunov, LyapunovError};
 use suspension::DMatrix;
 

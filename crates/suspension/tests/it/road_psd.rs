@@ -2,11 +2,9 @@
 //! known in closed form), Parseval's identity for the one-sided normalisation, white
 //! noise against 2σ²Δt with the estimator's own sampling error, and the error paths.
 
-mod road_common;
-
 use std::f64::consts::TAU;
 
-use road_common::{mean_ratio, welch_band_relative_sd, Z};
+use crate::support::road::{mean_ratio, welch_band_relative_sd, Z};
 use suspension::random::Rng;
 use suspension::road::{welch_psd, RoadError};
 
@@ -54,7 +52,7 @@ fn an_off_bin_sine_integrates_to_half_its_amplitude_squared() {
     let f = 123.456; // 123.456 bins of 1 Hz: far from any bin centre
     let x = sine(a, f, 1.1, dt, 30 * l);
     let psd = welch_psd(&x, dt, l).unwrap();
-    let w = road_common::hann(l);
+    let w = crate::support::road::hann(l);
     let w2: f64 = w.iter().map(|v| v * v).sum();
     let (mut re, mut im) = (0.0f64, 0.0f64);
     for (m, v) in w.iter().enumerate() {
@@ -94,7 +92,7 @@ fn the_one_sided_normalisation_satisfies_parseval_for_even_and_odd_lengths() {
         let hop = l / 2;
         let k = (x.len() - l) / hop + 1;
         assert_eq!(psd.segments, k);
-        let w = road_common::hann(l);
+        let w = crate::support::road::hann(l);
         let w2: f64 = w.iter().map(|v| v * v).sum();
         let mut expected = 0.0;
         for s in 0..k {
@@ -134,7 +132,7 @@ fn the_frequency_grid_and_segment_count_are_as_documented() {
 fn white_noise_has_psd_two_sigma_squared_dt() {
     // Unit-variance Gaussian samples scaled by σ: E[PSD_k] = 2σ²Δt exactly for
     // 0 < k < L/2. The mean of PSD_k/(2σ²Δt) over all those bins is within Z of its
-    // standard error, computed from the window (road_common::welch_band_relative_sd:
+    // standard error, computed from the window (crate::support::road::welch_band_relative_sd:
     // overlap of neighbouring segments and bins included).
     let (sigma, dt, l) = (1.7, 0.01, 256);
     let mut rng = Rng::new(271828);

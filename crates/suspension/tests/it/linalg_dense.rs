@@ -2,9 +2,7 @@
 //! agree with the definition of the inverse, and both least-squares routes with the
 //! normal equations.
 
-mod support;
-
-use support::Rng;
+use crate::support::Rng;
 use suspension::linalg::dense::{inverse_and_log_abs_det, least_squares};
 use suspension::DMatrix;
 

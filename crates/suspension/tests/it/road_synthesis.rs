@@ -5,16 +5,14 @@
 //! exact AR(1) spectrum; the white road velocity against its intensity; reproducibility;
 //! and every error path.
 //!
-//! Tolerances are Z = 5 standard errors of the statistic (road_common), plus, for Welch
+//! Tolerances are Z = 5 standard errors of the statistic (`support::road`), plus, for Welch
 //! band averages, the window's smoothing bias: for a spectrum G ∝ f^−2 the Hann kernel
 //! (second moment Δf²/3) biases the estimate by (Δf/f)² relative; 2 (Δf/f_lo)² is
 //! allowed for it.
 
-mod road_common;
-
 use std::f64::consts::{PI, TAU};
 
-use road_common::{bin_range, mean_ratio, welch_band_relative_sd, Z};
+use crate::support::road::{bin_range, mean_ratio, welch_band_relative_sd, Z};
 use suspension::road::synthesis::{sine_components, MAX_SAMPLES};
 use suspension::road::{
     synthesize, welch_psd, white_velocity_road, IsoRoad, RoadClass, RoadError, RoadSeries,

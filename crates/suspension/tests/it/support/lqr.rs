@@ -2,8 +2,6 @@
 //! digits and an independent route to the performance index (RK4 quadrature of the cost
 //! along the closed-loop free response).
 
-#![allow(dead_code)]
-
 use suspension::DMatrix;
 
 /// Assert that `value` rounds to `printed` at `decimals` decimal places: |value − printed|

@@ -2,6 +2,7 @@
 //! integrators, checked against closed-form solutions (damped oscillator, polynomials,
 //! the scalar test equation), against each other, and on every error path.
 
+use crate::support::{max_abs_difference, scaled_error, PiecewiseInput};
 use suspension::ode::{
     integrate_adaptive, integrate_adaptive_at, integrate_fixed_step, integrate_fixed_step_at,
     rk4_step, AdaptiveOptions, DormandPrince, FixedStepRk4, IntegrationStatistics, OdeError,
@@ -60,21 +61,6 @@ fn oscillator() -> DampedOscillator {
     DampedOscillator::new(2.0 * std::f64::consts::PI, 0.1)
 }
 const X0: [f64; 2] = [1.0, 0.0];
-
-fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max)
-}
-
-/// The mixed error of the tolerance norm: max_i |x_i − exact_i| / (atol + rtol |exact_i|).
-fn scaled_error(x: &[f64], exact: &[f64], rtol: f64, atol: f64) -> f64 {
-    x.iter()
-        .zip(exact)
-        .map(|(x, e)| (x - e).abs() / (atol + rtol * e.abs()))
-        .fold(0.0, f64::max)
-}
 
 #[test]
 fn rk4_error_shrinks_sixteen_fold_per_halving() {
@@ -358,24 +344,6 @@ fn statistics_count_every_evaluation() {
     };
     let ratio = steps(1e-10) / steps(1e-5);
     assert!((5.0..=20.0).contains(&ratio), "step ratio {ratio}");
-}
-
-/// x' = a_k (constant on segment k = [k τ, (k+1) τ)), y' = x: a piecewise-constant input
-/// the caller switches at each breakpoint. y is piecewise quadratic.
-struct PiecewiseInput {
-    slopes: Vec<f64>,
-    segment: usize,
-    latest_time: f64,
-}
-impl OdeSystem for PiecewiseInput {
-    fn dimension(&self) -> usize {
-        2
-    }
-    fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
-        self.latest_time = self.latest_time.max(t);
-        dxdt[0] = self.slopes[self.segment];
-        dxdt[1] = x[0];
-    }
 }
 
 /// Integrate the piecewise system segment by segment with any stepper, stopping and

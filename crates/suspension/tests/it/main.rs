@@ -1,0 +1,46 @@
+//! The integration tests of the `suspension` library, as one test binary: linking nalgebra
+//! and faer once instead of once per file keeps the build short. Each module is one area
+//! (analysis, baseline, comfort, hydraulic, identify, linalg, lqr, ode, random, riccati,
+//! road); `support` holds the fixtures and independent checks they share. Data files stay
+//! in `tests/data`. Run one area with a filter, e.g. `cargo test --release -p suspension
+//! --test it riccati_carex`.
+
+mod support;
+
+mod analysis_compare;
+mod analysis_frequency;
+mod analysis_hydraulic_runs;
+mod analysis_hydraulic_startup;
+mod analysis_identification;
+mod analysis_parallel;
+mod analysis_periodic;
+mod analysis_stochastic;
+mod analysis_time;
+mod analysis_valve_sizing;
+mod baseline_semi_active;
+mod comfort;
+mod hydraulic_force_loop;
+mod hydraulic_linearise;
+mod hydraulic_model;
+mod hydraulic_stability;
+mod identify_least_squares;
+mod linalg_balance;
+mod linalg_dense;
+mod linalg_expm;
+mod linalg_lyapunov;
+mod lqr_design;
+mod lqr_five_signal;
+mod lqr_frequency_shaped;
+mod lqr_performance;
+mod lqr_poles;
+mod lqr_standard;
+mod lqr_sub_optimal;
+mod lqr_thesis;
+mod ode;
+mod ode_stiff;
+mod random;
+mod riccati_carex;
+mod riccati_closed_form;
+mod road_iso8608;
+mod road_psd;
+mod road_synthesis;
