@@ -2,9 +2,9 @@
 //! simulated rows, the road description, the table and CSV headers, and the input errors.
 //! Simulations are kept short (--duration 20) so that the tests stay fast.
 
-mod common;
-
-use common::{arg, assert_close, assert_input_error, csv, json, number, ok, run, temp_path};
+use crate::support::{
+    arg, assert_close, assert_input_error, csv, json, number, ok, run, temp_path,
+};
 use serde_json::Value;
 
 const REQUIRED: [&str; 9] = [

@@ -1,13 +1,14 @@
 //! Configuration: the embedded preset, files, `--set`, the key registry's outputs, and
 //! every input error path of the configuration.
 
-mod common;
-
-use common::{arg, assert_input_error, ok, run, temp_file};
+use crate::support::{arg, assert_input_error, ok, run, temp_file};
 use suspension::hydraulic::{SupplyPressure, VelocityEstimation};
 use suspension::params::Study;
 
-const PRESET: &str = include_str!("../presets/thesis-rig.toml");
+const PRESET: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/presets/thesis-rig.toml"
+));
 
 fn value(table: &toml::Table, section: &str, key: &str) -> f64 {
     match table.get(section).and_then(|s| s.get(key)) {
@@ -307,7 +308,7 @@ fn list_shows_every_key_with_its_unit() {
 #[test]
 fn readme_key_table_is_the_registry() {
     let table = ok(&["config", "--markdown"]);
-    let readme = include_str!("../README.md");
+    let readme = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"));
     assert!(
         readme.contains(&table),
         "README.md's key table differs from `suspension config --markdown`:\n{table}"

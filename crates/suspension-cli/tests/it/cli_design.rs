@@ -1,11 +1,9 @@
 //! `suspension design`: the table, the JSON object and its keys, overrides reaching the
 //! design, and the design's own input errors. Values are checked against spec 01.
 
-mod common;
-
 use std::process::{Command, Stdio};
 
-use common::{arg, assert_close, assert_input_error, json, number, ok, run, temp_file};
+use crate::support::{arg, assert_close, assert_input_error, json, number, ok, run, temp_file};
 use serde_json::Value;
 
 fn design_json(extra: &[&str]) -> Value {

@@ -3,9 +3,7 @@
 //! files of the repository, bad files and arguments (exit 2, file:line: column), and a
 //! fit that does not converge (exit 3, result printed, converged false).
 
-mod common;
-
-use common::{arg, assert_input_error, json, number, ok, run, temp_file};
+use crate::support::{arg, assert_input_error, json, number, ok, run, temp_file};
 use serde_json::Value;
 
 const EXAMPLE_FREQ: &str = "../../data/examples/rig_frequency_response_synthetic.csv";

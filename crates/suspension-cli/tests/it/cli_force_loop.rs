@@ -1,9 +1,7 @@
 //! `suspension force-loop`: the linearised force loop of the rig against the numbers of
 //! spec 03 section 3.6 and thesis section 5.4, the gain factor, the report, and errors.
 
-mod common;
-
-use common::{assert_close, assert_input_error, json, number, ok, run};
+use crate::support::{assert_close, assert_input_error, json, number, ok, run};
 
 #[test]
 fn the_rig_locks_up() {

@@ -1,24 +1,11 @@
 //! `suspension freq`: the JSON shape, the invariant points of every linear controller, a
 //! closed-form check of the passive response, the CSV, the plot, and the input errors.
 
-mod common;
-
-use common::{
+use crate::support::{
     arg, assert_close, assert_input_error, assert_well_formed_svg, csv, json, number, ok, run,
-    temp_path,
+    temp_path, OUTPUT_KEYS,
 };
 use serde_json::Value;
-
-const OUTPUT_KEYS: [&str; 8] = [
-    "body",
-    "axle",
-    "body_acceleration",
-    "travel",
-    "tyre",
-    "tyre_load_ratio",
-    "force",
-    "relative_velocity",
-];
 
 /// Thesis rig (spec 01): M1, M2, λ, ks; and the preset's passive damper cs.
 const M1: f64 = 11.9;

@@ -3,12 +3,10 @@
 //! headless browser (Debian's chromium, installed by `.ci/run`) without console messages
 //! and with a screenshot that is not blank; a bad configuration leaves no page.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{arg, assert_input_error, ok, run};
+use crate::support::{arg, assert_input_error, ok, run};
 
 fn out_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!(

@@ -1,9 +1,7 @@
 //! `suspension riccati`: exact and recomputed results through the JSON round trip, the
 //! Kleinman iterates, timing fields, and every input error path.
 
-mod common;
-
-use common::{arg, assert_input_error, json, number, run, run_with_stdin, temp_file};
+use crate::support::{arg, assert_input_error, json, number, run, run_with_stdin, temp_file};
 use serde_json::{json as j, Value};
 
 type Matrix = Vec<Vec<f64>>;

@@ -1,9 +1,7 @@
 //! `suspension road`: the CSV (row count, columns, reproducibility), every method, the
 //! white-velocity statistics, the summary, the plot, and the input errors.
 
-mod common;
-
-use common::{arg, assert_input_error, assert_well_formed_svg, csv, ok, run, temp_path};
+use crate::support::{arg, assert_input_error, assert_well_formed_svg, csv, ok, run, temp_path};
 
 fn column(text: &str, name: &str) -> Vec<f64> {
     let (header, rows) = csv(text);

@@ -2,9 +2,7 @@
 //! against each other, the inputs, the integrator choice and the stability-limit check,
 //! the plot, and the input errors. Every run is short (well under a second of work).
 
-mod common;
-
-use common::{
+use crate::support::{
     arg, assert_close, assert_input_error, assert_well_formed_svg, csv, json, number, ok, run,
     temp_path,
 };

@@ -2,9 +2,7 @@
 //! section 5.4) through the binary: the JSON keys and the rig's figures, the report with
 //! its governing criterion and the simulated check's statement, the help, and errors.
 
-mod common;
-
-use common::{assert_close, assert_input_error, json, number, ok, run};
+use crate::support::{assert_close, assert_input_error, json, number, ok, run};
 
 /// c_eq/c_crit of the rig (force-loop: 2451.4/2248.4 = 1.0903), the closed form of the
 /// gain factor's numerator (Kce = 0: m = ratio/F).

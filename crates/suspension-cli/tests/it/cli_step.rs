@@ -1,24 +1,11 @@
 //! `suspension step`: step characteristics, linearity, the time series and its identities,
 //! the semi-active simulation, the plot, and the input errors.
 
-mod common;
-
-use common::{
+use crate::support::{
     arg, assert_close, assert_input_error, assert_well_formed_svg, csv, json, number, ok, run,
-    temp_path,
+    temp_path, OUTPUT_KEYS,
 };
 use serde_json::Value;
-
-const OUTPUT_KEYS: [&str; 8] = [
-    "body",
-    "axle",
-    "body_acceleration",
-    "travel",
-    "tyre",
-    "tyre_load_ratio",
-    "force",
-    "relative_velocity",
-];
 
 fn step_json(extra: &[&str]) -> Value {
     let mut args = vec!["step", "--json"];

@@ -2,9 +2,7 @@
 //! single runs, choice keys, the table, the plots and the input errors. Every run is
 //! short (a few frequencies, fractions of a second).
 
-mod common;
-
-use common::{
+use crate::support::{
     arg, assert_close, assert_input_error, assert_well_formed_svg, json, number, ok, run, temp_path,
 };
 use serde_json::Value;

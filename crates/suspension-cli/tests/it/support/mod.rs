@@ -1,11 +1,21 @@
 //! Helpers shared by the command-line tests: run the binary, check error reports, make
-//! temporary files.
-
-#![allow(dead_code)]
+//! temporary files, and the output keys `freq` and `step` share.
 
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
+
+/// Every output key of `freq` and `step`, in the order `step --json` lists them.
+pub const OUTPUT_KEYS: [&str; 8] = [
+    "body",
+    "axle",
+    "body_acceleration",
+    "travel",
+    "tyre",
+    "tyre_load_ratio",
+    "force",
+    "relative_velocity",
+];
 
 /// What a run of the binary produced.
 pub struct Run {

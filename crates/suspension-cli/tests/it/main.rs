@@ -1,0 +1,20 @@
+//! The integration tests of the `suspension` binary, as one test binary: each `cli_*`
+//! module runs the real executable (`CARGO_BIN_EXE_suspension`) for one command or
+//! concern; `support` runs it, checks error reports and makes temporary files. Run one
+//! module with a filter, e.g. `cargo test --release -p suspension-cli --test it cli_freq`.
+
+mod support;
+
+mod cli_compare;
+mod cli_config;
+mod cli_design;
+mod cli_fit;
+mod cli_force_loop;
+mod cli_freq;
+mod cli_report;
+mod cli_riccati;
+mod cli_road;
+mod cli_simulate;
+mod cli_size_valve;
+mod cli_step;
+mod cli_sweep;
