@@ -1,9 +1,7 @@
 //! Rendering tests, all in memory: the SVG is parsed by the strict reader in `support`
 //! and checked for structure, text, geometry and errors.
 
-mod support;
-
-use support::{parse_ok, path_points, plot_rects, texts_with_class, Element};
+use crate::support::{parse_ok, path_points, plot_rects, texts_with_class, Element};
 use suspension_plot::{
     render_figure_svg, render_svg, Axis, Band, Chart, Color, Figure, LegendPosition, LineStyle,
     Marker, Panel, PlotError, Reference, Series,
@@ -138,9 +136,9 @@ fn the_checker_rejects_malformed_documents() {
         "<svg>",
         "<svg>&nbsp;</svg>",
     ] {
-        assert!(support::parse(bad).is_err(), "accepted {bad:?}");
+        assert!(crate::support::parse(bad).is_err(), "accepted {bad:?}");
     }
-    assert!(support::parse("<svg a='x'><g>t &amp; &#x3c;</g><!-- c --></svg>").is_ok());
+    assert!(crate::support::parse("<svg a='x'><g>t &amp; &#x3c;</g><!-- c --></svg>").is_ok());
 }
 
 #[test]

@@ -3,8 +3,6 @@
 //! or attribute values, one root element) and builds a tree to query. It knows only
 //! what the renderer emits: an XML declaration, elements, attributes, text, comments.
 
-#![allow(dead_code)]
-
 #[derive(Debug, Clone)]
 pub enum Child {
     Text(String),
