@@ -1,5 +1,7 @@
 //! Command-line arguments and their help texts.
 
+use suspension::hydraulic::HydraulicModel;
+
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -96,8 +98,8 @@ pub struct Cli {
 pub enum Command {
     /// The whole analysis of the configured suspension in one self-contained HTML page:
     /// the thesis reproduced and corrected (start here).
-    #[command(long_about = crate::report::REPORT_LONG_ABOUT, after_help = crate::report::REPORT_EXAMPLES)]
-    Report(crate::report::ReportArgs),
+    #[command(long_about = REPORT_LONG_ABOUT, after_help = REPORT_EXAMPLES)]
+    Report(ReportArgs),
 
     /// Compute the LQR designs of the quarter car (standard, sub-optimal, five-signal,
     /// frequency-shaped) beside the thesis's printed values.
@@ -149,13 +151,13 @@ pub enum Command {
     /// Estimate configuration parameters (servo-valve gains, spool limit, leakage,
     /// masses, …) from a measured frequency response or step test, with standard errors,
     /// correlations and identifiability warnings.
-    #[command(long_about = crate::fit_cmd::FIT_LONG_ABOUT, after_help = crate::fit_cmd::FIT_EXAMPLES)]
-    Fit(crate::fit_cmd::FitArgs),
+    #[command(long_about = FIT_LONG_ABOUT, after_help = FIT_EXAMPLES)]
+    Fit(FitArgs),
 
     /// Synthetic measured data (frequency response or step test) from the hydraulic
     /// model with known parameters and seeded noise, in the format `fit` reads.
-    #[command(long_about = crate::synthesize_cmd::SYNTHESIZE_LONG_ABOUT, after_help = crate::synthesize_cmd::SYNTHESIZE_EXAMPLES)]
-    Synthesize(crate::synthesize_cmd::SynthesizeArgs),
+    #[command(long_about = SYNTHESIZE_LONG_ABOUT, after_help = SYNTHESIZE_EXAMPLES)]
+    Synthesize(SynthesizeArgs),
 
     /// Print the effective configuration as TOML, or list the keys with their units.
     #[command(long_about = CONFIG_LONG_ABOUT, after_help = CONFIG_EXAMPLES)]
@@ -1246,4 +1248,294 @@ pub struct SizeValveArgs {
     /// Write one JSON object instead of the report.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Long help of `fit`.
+pub const FIT_LONG_ABOUT: &str = "\
+Estimate configuration parameters from measured data of the rig, as the thesis did for
+Csp·Kf and the spool limit \"by trial and error\" (section 5.2): bounded nonlinear least
+squares (projected Levenberg–Marquardt) from several starting points, on the nonlinear
+hydraulic model driven by the chosen controller (its gains stay those of the nominal
+design while the parameters change).
+
+Data (--measured FILE, once for each file; CSV with a header row, # comments):
+  frequency response  freq_hz, body_db, axle_db: 20 log10 of the peak-to-peak ratio to the
+                      road's (thesis eq 5.1) at road amplitude road.amplitude; either dB
+                      column may be missing, and cells may be empty
+  step test           t, x1, x2 [, force]: s, m, m, N; the axle released at t = 0 from the
+                      measured x1(0) on a flat road (the thesis's step test)
+
+Residuals are weight × (model − measured). Default weights make 1 dB, 1 mm and 10 N count
+alike (--weight body_db=1, axle_db=1, x1=1000, x2=1000, force=0.1, per unit); the
+statistics assume one common noise variance of the weighted residuals, estimated from
+them, so only the ratios of the weights matter for the standard errors.
+
+Parameters (--params KEY1,KEY2,..): any numeric configuration keys (`suspension config
+--list`). Bounds (--bounds KEY=LO:HI) default to [value/10, value·10] for a positive value;
+a key whose value is ≤ 0 needs --bounds. A positive range spanning a factor 100 or more is
+searched in log coordinates.
+
+Output: the estimates with standard errors and confidence intervals from the Jacobian at
+the estimates (linearised; Bates & Watts 1988; for a parameter searched in log
+coordinates the interval is p·exp(±t·se/p), in ln p, so always positive), the combination
+a·b^β the data determine when two parameters are not separately identifiable (Csp·Kf
+while the spool stays inside its limit) with its own relative error, the correlation matrix, the residual of
+every data point, and warnings: a parameter the data do not depend on (for example the
+spool limit when the spool never reaches it), estimates that are not separately
+identifiable (without spool saturation only the product Csp·Kf matters, spec 02), an
+estimate on a bound, and a fit that did not converge. A fit that did not converge prints
+its result, says so on stderr, and exits with status 3; with --json, `converged` is false.";
+
+/// Examples of `fit`.
+pub const FIT_EXAMPLES: &str = "\
+Examples:
+  suspension fit --measured data/examples/rig_frequency_response_synthetic.csv \\
+      --params hydraulic.flow_coefficient,hydraulic.spool_limit
+  suspension fit --measured data/examples/rig_step_synthetic.csv \\
+      --params hydraulic.flow_coefficient --json
+  suspension fit --measured freq.csv --measured step.csv \\
+      --params hydraulic.flow_coefficient,vehicle.body_mass --bounds vehicle.body_mass=60:90";
+
+/// Arguments of `suspension fit`.
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    /// Configuration (the starting values of the parameters and every fixed value).
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// A measured data file (CSV): a frequency response (freq_hz, body_db, axle_db) or a
+    /// step test (t, x1, x2 [, force]). Repeat for both kinds.
+    #[arg(long, value_name = "FILE", required = true)]
+    pub measured: Vec<PathBuf>,
+
+    /// The configuration keys to estimate, comma separated.
+    #[arg(long, value_name = "KEY1,KEY2,..", required = true)]
+    pub params: String,
+
+    /// Bounds of a parameter, KEY=LO:HI (repeatable); default [value/10, value·10].
+    #[arg(long = "bounds", value_name = "KEY=LO:HI", allow_hyphen_values = true)]
+    pub bounds: Vec<String>,
+
+    /// Weight of a signal per unit, SIGNAL=W (repeatable; signals body_db, axle_db (1/dB),
+    /// x1, x2 (1/m), force (1/N); 0 leaves a signal out).
+    #[arg(long = "weight", value_name = "SIGNAL=W")]
+    pub weights: Vec<String>,
+
+    /// The controller the rig ran when measured.
+    #[arg(long, value_name = "NAME", default_value = "sub-optimal")]
+    pub controller: String,
+
+    /// Starting points: the configured values, then seeded quasi-random points in the box.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub starts: usize,
+
+    /// Iterations per start.
+    #[arg(long, value_name = "N", default_value_t = 100)]
+    pub max_iterations: usize,
+
+    /// Seed of the starting points.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+
+    /// Confidence level of the intervals, in (0, 1).
+    #[arg(
+        long,
+        value_name = "P",
+        default_value_t = 0.95,
+        allow_hyphen_values = true
+    )]
+    pub confidence: f64,
+
+    /// Threads of each frequency sweep [default: all cores].
+    #[arg(long, value_name = "N")]
+    pub threads: Option<u32>,
+
+    /// Write an SVG of the measured data against the fitted model.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+
+    /// Write one JSON object instead of the report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Long help of `synthesize`.
+pub const SYNTHESIZE_LONG_ABOUT: &str = "\
+Write synthetic measured data of the rig: the nonlinear hydraulic model with the effective
+configuration (the \"true\" parameters) driven by a controller, plus seeded Gaussian noise,
+in the CSV format that `fit --measured` reads. The comment lines at the top say that the
+data are synthetic, how they were made, and every configuration value that differs from the
+preset, so a fit can be checked against the truth.
+
+  --kind freq   freq_hz, body_db, axle_db: the sinusoidal steady state at road amplitude
+                road.amplitude (thesis eq 5.1) on --points frequencies, evenly spaced from
+                --min-hz to --max-hz (default 15 points, 1–15 Hz), noise σ = --noise-db
+  --kind step   t, x1, x2, force: the thesis's step test (the axle released from 10.6 mm,
+                --axle-offset) sampled every --sample-interval for --duration, noise
+                σ = --noise-m on x1, x2 (x1(0) exact) and --noise-n on the force";
+
+/// Examples of `synthesize`.
+pub const SYNTHESIZE_EXAMPLES: &str = "\
+Examples:
+  suspension synthesize --kind freq > freq.csv
+  suspension synthesize --kind freq --set hydraulic.spool_gain=3e-4 \\
+      --set hydraulic.flow_coefficient=1e-5 --noise-db 0.2 --seed 7 --csv saturating.csv
+  suspension synthesize --kind step --duration 1.5 --csv step.csv";
+
+/// Arguments of `suspension synthesize`.
+#[derive(Debug, Args)]
+pub struct SynthesizeArgs {
+    /// Configuration: the "true" parameters.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Frequency response or step test.
+    #[arg(long, value_enum)]
+    pub kind: DataKind,
+
+    /// The controller the rig runs.
+    #[arg(long, value_name = "NAME", default_value = "sub-optimal")]
+    pub controller: String,
+
+    /// Lowest frequency (Hz).
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
+    pub min_hz: f64,
+
+    /// Highest frequency (Hz).
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 15.0,
+        allow_hyphen_values = true
+    )]
+    pub max_hz: f64,
+
+    /// Number of frequencies, evenly spaced.
+    #[arg(long, value_name = "N", default_value_t = 15)]
+    pub points: usize,
+
+    /// σ of the noise on each dB value (dB).
+    #[arg(
+        long,
+        value_name = "DB",
+        default_value_t = 0.1,
+        allow_hyphen_values = true
+    )]
+    pub noise_db: f64,
+
+    /// Length of the step test (s).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1.5,
+        allow_hyphen_values = true
+    )]
+    pub duration: f64,
+
+    /// Sample interval of the step test (s).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 0.005,
+        allow_hyphen_values = true
+    )]
+    pub sample_interval: f64,
+
+    /// Release height of the axle in the step test (m).
+    #[arg(long, value_name = "M", default_value_t = HydraulicModel::THESIS_STEP_AXLE_OFFSET_M,
+          allow_hyphen_values = true)]
+    pub axle_offset: f64,
+
+    /// σ of the noise on each displacement sample (m).
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 5e-5,
+        allow_hyphen_values = true
+    )]
+    pub noise_m: f64,
+
+    /// σ of the noise on each force sample (N).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 2.0,
+        allow_hyphen_values = true
+    )]
+    pub noise_n: f64,
+
+    /// Seed of the noise.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+
+    /// Threads of the frequency sweep [default: all cores].
+    #[arg(long, value_name = "N")]
+    pub threads: Option<u32>,
+
+    /// Write the CSV to FILE (`-` or no flag: standard output).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+/// Long help of `report`.
+pub const REPORT_LONG_ABOUT: &str = "\
+Write the whole analysis of the configured suspension as one self-contained HTML page,
+DIR/index.html (--out, default report/): inline SVG figures and CSS, no script, nothing
+fetched, so it opens offline in any browser. With the default preset it reproduces the
+thesis and corrects it:
+
+  1. the model and its parameters, with units and where each value comes from;
+  2. the controller designs (LQR gains, sub-optimal and five-signal realisations,
+     frequency-shaped gains and coefficients) beside the thesis's printed values, with
+     the errata; closed-loop poles, frequencies and damping; performance indices;
+  3. the thesis's figures recomputed: 5.1, 5.2 (linear frequency responses with the
+     invariant points), 5.3/5.4 (the hydraulic loop at high servo gain against the
+     theory), 5.8/5.9 (the rig's set-up and doubled gain: lock-up), 5.10 (step with and
+     without leakage), 5.12/5.13 (steps for increasing Csp);
+  4. the force-loop diagnosis and the valve sizing: why the rig locked up and what valve
+     would fix it;
+  5. beyond the thesis: every controller on ISO 8608 roads with ISO 2631 comfort, with
+     passive and skyhook baselines;
+  6. how the page was produced: the toolkit version, the configuration as TOML, the
+     command.
+
+The path of the page is printed. Progress goes to standard error when it is a terminal.
+A configuration error or an impossible design stops with exit status 2 and leaves no page
+behind (an existing page is kept as it was).";
+
+/// Examples of `report`.
+pub const REPORT_EXAMPLES: &str = "\
+Examples:
+  suspension report                                   # report/index.html for the thesis rig
+  suspension report --out /tmp/heavier --set vehicle.body_mass=90
+  suspension report --config my-car.toml --out my-car";
+
+/// Arguments of `suspension report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Directory of the page (created if missing); the page is DIR/index.html.
+    #[arg(long, value_name = "DIR", default_value = "report")]
+    pub out: PathBuf,
+
+    /// Threads of the nonlinear sweeps [default: all cores].
+    #[arg(long, value_name = "N")]
+    pub threads: Option<u32>,
+}
+
+/// Which data to synthesise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DataKind {
+    /// A frequency response (freq_hz, body_db, axle_db).
+    Freq,
+    /// A step test (t, x1, x2, force).
+    Step,
 }

@@ -6,6 +6,8 @@
 //! The registry of keys, the presets, the TOML layering and the validation are the
 //! library's (`suspension::config`); this module reads the file and words the hints.
 
+use crate::cli::ConfigArgs;
+
 use std::ops::Deref;
 use std::path::Path;
 
@@ -318,4 +320,9 @@ pub fn markdown_table() -> String {
         ));
     }
     out
+}
+
+/// Load and validate the configuration the arguments describe.
+pub fn load(args: &ConfigArgs) -> Result<Config, CliError> {
+    Config::load(Some(&args.preset), args.config.as_deref(), &args.set)
 }

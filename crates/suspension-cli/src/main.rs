@@ -4,27 +4,20 @@
 //! their own modules, formatting in [`output`]. Exit codes: 0 success, 2 bad input, 1
 //! internal failure.
 
-mod analysis_io;
 mod cli;
-mod compare_cmd;
+mod commands;
 mod config;
-mod config_cmd;
-mod design_cmd;
+mod controllers;
 mod error;
-mod fit_cmd;
-mod force_loop_cmd;
-mod freq_cmd;
+mod files;
+mod flags;
 mod measured;
 mod output;
 mod plots;
-mod report;
-mod riccati_cmd;
-mod road_cmd;
-mod simulate_cmd;
-mod size_valve_cmd;
-mod step_cmd;
-mod sweep_cmd;
-mod synthesize_cmd;
+mod responses;
+mod runs;
+mod stderr;
+mod tables;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -36,20 +29,20 @@ use crate::error::CliError;
 
 fn run(cli: &Cli) -> Result<String, CliError> {
     match &cli.command {
-        Command::Design(args) => design_cmd::run(args),
-        Command::Freq(args) => freq_cmd::run(args),
-        Command::Step(args) => step_cmd::run(args),
-        Command::Compare(args) => compare_cmd::run(args),
-        Command::Road(args) => road_cmd::run(args),
-        Command::Simulate(args) => simulate_cmd::run(args),
-        Command::Sweep(args) => sweep_cmd::run(args),
-        Command::ForceLoop(args) => force_loop_cmd::run(args),
-        Command::SizeValve(args) => size_valve_cmd::run(args),
-        Command::Fit(args) => fit_cmd::run(args),
-        Command::Report(args) => report::run(args),
-        Command::Synthesize(args) => synthesize_cmd::run(args),
-        Command::Riccati(args) => riccati_cmd::run(args),
-        Command::Config(args) => config_cmd::run(args),
+        Command::Design(args) => commands::design::run(args),
+        Command::Freq(args) => commands::freq::run(args),
+        Command::Step(args) => commands::step::run(args),
+        Command::Compare(args) => commands::compare::run(args),
+        Command::Road(args) => commands::road::run(args),
+        Command::Simulate(args) => commands::simulate::run(args),
+        Command::Sweep(args) => commands::sweep::run(args),
+        Command::ForceLoop(args) => commands::force_loop::run(args),
+        Command::SizeValve(args) => commands::size_valve::run(args),
+        Command::Fit(args) => commands::fit::run(args),
+        Command::Report(args) => commands::report::run(args),
+        Command::Synthesize(args) => commands::synthesize::run(args),
+        Command::Riccati(args) => commands::riccati::run(args),
+        Command::Config(args) => commands::config::run(args),
     }
 }
 

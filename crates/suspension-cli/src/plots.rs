@@ -15,12 +15,12 @@ use suspension_plot::{
 };
 
 use crate::error::CliError;
-use crate::freq_cmd::{ControllerResponse, HydraulicResponse};
 use crate::output::{fmt_shortest, fmt_sig};
-use crate::simulate_cmd::SimRun;
+use crate::responses::{ControllerResponse, HydraulicResponse};
+use crate::runs::SimRun;
 
 /// The frequency range the thesis plots (Hz).
-pub const THESIS_RANGE_HZ: (f64, f64) = (1.0, 15.0);
+pub const THESIS_RANGE_HZ: (f64, f64) = suspension::lqr::thesis::FREQUENCY_BAND_HZ;
 
 fn plot_error(e: &PlotError) -> CliError {
     CliError::internal(format!("cannot draw the plot: {e}"))

@@ -11,6 +11,7 @@ mod cli_design;
 mod cli_fit;
 mod cli_force_loop;
 mod cli_freq;
+mod cli_golden;
 mod cli_measured;
 mod cli_report;
 mod cli_riccati;

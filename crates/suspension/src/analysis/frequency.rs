@@ -115,6 +115,31 @@ impl FrequencyResponse {
     }
 }
 
+/// The response of `output` per unit road velocity, |Y/X0'| = |Y/X0|/ω with ω = 2πf, at
+/// every frequency of `response` (for the body acceleration: (m/s²) per (m/s)). The
+/// white-velocity road of ISO 8608 has a flat velocity spectrum, so this is the shape of
+/// the output's spectrum on such a road. `weighting` multiplies each value by the
+/// weighting's magnitude |W(f)| (ISO 2631-1 Wk: what a_w integrates). `Ok(None)` when
+/// the response does not hold `output`.
+pub fn per_road_velocity(
+    response: &FrequencyResponse,
+    output: Output,
+    weighting: Option<crate::comfort::Weighting>,
+) -> Result<Option<Vec<f64>>, AnalysisError> {
+    let Some(values) = response.of(output) else {
+        return Ok(None);
+    };
+    let mut out = Vec::with_capacity(values.len());
+    for (&f, &h) in response.frequency_hz.iter().zip(values) {
+        let per_velocity = h.norm() / (2.0 * std::f64::consts::PI * f);
+        out.push(match weighting {
+            Some(w) => per_velocity * crate::comfort::magnitude(w, f)?,
+            None => per_velocity,
+        });
+    }
+    Ok(Some(out))
+}
+
 /// 20 log10 |h| (dB).
 pub fn magnitude_db(h: Complex<f64>) -> f64 {
     20.0 * h.norm().log10()

@@ -44,6 +44,55 @@ use crate::hydraulic::DesiredForce;
 use crate::identify::{ResidualError, Residuals};
 use crate::params::{ParameterError, Study};
 
+/// The search range of a parameter fitted by its configuration key when no bounds are
+/// given: a decade either side of its configured value, [v/10, 10 v]. The box must
+/// contain the truth for a bounded fit to find it, and a factor of 10 covers the
+/// uncertainty of a catalogue or hand-book value while keeping a Halton multi-start
+/// dense enough to land in the basin (two decades, so [`crate::identify::ParameterScale::auto`] searches
+/// it in logarithmic coordinates).
+pub const DEFAULT_RANGE_FACTOR: f64 = 10.0;
+
+/// Forward-difference step of the rig fits, in the optimiser's internal [0, 1]
+/// coordinates (of the log range for a logarithmic parameter): the periodic detection and
+/// the integrator leave ~1e−6 dB of noise in the residuals, far below the change such a
+/// step makes, where the optimiser's generic 1e−6 would drown in it.
+pub const RIG_DIFFERENCE_STEP: f64 = 1e-3;
+
+/// The parameter to estimate for a numeric configuration key (`key.key` as its name),
+/// starting from its value `value` (in the key's unit) in the study.
+///
+/// `bounds` (lower, upper) in the key's unit replace the default range
+/// [`DEFAULT_RANGE_FACTOR`]; without them a value ≤ 0 (or not finite) has no default range
+/// and `None` is returned. A start outside the range is moved 1 % of the range inside the
+/// nearest bound. The scale is [`crate::identify::ParameterScale::auto`] of the range.
+pub fn key_parameter(
+    key: &'static crate::config::Key,
+    value: f64,
+    bounds: Option<(f64, f64)>,
+) -> Option<crate::identify::Parameter> {
+    let (lower, upper) = match bounds {
+        Some(b) => b,
+        None if value.is_finite() && value > 0.0 => {
+            (value / DEFAULT_RANGE_FACTOR, value * DEFAULT_RANGE_FACTOR)
+        }
+        None => return None,
+    };
+    let initial = if lower <= value && value <= upper {
+        value
+    } else if value < lower {
+        lower + 0.01 * (upper - lower)
+    } else {
+        upper - 0.01 * (upper - lower)
+    };
+    Some(crate::identify::Parameter {
+        name: key.key.to_string(),
+        initial,
+        lower,
+        upper,
+        scale: crate::identify::ParameterScale::auto(lower, upper),
+    })
+}
+
 /// What one residual compares: the data set, its row, the signal and the measured value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ResidualLabel {

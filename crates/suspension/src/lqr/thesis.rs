@@ -6,6 +6,14 @@
 
 use nalgebra::DMatrix;
 
+/// The thesis's increase of the servo gain (section 5.4): Csp·Kf from 3e−9 to 150e−9
+/// m³/s per V per √Pa, a factor of 50 (dimensionless).
+pub const SERVO_GAIN_INCREASE_FACTOR: f64 = 50.0;
+
+/// The band of the thesis's frequency responses and of its road test, 1–15 Hz (Figures
+/// 4.1 b, 5.8): (lowest, highest) frequency in Hz.
+pub const FREQUENCY_BAND_HZ: (f64, f64) = (1.0, 15.0);
+
 /// Standard LQR gain K of thesis eq 4.3 (thesis sign, u = +K x̂):
 /// [N/m, N/m, N·s/m, N·s/m].
 pub const STANDARD_GAIN: [f64; 4] = [20_825.0, -10_000.0, 502.1, -1_396.0];

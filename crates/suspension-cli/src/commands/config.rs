@@ -1,13 +1,10 @@
 //! `suspension config`: the effective configuration as TOML, or the list of keys.
 
-use crate::cli::{ConfigArgs, ConfigCmdArgs};
-use crate::config::{markdown_table, Config};
-use crate::error::CliError;
+use crate::config::load;
 
-/// Load and validate the configuration the arguments describe.
-pub fn load(args: &ConfigArgs) -> Result<Config, CliError> {
-    Config::load(Some(&args.preset), args.config.as_deref(), &args.set)
-}
+use crate::cli::ConfigCmdArgs;
+use crate::config::markdown_table;
+use crate::error::CliError;
 
 /// Run `suspension config` and return the text to print.
 pub fn run(args: &ConfigCmdArgs) -> Result<String, CliError> {

@@ -3,6 +3,8 @@
 //!
 //! Everything shown is computed by `suspension::lqr::design`; this module only formats.
 
+use crate::error::design_error;
+
 use serde_json::{json, Value};
 use suspension::lqr::{
     design, ActuatorForceLaw, ClosedLoopPole, DesignError, DesignReport, FiveSignalLaw,
@@ -12,8 +14,8 @@ use suspension::params::Study;
 use suspension::riccati::CareSolution;
 
 use crate::cli::DesignArgs;
+use crate::config::load;
 use crate::config::Config;
-use crate::config_cmd::load;
 use crate::error::CliError;
 use crate::output::{fmt_shortest, fmt_sig, json_text, matrix_json, num, vector_json};
 
@@ -26,20 +28,6 @@ pub fn run(args: &DesignArgs) -> Result<String, CliError> {
     } else {
         report_text(&config, &report)
     })
-}
-
-/// The CLI error for a design error: bad parameters and weights are input errors (exit 2),
-/// a numerical breakdown the input does not explain is internal (exit 1).
-pub(crate) fn design_error(config: &Config, e: &DesignError) -> CliError {
-    match e {
-        DesignError::Parameter(p) => config.parameter_error(p),
-        DesignError::NotStabilising { .. } | DesignError::EigenvaluesFailed { .. } => {
-            CliError::internal(format!("design failed: {e}"))
-        }
-        _ => CliError::input(format!("design failed: {e}")).with_hint(
-            "check the [weights] and [frequency_shaped] values; `suspension config` prints the effective configuration",
-        ),
-    }
 }
 
 // ----------------------------------------------------------------------------------- JSON

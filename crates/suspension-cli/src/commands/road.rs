@@ -10,9 +10,11 @@ use suspension::road::{
     SynthesisSettings,
 };
 
-use crate::analysis_io::{is_stdout, require_positive, road_error, write_file};
 use crate::cli::{RoadArgs, RoadMethod};
+use crate::error::road_error;
 use crate::error::CliError;
+use crate::files::{is_stdout, write_file};
+use crate::flags::require_positive;
 use crate::output::{fmt_shortest, fmt_sig};
 use crate::plots::{self, RoadPsdPlot};
 

@@ -11,20 +11,21 @@ use suspension::analysis::frequency::{FrequencyGrid, FrequencyResponse};
 use suspension::analysis::hydraulic_runs::HydraulicPoint;
 use suspension::analysis::{Controller, Output};
 
-use crate::analysis_io::{
-    design_report, parse_controller, run_settings, table, threads, warn, warn_if_unstable_at_rest,
-    write_file,
-};
 use crate::cli::SweepArgs;
+use crate::config::load;
 use crate::config::{find_key, parse_key_value, unknown_key_error, Config, Key, KeyKind};
-use crate::config_cmd::load;
+use crate::controllers::{design_report, parse_controller};
 use crate::error::CliError;
-use crate::freq_cmd::{
-    db_cell, grid_line, grid_of, hydraulic_point_json, hydraulic_points, ideal_db, ideal_response,
-};
+use crate::files::write_file;
+use crate::flags::{run_settings, threads};
 use crate::output::{fmt_shortest, fmt_sig, json_text, num};
 use crate::plots::{self, SweepCurve};
-use crate::simulate_cmd::{hydraulic_run, plan_json, summary_json, RunSpec, SimRun};
+use crate::responses::{
+    db_cell, grid_line, grid_of, hydraulic_point_json, hydraulic_points, ideal_db, ideal_response,
+};
+use crate::runs::{hydraulic_run, plan_json, summary_json, RunSpec, SimRun};
+use crate::stderr::{warn, warn_if_unstable_at_rest};
+use crate::tables::table;
 
 /// One value of the swept key, with the configuration it gives.
 struct SweepValue {

@@ -12,7 +12,7 @@ use suspension::analysis::compare::{
     compare, ComparisonRow, ComparisonSettings, MetricsSource, SimulationSettings,
 };
 use suspension::analysis::frequency::{
-    frequency_response, magnitude_db, FrequencyGrid, FrequencyResponse, Spacing,
+    frequency_response, magnitude_db, per_road_velocity, FrequencyGrid, FrequencyResponse, Spacing,
 };
 use suspension::analysis::hydraulic_runs::rest_stability;
 use suspension::analysis::parallel::parallel_map;
@@ -21,7 +21,7 @@ use suspension::analysis::valve_sizing::{
     ValveSizingRequest, CATALOGUE_RATED_FLOW_LPM, LPM_PER_M3_PER_S, TRACKING_TOLERANCE_DB,
 };
 use suspension::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
-use suspension::comfort::{magnitude, ComfortReaction, Weighting};
+use suspension::comfort::{ComfortReaction, Weighting};
 use suspension::hydraulic::{
     force_loop_diagnosis, DesiredForce, ForceLoopDiagnosis, HydraulicError,
 };
@@ -32,13 +32,13 @@ use suspension_plot::{
 };
 
 use super::{aligned_table, escape, figure_html, paragraph, table_html, Context, Section};
-use crate::analysis_io::{
-    analysis_error, hydraulic_error, road_error, undamped_at_rest, unstable_at_rest,
-};
 use crate::config::Config;
 use crate::error::CliError;
-use crate::force_loop_cmd::{mode_rows, MODE_COLUMNS, MODE_UNITS, THESIS_GAIN_FACTOR};
+use crate::error::{analysis_error, hydraulic_error, road_error};
 use crate::output::{fmt_shortest, fmt_sig};
+use crate::stderr::{undamped_at_rest, unstable_at_rest};
+use crate::tables::{mode_rows, MODE_COLUMNS, MODE_UNITS};
+use suspension::lqr::thesis::SERVO_GAIN_INCREASE_FACTOR as THESIS_GAIN_FACTOR;
 
 // ------------------------------------------------------------------------ shared helpers
 
@@ -93,8 +93,8 @@ fn percent_change(value: f64, reference: f64) -> String {
 /// The law the rig ran (thesis chapter 5), whose acceleration feedback gives γ.
 const RIG_CONTROLLER: Controller = Controller::SubOptimal;
 /// The simulated check: 1–15 Hz (the thesis's range) at 0.25 Hz.
-const CHECK_FROM_HZ: f64 = 1.0;
-const CHECK_TO_HZ: f64 = 15.0;
+const CHECK_FROM_HZ: f64 = suspension::lqr::thesis::FREQUENCY_BAND_HZ.0;
+const CHECK_TO_HZ: f64 = suspension::lqr::thesis::FREQUENCY_BAND_HZ.1;
 const CHECK_POINTS: usize = 57;
 
 /// The simulated check of both valves.
@@ -416,7 +416,7 @@ fn sizing_text(config: &Config, d: &ForceLoopDiagnosis, s: &ValveSizing) -> Stri
         fmt_shortest(1e3 * s.spool_limit_m),
         fmt_shortest(f.road_amplitude_m),
     ));
-    let rows = crate::size_valve_cmd::criteria_rows(s);
+    let rows = crate::tables::criteria_rows(s);
     out.push_str(&aligned_table(
         &[
             "criterion",
@@ -1046,11 +1046,6 @@ fn acceleration_figure(ctx: &Context<'_>) -> Result<String, CliError> {
     let grid = FrequencyGrid::new(0.3, 30.0, 241, Spacing::Logarithmic)
         .map_err(|e| analysis_error(config, &e))?;
     let freqs = grid.frequencies_hz();
-    let wk: Vec<f64> = freqs
-        .iter()
-        .map(|&f| magnitude(Weighting::Wk, f))
-        .collect::<Result<_, _>>()
-        .map_err(|e| analysis_error(config, &AnalysisError::from(e)))?;
     let mut unweighted = Panel::new(
         "body acceleration per road velocity",
         Axis::linear("|X2''/X0'| (dB re 1 (m/s²)/(m/s))"),
@@ -1063,37 +1058,33 @@ fn acceleration_figure(ctx: &Context<'_>) -> Result<String, CliError> {
         let response = linear_closed_loop(controller, study, ctx.design)
             .and_then(|l| frequency_response(&l, &freqs, &[Output::BodyAcceleration]))
             .map_err(|e| analysis_error(config, &e))?;
-        let Some(values) = response.of(Output::BodyAcceleration) else {
+        let shape = |weighting| {
+            per_road_velocity(&response, Output::BodyAcceleration, weighting)
+                .map_err(|e| analysis_error(config, &e))
+        };
+        let (Some(plain), Some(weighted_values)) = (shape(None)?, shape(Some(Weighting::Wk))?)
+        else {
             continue;
         };
-        let per_velocity: Vec<(f64, f64)> = response
-            .frequency_hz
-            .iter()
-            .zip(values)
-            .map(|(&f, &h)| (f, h.norm() / (2.0 * std::f64::consts::PI * f)))
-            .collect();
         let style = STYLE_CYCLE[i % STYLE_CYCLE.len()];
         let color = PALETTE[i % PALETTE.len()];
         let db = |v: f64| 20.0 * v.log10();
+        let curve = |values: &[f64]| -> Vec<(f64, f64)> {
+            freqs
+                .iter()
+                .zip(values)
+                .map(|(&f, &v)| (f, db(v)))
+                .collect()
+        };
         unweighted.series.push(
-            Series::new(
-                controller.name(),
-                per_velocity.iter().map(|&(f, v)| (f, db(v))).collect(),
-            )
-            .with_style(style)
-            .with_color(color),
+            Series::new(controller.name(), curve(&plain))
+                .with_style(style)
+                .with_color(color),
         );
         weighted.series.push(
-            Series::new(
-                controller.name(),
-                per_velocity
-                    .iter()
-                    .zip(&wk)
-                    .map(|(&(f, v), &w)| (f, db(v * w)))
-                    .collect(),
-            )
-            .with_style(style)
-            .with_color(color),
+            Series::new(controller.name(), curve(&weighted_values))
+                .with_style(style)
+                .with_color(color),
         );
     }
     let mut figure = Figure::new(

@@ -6,27 +6,31 @@
 //!
 //! Every number comes from `suspension::analysis::valve_sizing`; this module formats.
 
+use crate::tables::criteria_rows;
+
 use serde_json::{json, Map, Value};
 use suspension::analysis::frequency::{FrequencyGrid, Spacing};
 use suspension::analysis::valve_sizing::{
-    check_valve, size_valve, SizingCriterion as C, ValveCheck, ValveCheckRequest, ValveSizing,
-    ValveSizingRequest, CATALOGUE_RATED_FLOW_LPM, LPM_PER_M3_PER_S, RATED_TOTAL_VALVE_DROP_PA,
-    TRACKING_TOLERANCE_DB,
+    check_valve, size_valve, ValveCheck, ValveCheckRequest, ValveSizing, ValveSizingRequest,
+    CATALOGUE_RATED_FLOW_LPM, LPM_PER_M3_PER_S, RATED_TOTAL_VALVE_DROP_PA, TRACKING_TOLERANCE_DB,
 };
 use suspension::analysis::{AnalysisError, Controller};
 use suspension::hydraulic::HydraulicError;
 
-use crate::analysis_io::{analysis_error, design_report, parse_controller, table, threads};
 use crate::cli::SizeValveArgs;
+use crate::config::load;
 use crate::config::Config;
-use crate::config_cmd::load;
+use crate::controllers::{design_report, parse_controller};
+use crate::error::analysis_error;
 use crate::error::CliError;
-use crate::force_loop_cmd::THESIS_GAIN_FACTOR;
+use crate::flags::threads;
 use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::tables::table;
+use suspension::lqr::thesis::SERVO_GAIN_INCREASE_FACTOR as THESIS_GAIN_FACTOR;
 
 /// The sweep of the simulated check (Hz): the thesis's range.
-const CHECK_FROM_HZ: f64 = 1.0;
-const CHECK_TO_HZ: f64 = 15.0;
+const CHECK_FROM_HZ: f64 = suspension::lqr::thesis::FREQUENCY_BAND_HZ.0;
+const CHECK_TO_HZ: f64 = suspension::lqr::thesis::FREQUENCY_BAND_HZ.1;
 /// The most check frequencies accepted (each is a periodic run of a few ms).
 const MAX_CHECK_POINTS: usize = 10_000;
 
@@ -435,60 +439,4 @@ fn report_text(
         fmt_sig(c.configured.max_abs_difference_db, 3)
     ));
     out
-}
-
-/// The three sizing criteria as table rows: criterion, requirement, factor on Csp·Kf
-/// (dimensionless), status. Shared by `size-valve` and the report's section 4.
-pub(crate) fn criteria_rows(s: &ValveSizing) -> Vec<Vec<String>> {
-    let d = &s.diagnosis;
-    let f = &s.flow_capacity;
-    let status = |m: f64, criterion: C| {
-        if s.governing_criterion == criterion {
-            "governs"
-        } else if m > 1.0 {
-            "configured valve short, not governing"
-        } else {
-            "configured valve meets it"
-        }
-        .to_string()
-    };
-    vec![
-        vec![
-            "lock-up damping".to_string(),
-            format!(
-                "c_eq ≤ {} × c_crit = {} N·s/m (configured: {} N·s/m)",
-                fmt_shortest(s.target_fraction_of_critical),
-                fmt_sig(
-                    s.target_fraction_of_critical * d.body_critical_damping_n_s_per_m,
-                    4
-                ),
-                fmt_sig(d.equivalent_damping_n_s_per_m, 4)
-            ),
-            fmt_sig(s.damping_gain_factor, 4),
-            status(s.damping_gain_factor, C::LockUpDamping),
-        ],
-        vec![
-            "force bandwidth (load blocked)".to_string(),
-            format!(
-                "k_h/(2π c_eq) ≥ {} Hz (configured: {} Hz)",
-                fmt_shortest(s.bandwidth_hz),
-                fmt_sig(d.force_bandwidth_hz, 4)
-            ),
-            fmt_sig(s.bandwidth_gain_factor, 4),
-            status(s.bandwidth_gain_factor, C::ForceBandwidth),
-        ],
-        vec![
-            "flow capacity (design road)".to_string(),
-            format!(
-                "Q_L = {} L/min at {} Hz, |P_L| = {} MPa: Csp ≥ {} (the configured valve fully open passes {} L/min there)",
-                fmt_sig(f.load_flow_m3_per_s * LPM_PER_M3_PER_S, 4),
-                fmt_sig(f.frequency_hz, 4),
-                fmt_sig(1e-6 * f.load_pressure_pa, 3),
-                fmt_sig(f.required_flow_coefficient, 4),
-                fmt_sig(f.configured_open_flow_m3_per_s * LPM_PER_M3_PER_S, 4)
-            ),
-            fmt_sig(s.flow_capacity_gain_factor, 4),
-            status(s.flow_capacity_gain_factor, C::FlowCapacity),
-        ],
-    ]
 }

@@ -6,26 +6,29 @@
 //! Every number comes from `suspension::hydraulic::force_loop_diagnosis`; this module
 //! formats.
 
+use crate::tables::mode_rows;
+use crate::tables::MODE_COLUMNS;
+use crate::tables::MODE_UNITS;
+
 use serde_json::{json, Value};
 use suspension::analysis::actuator::desired_force;
 use suspension::analysis::hydraulic_runs::rest_stability;
 use suspension::analysis::Controller;
 use suspension::hydraulic::{
-    force_loop_diagnosis, ForceLoopDiagnosis, Mode, RestStability, StabilityVerdict,
+    force_loop_diagnosis, ForceLoopDiagnosis, RestStability, StabilityVerdict,
 };
 
-use crate::analysis_io::{
-    analysis_error, design_report, hydraulic_error, parse_controller, table, undamped_at_rest,
-    unstable_at_rest,
-};
 use crate::cli::ForceLoopArgs;
+use crate::config::load;
 use crate::config::Config;
-use crate::config_cmd::load;
+use crate::controllers::{design_report, parse_controller};
 use crate::error::CliError;
+use crate::error::{analysis_error, hydraulic_error};
 use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::stderr::{undamped_at_rest, unstable_at_rest};
+use crate::tables::table;
 
-/// The thesis's gain increase (section 5.4): Csp·Kf from 3e−9 to 150e−9.
-pub const THESIS_GAIN_FACTOR: f64 = 50.0;
+use suspension::lqr::thesis::SERVO_GAIN_INCREASE_FACTOR as THESIS_GAIN_FACTOR;
 
 /// What `force-loop` computes.
 struct Diagnosis {
@@ -152,55 +155,6 @@ fn capitalised(text: &str) -> String {
     chars
         .next()
         .map_or(String::new(), |c| c.to_uppercase().chain(chars).collect())
-}
-
-/// λ as `re ± im i` for a pair, `re` for a real mode.
-pub fn eigenvalue_text(m: &Mode) -> String {
-    if m.damped_frequency_hz > 0.0 {
-        format!(
-            "{} ± {}i",
-            fmt_sig(m.eigenvalue.re, 4),
-            fmt_sig(m.eigenvalue.im, 4)
-        )
-    } else {
-        fmt_sig(m.eigenvalue.re, 4)
-    }
-}
-
-/// The columns of the mode table, and their units.
-pub const MODE_COLUMNS: [&str; 6] = [
-    "eigenvalue",
-    "natural freq.",
-    "damped freq.",
-    "damping ratio",
-    "growth rate",
-    "",
-];
-/// The units of [`MODE_COLUMNS`].
-pub const MODE_UNITS: [&str; 6] = ["1/s", "Hz", "Hz", "dimensionless", "1/s", ""];
-
-/// One row per mode, least damped first, in the columns of [`MODE_COLUMNS`].
-pub fn mode_rows(rest: &RestStability) -> Vec<Vec<String>> {
-    rest.modes
-        .iter()
-        .map(|m| {
-            let note = if m.neutral {
-                "neutral".to_string()
-            } else if let Some(t) = m.doubling_time_s() {
-                format!("GROWS: doubles every {} s", fmt_sig(t, 3))
-            } else {
-                String::new()
-            };
-            vec![
-                eigenvalue_text(m),
-                fmt_sig(m.natural_frequency_hz, 4),
-                fmt_sig(m.damped_frequency_hz, 4),
-                fmt_sig(m.damping_ratio, 4),
-                fmt_sig(m.growth_rate_per_s, 4),
-                note,
-            ]
-        })
-        .collect()
 }
 
 fn rest_text(rest: &RestStability) -> String {

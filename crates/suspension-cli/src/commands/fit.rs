@@ -7,139 +7,31 @@
 //! to the configuration through the key registry ([`Config::with_value`]), the
 //! residuals are [`RigResiduals`] and the fit is [`suspension::identify::fit`].
 
-use std::path::PathBuf;
+use crate::cli::FitArgs;
+
 use std::time::Instant;
 
-use clap::Args;
 use serde_json::{json, Map, Value};
+use suspension::analysis::identification::{key_parameter, RIG_DIFFERENCE_STEP};
 use suspension::analysis::identification::{
     FrequencyData, RigData, RigResiduals, Signal, SignalWeights,
 };
 use suspension::analysis::Controller;
-use suspension::identify::{
-    fit, DeterminedCombination, Fit, FitError, FitOptions, Parameter, ParameterScale,
-};
+use suspension::identify::{fit, DeterminedCombination, Fit, FitError, FitOptions, Parameter};
 use suspension::params::Study;
 use suspension_plot::{render_figure_svg, Axis, Figure, LineStyle, Marker, Panel, Series};
 
-use crate::analysis_io::{
-    analysis_error, design_report, parse_controller, table, threads, warn, write_file,
-};
-use crate::cli::ConfigArgs;
+use crate::config::load;
 use crate::config::{find_key, parse_number, unknown_key_error, Config, Key, KeyKind};
-use crate::config_cmd::load;
+use crate::controllers::{design_report, parse_controller};
+use crate::error::analysis_error;
 use crate::error::CliError;
+use crate::files::write_file;
+use crate::flags::threads;
 use crate::measured::{self, Measured};
 use crate::output::{fmt_shortest, fmt_sig, json_text, num};
-
-/// Long help of `fit`.
-pub const FIT_LONG_ABOUT: &str = "\
-Estimate configuration parameters from measured data of the rig, as the thesis did for
-Csp·Kf and the spool limit \"by trial and error\" (section 5.2): bounded nonlinear least
-squares (projected Levenberg–Marquardt) from several starting points, on the nonlinear
-hydraulic model driven by the chosen controller (its gains stay those of the nominal
-design while the parameters change).
-
-Data (--measured FILE, once for each file; CSV with a header row, # comments):
-  frequency response  freq_hz, body_db, axle_db: 20 log10 of the peak-to-peak ratio to the
-                      road's (thesis eq 5.1) at road amplitude road.amplitude; either dB
-                      column may be missing, and cells may be empty
-  step test           t, x1, x2 [, force]: s, m, m, N; the axle released at t = 0 from the
-                      measured x1(0) on a flat road (the thesis's step test)
-
-Residuals are weight × (model − measured). Default weights make 1 dB, 1 mm and 10 N count
-alike (--weight body_db=1, axle_db=1, x1=1000, x2=1000, force=0.1, per unit); the
-statistics assume one common noise variance of the weighted residuals, estimated from
-them, so only the ratios of the weights matter for the standard errors.
-
-Parameters (--params KEY1,KEY2,..): any numeric configuration keys (`suspension config
---list`). Bounds (--bounds KEY=LO:HI) default to [value/10, value·10] for a positive value;
-a key whose value is ≤ 0 needs --bounds. A positive range spanning a factor 100 or more is
-searched in log coordinates.
-
-Output: the estimates with standard errors and confidence intervals from the Jacobian at
-the estimates (linearised; Bates & Watts 1988; for a parameter searched in log
-coordinates the interval is p·exp(±t·se/p), in ln p, so always positive), the combination
-a·b^β the data determine when two parameters are not separately identifiable (Csp·Kf
-while the spool stays inside its limit) with its own relative error, the correlation matrix, the residual of
-every data point, and warnings: a parameter the data do not depend on (for example the
-spool limit when the spool never reaches it), estimates that are not separately
-identifiable (without spool saturation only the product Csp·Kf matters, spec 02), an
-estimate on a bound, and a fit that did not converge. A fit that did not converge prints
-its result, says so on stderr, and exits with status 3; with --json, `converged` is false.";
-
-/// Examples of `fit`.
-pub const FIT_EXAMPLES: &str = "\
-Examples:
-  suspension fit --measured data/examples/rig_frequency_response_synthetic.csv \\
-      --params hydraulic.flow_coefficient,hydraulic.spool_limit
-  suspension fit --measured data/examples/rig_step_synthetic.csv \\
-      --params hydraulic.flow_coefficient --json
-  suspension fit --measured freq.csv --measured step.csv \\
-      --params hydraulic.flow_coefficient,vehicle.body_mass --bounds vehicle.body_mass=60:90";
-
-/// Arguments of `suspension fit`.
-#[derive(Debug, Args)]
-pub struct FitArgs {
-    /// Configuration (the starting values of the parameters and every fixed value).
-    #[command(flatten)]
-    pub config: ConfigArgs,
-
-    /// A measured data file (CSV): a frequency response (freq_hz, body_db, axle_db) or a
-    /// step test (t, x1, x2 [, force]). Repeat for both kinds.
-    #[arg(long, value_name = "FILE", required = true)]
-    pub measured: Vec<PathBuf>,
-
-    /// The configuration keys to estimate, comma separated.
-    #[arg(long, value_name = "KEY1,KEY2,..", required = true)]
-    pub params: String,
-
-    /// Bounds of a parameter, KEY=LO:HI (repeatable); default [value/10, value·10].
-    #[arg(long = "bounds", value_name = "KEY=LO:HI", allow_hyphen_values = true)]
-    pub bounds: Vec<String>,
-
-    /// Weight of a signal per unit, SIGNAL=W (repeatable; signals body_db, axle_db (1/dB),
-    /// x1, x2 (1/m), force (1/N); 0 leaves a signal out).
-    #[arg(long = "weight", value_name = "SIGNAL=W")]
-    pub weights: Vec<String>,
-
-    /// The controller the rig ran when measured.
-    #[arg(long, value_name = "NAME", default_value = "sub-optimal")]
-    pub controller: String,
-
-    /// Starting points: the configured values, then seeded quasi-random points in the box.
-    #[arg(long, value_name = "N", default_value_t = 4)]
-    pub starts: usize,
-
-    /// Iterations per start.
-    #[arg(long, value_name = "N", default_value_t = 100)]
-    pub max_iterations: usize,
-
-    /// Seed of the starting points.
-    #[arg(long, value_name = "N", default_value_t = 1)]
-    pub seed: u64,
-
-    /// Confidence level of the intervals, in (0, 1).
-    #[arg(
-        long,
-        value_name = "P",
-        default_value_t = 0.95,
-        allow_hyphen_values = true
-    )]
-    pub confidence: f64,
-
-    /// Threads of each frequency sweep [default: all cores].
-    #[arg(long, value_name = "N")]
-    pub threads: Option<u32>,
-
-    /// Write an SVG of the measured data against the fitted model.
-    #[arg(long, value_name = "FILE.svg")]
-    pub plot: Option<PathBuf>,
-
-    /// Write one JSON object instead of the report.
-    #[arg(long)]
-    pub json: bool,
-}
+use crate::stderr::warn;
+use crate::tables::table;
 
 /// A parameter to estimate: its key and its search range.
 struct FitParameter {
@@ -147,9 +39,16 @@ struct FitParameter {
     parameter: Parameter,
 }
 
+/// A `--params` key while `--bounds` are read: its value and the bounds given, if any.
+struct Requested {
+    key: &'static Key,
+    value: f64,
+    bounds: Option<(f64, f64)>,
+}
+
 /// Parse `--params` and `--bounds` against the configuration.
 fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliError> {
-    let mut out: Vec<FitParameter> = Vec::new();
+    let mut out: Vec<Requested> = Vec::new();
     for dotted in args
         .params
         .split(',')
@@ -170,21 +69,10 @@ fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliE
             return Err(CliError::input(format!("--params names {dotted} twice"))
                 .with_hint("give each key once"));
         }
-        let value = key.raw(config.study());
-        let (lower, upper) = if value > 0.0 {
-            (value / 10.0, value * 10.0)
-        } else {
-            (f64::NAN, f64::NAN)
-        };
-        out.push(FitParameter {
+        out.push(Requested {
             key,
-            parameter: Parameter {
-                name: key.key.to_string(),
-                initial: value,
-                lower,
-                upper,
-                scale: ParameterScale::Linear,
-            },
+            value: key.raw(config.study()),
+            bounds: None,
         });
     }
     if out.is_empty() {
@@ -230,31 +118,27 @@ fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliE
             ))
             .with_hint("give LO < HI"));
         }
-        p.parameter.lower = lo;
-        p.parameter.upper = hi;
+        p.bounds = Some((lo, hi));
     }
-    for p in &mut out {
-        let (lo, hi, v) = (p.parameter.lower, p.parameter.upper, p.parameter.initial);
-        if lo.is_nan() {
+    let mut fitted = Vec::with_capacity(out.len());
+    for p in &out {
+        // The library's policy: a decade either side of the value unless --bounds, the
+        // start moved inside the box, the scale from the box.
+        let Some(parameter) = key_parameter(p.key, p.value, p.bounds) else {
             return Err(CliError::input(format!(
                 "--params {}: its value {} {} is not positive, so it has no default range: it needs --bounds",
                 p.key.key,
-                fmt_shortest(v),
+                fmt_shortest(p.value),
                 p.key.unit_label()
             ))
             .with_hint(format!("give --bounds {}=LO:HI", p.key.key)));
-        }
-        if !(lo <= v && v <= hi) {
-            // Start inside the box: the nearest bound's side, 1 % in.
-            p.parameter.initial = if v < lo {
-                lo + 0.01 * (hi - lo)
-            } else {
-                hi - 0.01 * (hi - lo)
-            };
-        }
-        p.parameter.scale = ParameterScale::auto(lo, hi);
+        };
+        fitted.push(FitParameter {
+            key: p.key,
+            parameter,
+        });
     }
-    Ok(out)
+    Ok(fitted)
 }
 
 /// Parse `--weight SIGNAL=W`.
@@ -394,9 +278,7 @@ pub fn run(args: &FitArgs) -> Result<String, CliError> {
         max_iterations: args.max_iterations,
         seed: args.seed,
         confidence_level: args.confidence,
-        // Forward differences of 1e−3 of the (log) range: the periodic detection and the
-        // integrator leave ~1e−6 dB of noise, far below the change such a step makes.
-        difference_step: 1e-3,
+        difference_step: RIG_DIFFERENCE_STEP,
         ..FitOptions::DEFAULT
     };
     let parameters: Vec<Parameter> = params.iter().map(|p| p.parameter.clone()).collect();

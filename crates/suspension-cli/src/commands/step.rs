@@ -18,16 +18,17 @@ use suspension::analysis::{linear_closed_loop, Controller, Output};
 use suspension::baseline::semi_active::RoadInterpolation;
 use suspension::lqr::DesignReport;
 
-use crate::analysis_io::{
-    analysis_error, cell, csv_field, csv_number, design_report, is_stdout, parse_controllers,
-    require_positive, table, unit_suffix, write_file,
-};
 use crate::cli::StepArgs;
+use crate::config::load;
 use crate::config::Config;
-use crate::config_cmd::load;
+use crate::controllers::{design_report, parse_controllers};
+use crate::error::analysis_error;
 use crate::error::CliError;
+use crate::files::{csv_field, csv_number, is_stdout, write_file};
+use crate::flags::require_positive;
 use crate::output::{fmt_shortest, fmt_sig, json_text, num};
 use crate::plots::{self, StepCurve};
+use crate::tables::{cell, table, unit_suffix};
 
 /// How a response was computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -10,15 +10,16 @@ use suspension::analysis::compare::{
 use suspension::analysis::stochastic::RideMetrics;
 use suspension::road::{IsoRoad, RoadClass};
 
-use crate::analysis_io::{
-    analysis_error, cell, csv_field, csv_number, design_report, is_stdout, parse_controllers,
-    require_non_negative, require_positive, road_error, table, write_file,
-};
 use crate::cli::CompareArgs;
+use crate::config::load;
 use crate::config::Config;
-use crate::config_cmd::load;
+use crate::controllers::{design_report, parse_controllers};
 use crate::error::CliError;
+use crate::error::{analysis_error, road_error};
+use crate::files::{csv_field, csv_number, is_stdout, write_file};
+use crate::flags::{require_non_negative, require_positive};
 use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::tables::{cell, table};
 
 /// The road of a comparison, as the output describes it.
 struct RoadInfo {

@@ -10,6 +10,8 @@
 //! parallel; the page is written to a temporary file and renamed into place only when
 //! every section succeeded, so a failed run never leaves a page that looks complete.
 
+use crate::cli::ReportArgs;
+
 mod beyond;
 mod figures;
 mod model;
@@ -18,65 +20,15 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use clap::Args;
 use suspension::analysis::parallel::{parallel_map, with_pool};
 use suspension::lqr::DesignReport;
 
-use crate::analysis_io::{design_report, threads};
-use crate::cli::ConfigArgs;
+use crate::config::load;
 use crate::config::Config;
-use crate::config_cmd::load;
+use crate::controllers::design_report;
 use crate::error::CliError;
+use crate::flags::threads;
 use crate::output::fmt_sig;
-
-/// Long help of `report`.
-pub const REPORT_LONG_ABOUT: &str = "\
-Write the whole analysis of the configured suspension as one self-contained HTML page,
-DIR/index.html (--out, default report/): inline SVG figures and CSS, no script, nothing
-fetched, so it opens offline in any browser. With the default preset it reproduces the
-thesis and corrects it:
-
-  1. the model and its parameters, with units and where each value comes from;
-  2. the controller designs (LQR gains, sub-optimal and five-signal realisations,
-     frequency-shaped gains and coefficients) beside the thesis's printed values, with
-     the errata; closed-loop poles, frequencies and damping; performance indices;
-  3. the thesis's figures recomputed: 5.1, 5.2 (linear frequency responses with the
-     invariant points), 5.3/5.4 (the hydraulic loop at high servo gain against the
-     theory), 5.8/5.9 (the rig's set-up and doubled gain: lock-up), 5.10 (step with and
-     without leakage), 5.12/5.13 (steps for increasing Csp);
-  4. the force-loop diagnosis and the valve sizing: why the rig locked up and what valve
-     would fix it;
-  5. beyond the thesis: every controller on ISO 8608 roads with ISO 2631 comfort, with
-     passive and skyhook baselines;
-  6. how the page was produced: the toolkit version, the configuration as TOML, the
-     command.
-
-The path of the page is printed. Progress goes to standard error when it is a terminal.
-A configuration error or an impossible design stops with exit status 2 and leaves no page
-behind (an existing page is kept as it was).";
-
-/// Examples of `report`.
-pub const REPORT_EXAMPLES: &str = "\
-Examples:
-  suspension report                                   # report/index.html for the thesis rig
-  suspension report --out /tmp/heavier --set vehicle.body_mass=90
-  suspension report --config my-car.toml --out my-car";
-
-/// Arguments of `suspension report`.
-#[derive(Debug, Args)]
-pub struct ReportArgs {
-    /// Configuration.
-    #[command(flatten)]
-    pub config: ConfigArgs,
-
-    /// Directory of the page (created if missing); the page is DIR/index.html.
-    #[arg(long, value_name = "DIR", default_value = "report")]
-    pub out: PathBuf,
-
-    /// Threads of the nonlinear sweeps [default: all cores].
-    #[arg(long, value_name = "N")]
-    pub threads: Option<u32>,
-}
 
 /// What every section is computed from.
 pub struct Context<'a> {

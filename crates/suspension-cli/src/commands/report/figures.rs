@@ -21,14 +21,14 @@ use suspension::hydraulic::{force_loop_diagnosis, DesiredForce, ForceLoopDiagnos
 use suspension_plot::{Color, LineStyle, PALETTE};
 
 use super::{escape, figure_html, paragraph, table_html, Context, Section};
-use crate::analysis_io::{analysis_error, hydraulic_error};
 use crate::config::{find_key, Config};
-use crate::design_cmd::design_error;
+use crate::error::design_error;
+use crate::error::{analysis_error, hydraulic_error};
 use crate::error::{CliError, Kind};
-use crate::freq_cmd::{ideal_db, ideal_response};
 use crate::output::{fmt_shortest, fmt_sig};
 use crate::plots::{self, BodyAxleCurve, TimeCurve, TimePanel};
-use crate::simulate_cmd::{hydraulic_run, ideal_run, InputForm, RunSpec, SimRun};
+use crate::responses::{ideal_db, ideal_response};
+use crate::runs::{hydraulic_run, ideal_run, InputForm, RunSpec, SimRun};
 
 /// Points of the hydraulic sweeps from 1 to 15 Hz: 0.25 Hz steps.
 const HYDRAULIC_POINTS: usize = 57;
@@ -42,9 +42,6 @@ const CSP_FACTORS: [f64; 4] = [1.0, 5.0, 10.0, 50.0];
 /// The spec's second reading of the rig's valve (spec 02 section 2.5): Kf this many
 /// times larger and Csp as many times smaller (for the preset Kf = 3e−4 m/V, Csp = 1e−5).
 const SPLIT_FACTOR: f64 = 3.0;
-/// The valve's rated drop (Pa), half across each open edge: Moog 077-101, 3.8 L/min at
-/// 6.9 MPa (thesis chapter 3, spec 02 section 2.3).
-const RATED_VALVE_DROP_PA: f64 = 6.9e6;
 /// Piston leakage of Figure 5.10 (m³/s/Pa): the largest value the thesis studied.
 const LEAKAGE: f64 = 1e-10;
 /// Length of the step runs (s) and their sampling (s).
@@ -660,10 +657,12 @@ fn split_text(config: &Config) -> String {
     )
 }
 
-/// The flow of the fully open valve at its rated drop (L/min): Csp·Xmax·sqrt(Δp/2).
+/// The flow of the fully open valve at its rated drop (L/min): Csp·Xmax·sqrt(Δp/2), the
+/// library's rating.
 fn open_valve_l_per_min(config: &Config) -> f64 {
     let a = &config.study().actuator;
-    6e4 * a.flow_coefficient * a.spool_limit * (0.5 * RATED_VALVE_DROP_PA).sqrt()
+    suspension::analysis::valve_sizing::rated_flow_m3_per_s(a.flow_coefficient, a.spool_limit)
+        * suspension::analysis::valve_sizing::LPM_PER_M3_PER_S
 }
 
 /// The largest |change| of the axle response between two hydraulic runs, at the
@@ -912,11 +911,14 @@ fn figure_5_8(
                 _ => "Only the product Csp·Kf matters while the spool is inside its limit; the split matters once it is limited (spec 02 section 2.5).",
             };
             caption.push_str(&format!(
-                " {tension} With the same product split as {} the body peaks at {} and {}; but then the fully open valve passes Csp·Xmax·sqrt(3.45 MPa) = {} L/min at the valve's rated 6.9 MPa drop, against its 3.8 L/min rating ({} L/min as configured).",
+                " {tension} With the same product split as {} the body peaks at {} and {}; but then the fully open valve passes Csp·Xmax·sqrt({} MPa) = {} L/min at the valve's rated {} MPa drop, against its {} L/min rating ({} L/min as configured).",
                 split_text(&s.config),
                 at(ns.body_peak),
                 spool_text(&ns, s.spool_limit_m()),
+                fmt_shortest(suspension::analysis::valve_sizing::RATED_EDGE_DROP_PA / 1e6),
                 fmt_sig(open_valve_l_per_min(&s.config), 2),
+                fmt_shortest(suspension::analysis::valve_sizing::RATED_TOTAL_VALVE_DROP_PA / 1e6),
+                fmt_shortest(suspension::analysis::valve_sizing::CATALOGUE_RATED_FLOW_LPM),
                 fmt_sig(open_valve_l_per_min(&f58.config), 2),
             ));
         }
@@ -1383,7 +1385,7 @@ fn figures_5_12_5_13(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis_io::design_report;
+    use crate::controllers::design_report;
 
     fn section(sets: &[String]) -> Section {
         let config = Config::load(None, None, sets).expect("the configuration");

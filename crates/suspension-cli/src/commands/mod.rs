@@ -1,0 +1,18 @@
+//! The commands, one module each. **Invariant:** a command is a leaf: it uses the shared
+//! modules of the crate (`config`, `controllers`, `runs`, `responses`, `tables`, `files`,
+//! `flags`, `stderr`, `plots`, `output`, `error`) and the library, never another command.
+
+pub mod compare;
+pub mod config;
+pub mod design;
+pub mod fit;
+pub mod force_loop;
+pub mod freq;
+pub mod report;
+pub mod riccati;
+pub mod road;
+pub mod simulate;
+pub mod size_valve;
+pub mod step;
+pub mod sweep;
+pub mod synthesize;
