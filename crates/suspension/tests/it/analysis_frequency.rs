@@ -213,3 +213,58 @@ fn grids_reject_bad_input() {
     assert!((g[1] - 10.0).abs() < 1e-12);
     assert_eq!(g[2], 100.0);
 }
+
+#[test]
+fn per_road_velocity_integrates_to_the_lyapunov_rms() {
+    // Independent route: a white road velocity of intensity q (E[v(t)v(s)] = q δ(t − s))
+    // has the one-sided spectrum 2q per Hz, so σ² = 2q ∫₀^∞ |H(f)/ω|² df for the body
+    // acceleration, and with |Wk(f)|² for the weighted one; the Lyapunov solve of the
+    // Wk-augmented loop gives the same variances exactly. The trapezoid on 40 001
+    // logarithmic points from 1e−3 to 2e3 Hz is accurate to ~1e−4 (the integrand is
+    // smooth and decays as f⁻⁴ beyond the axle mode): tolerance 1e−3.
+    use suspension::analysis::frequency::per_road_velocity;
+    use suspension::analysis::stochastic::stochastic_metrics;
+    use suspension::comfort::Weighting;
+    use suspension::road::{IsoRoad, RoadClass};
+    let study = Study::THESIS_RIG;
+    let report = design(&study).unwrap();
+    for controller in [
+        Controller::Passive,
+        Controller::Optimal,
+        Controller::SubOptimal,
+    ] {
+        let l = linear_closed_loop(controller, &study, &report).unwrap();
+        let q = IsoRoad::from_class(RoadClass::C)
+            .velocity_intensity(20.0)
+            .unwrap();
+        let exact = stochastic_metrics(&l, q).unwrap();
+        let grid = FrequencyGrid::new(1e-3, 2e3, 40_001, Spacing::Logarithmic).unwrap();
+        let f = grid.frequencies_hz();
+        let r = frequency_response(&l, &f, &[Output::BodyAcceleration]).unwrap();
+        let integral = |weighting| {
+            let v = per_road_velocity(&r, Output::BodyAcceleration, weighting)
+                .unwrap()
+                .unwrap();
+            (1..f.len())
+                .map(|i| 0.5 * (f[i] - f[i - 1]) * (v[i].powi(2) + v[i - 1].powi(2)))
+                .sum::<f64>()
+        };
+        let plain = (2.0 * q * integral(None)).sqrt();
+        let weighted = (2.0 * q * integral(Some(Weighting::Wk))).sqrt();
+        let rel = |a: f64, b: f64| (a - b).abs() / b;
+        assert!(
+            rel(plain, exact.body_acceleration_rms) < 1e-3,
+            "{controller:?}"
+        );
+        assert!(
+            rel(weighted, exact.weighted_acceleration_rms) < 1e-3,
+            "{controller:?}"
+        );
+    }
+    // An output the response does not hold is None, not an error.
+    let l = linear_closed_loop(Controller::Passive, &study, &report).unwrap();
+    let r = frequency_response(&l, &[1.0], &[Output::BodyDisplacement]).unwrap();
+    assert!(per_road_velocity(&r, Output::SuspensionTravel, None)
+        .unwrap()
+        .is_none());
+}

@@ -1119,6 +1119,7 @@ mod tests {
     /// square of the plotted curve (and a_w² under the Wk-weighted one).
     #[test]
     fn figure_5_1_caption_holds() {
+        use suspension::comfort::magnitude;
         let study = suspension::params::Study::THESIS_RIG;
         let report = suspension::lqr::design(&study).unwrap();
         let loop_ = linear_closed_loop(Controller::Passive, &study, &report).unwrap();
