@@ -401,7 +401,8 @@ Examples:
   suspension config > my.toml
   suspension config --config my.toml --set weights.r=1e-7
   suspension config --list
-  suspension config --markdown           the key table of the README";
+  suspension config --markdown           the key table of the user guide
+  suspension config --list --json | jq '.keys[] | select(.section == \"hydraulic\")'";
 
 /// Arguments of `suspension config`.
 #[derive(Debug, Args)]
@@ -417,6 +418,11 @@ pub struct ConfigCmdArgs {
     /// Print the key table (unit, thesis-rig value, meaning, thesis source) as Markdown.
     #[arg(long)]
     pub markdown: bool,
+
+    /// Print every key as JSON: name, unit, effective and preset value, where the value
+    /// came from, meaning, thesis source and, for a choice, its names.
+    #[arg(long, conflicts_with = "markdown")]
+    pub json: bool,
 }
 
 // ------------------------------------------------------------------------------ freq

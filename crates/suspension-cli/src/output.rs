@@ -136,9 +136,29 @@ pub fn poles_json(poles: &[Complex<f64>]) -> Value {
     )
 }
 
-/// Pretty JSON with a final newline. Floats are written as the shortest decimal that
-/// reads back as the same `f64`.
+/// The version of the JSON documents the commands print: every document (a top-level
+/// object) has the key `schema_version`. It changes when a key is renamed or removed or
+/// its meaning changes; adding a key keeps it.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// `value` with `"schema_version": SCHEMA_VERSION` added: to an object, or to every object
+/// of a document that is an array (`sweep --json` prints one object per value).
+pub fn versioned(value: &Value) -> Value {
+    match value {
+        Value::Object(map) => {
+            let mut map = map.clone();
+            map.insert("schema_version".into(), Value::from(SCHEMA_VERSION));
+            Value::Object(map)
+        }
+        Value::Array(items) => Value::Array(items.iter().map(versioned).collect()),
+        other => other.clone(),
+    }
+}
+
+/// A JSON document as the commands print it: [`versioned`], pretty, with a final newline.
+/// Floats are written as the shortest decimal that reads back as the same `f64`.
 pub fn json_text(value: &Value) -> String {
+    let value = &versioned(value);
     let mut s = serde_json::to_string_pretty(value).unwrap_or_else(|_| value.to_string());
     s.push('\n');
     s

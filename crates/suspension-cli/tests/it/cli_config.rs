@@ -614,3 +614,66 @@ fn bad_hydraulic_options_are_rejected() {
         ],
     );
 }
+
+#[test]
+fn config_json_lists_every_key_with_its_value_and_origin() {
+    use crate::support::json;
+    let text = ok(&[
+        "config",
+        "--list",
+        "--json",
+        "--set",
+        "hydraulic.supply=accumulator",
+        "--set",
+        "vehicle.body_mass=80",
+    ]);
+    let doc = json(&text);
+    assert_eq!(doc["schema_version"], 1);
+    assert_eq!(doc["preset"], "thesis-rig");
+    let keys = doc["keys"].as_array().expect("keys");
+    // The same keys and values as the TOML the command writes (an independent reading of
+    // the same configuration through the toml crate).
+    let toml_text = ok(&[
+        "config",
+        "--set",
+        "hydraulic.supply=accumulator",
+        "--set",
+        "vehicle.body_mass=80",
+    ]);
+    let table: toml::Table = toml_text.parse().expect("TOML");
+    let mut count = 0;
+    for (section, body) in &table {
+        for (name, value) in body.as_table().expect("section") {
+            let dotted = format!("{section}.{name}");
+            let k = keys
+                .iter()
+                .find(|k| k["key"] == dotted.as_str())
+                .unwrap_or_else(|| panic!("{dotted} missing from config --json"));
+            match value {
+                toml::Value::String(choice) => assert_eq!(k["value"], choice.as_str()),
+                toml::Value::Float(f) => assert_eq!(k["value"].as_f64(), Some(*f), "{name}"),
+                other => panic!("{section}.{name}: {other:?}"),
+            }
+            count += 1;
+        }
+    }
+    assert_eq!(count, keys.len());
+    let supply = keys
+        .iter()
+        .find(|k| k["key"] == "hydraulic.supply")
+        .unwrap();
+    assert_eq!(supply["kind"], "choice");
+    assert_eq!(supply["preset_value"], "constant");
+    assert_eq!(supply["origin"], "set");
+    assert_eq!(supply["choices"][1]["name"], "accumulator");
+    let mass = keys
+        .iter()
+        .find(|k| k["key"] == "vehicle.body_mass")
+        .unwrap();
+    assert_eq!(mass["unit"], "kg");
+    assert_eq!(mass["value"].as_f64(), Some(80.0));
+    assert_eq!(mass["origin_detail"], "vehicle.body_mass=80");
+    // A bad --set is still an input error.
+    let r = run(&["config", "--json", "--set", "vehicle.body_mass=-1"]);
+    assert_input_error(&r, &["vehicle.body_mass"]);
+}

@@ -26,7 +26,10 @@ fn json_has_the_issue_shape() {
     let object = v.as_object().expect("an object");
     let mut keys: Vec<&str> = object.keys().map(String::as_str).collect();
     keys.sort_unstable();
-    assert_eq!(keys, ["controller", "invariant_points", "points"]);
+    assert_eq!(
+        keys,
+        ["controller", "invariant_points", "points", "schema_version"]
+    );
     assert_eq!(v["controller"], "optimal");
     let points = v["points"].as_array().expect("points");
     assert_eq!(points.len(), 281, "default grid: 1–15 Hz, 281 points");

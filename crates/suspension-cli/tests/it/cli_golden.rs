@@ -71,6 +71,14 @@ fn check(name: &str, args: &[&str]) {
     let recorded = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let expected = json(&recorded);
     let actual = json(&ok(args));
+    // Every document carries its schema version (an array document: every item).
+    let documents: Vec<&Value> = match &actual {
+        Value::Array(items) => items.iter().collect(),
+        other => vec![other],
+    };
+    for d in documents {
+        assert_eq!(d["schema_version"], 1, "{name}: schema_version");
+    }
     let mut out = Vec::new();
     compare(&expected, &actual, name, &mut out);
     assert!(
