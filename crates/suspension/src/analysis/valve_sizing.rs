@@ -679,7 +679,7 @@ pub fn check_valve(
             }
         });
     Ok(ValveCheck {
-        flow_coefficient: flow_coefficient,
+        flow_coefficient,
         flow_gain: flow_coefficient * valve.actuator.spool_gain,
         max_abs_body_difference_db,
         max_abs_axle_difference_db,
