@@ -5,7 +5,7 @@ Development tool; the Rust tests only read its output,
 crates/suspension/tests/data/carex_reference.tsv.
 
 Input: the JSON lines written by `cargo run -q -p suspension --example carex_dump`
-(every example of `suspension::carex::test_set()` plus `imaginary_axis_case()`), read
+(every example of `suspension::riccati::carex::test_set()` plus `imaginary_axis_case()`), read
 from the file given with --json, or produced by running that command when --json is
 absent.
 

@@ -63,7 +63,7 @@ fn thesis_rig_4_state_kleinman(bencher: divan::Bencher) {
 
 #[divan::bench(args = [("1.6", None), ("4.2", Some(200)), ("4.3", Some(100))], sample_count = 10, sample_size = 1)]
 fn carex(bencher: divan::Bencher, (id, n): (&str, Option<usize>)) {
-    let ex = suspension::carex::example(id, None, n).unwrap();
+    let ex = suspension::riccati::carex::example(id, None, n).unwrap();
     let options = CareOptions::default();
     bencher.bench(|| solve_care(&ex.a, &ex.b, &ex.q, &ex.r, &options).unwrap());
 }

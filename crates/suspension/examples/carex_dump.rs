@@ -1,4 +1,4 @@
-//! Write every CAREX example of `suspension::carex::test_set()`, followed by
+//! Write every CAREX example of `suspension::riccati::carex::test_set()`, followed by
 //! `imaginary_axis_case()`, to stdout as JSON lines, one example per line:
 //!
 //! ```text
@@ -15,7 +15,7 @@
 use std::fmt::Write as _;
 use std::io::Write as _;
 
-use suspension::carex::{imaginary_axis_case, test_set, CarexExample};
+use suspension::riccati::carex::{imaginary_axis_case, test_set, CarexExample};
 use suspension::DMatrix;
 
 fn matrix_json(m: &DMatrix<f64>) -> String {

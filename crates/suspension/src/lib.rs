@@ -11,7 +11,6 @@
 
 pub mod analysis;
 pub mod baseline;
-pub mod carex;
 pub mod comfort;
 pub mod config;
 pub mod hydraulic;

@@ -1,5 +1,9 @@
 //! # CAREX: benchmark examples of continuous-time algebraic Riccati equations
 //!
+//! Benchmark data, not part of the suspension API: the CAREX collection, used by the
+//! tests (`tests/it/riccati_carex.rs`), the benchmarks (`benches/riccati.rs`) and the
+//! `carex_dump` example to measure the accuracy of [`super::solve_care`].
+//!
 //! The collection of
 //!
 //! > J. Abels and P. Benner, *CAREX — A collection of benchmark examples for
@@ -173,13 +177,13 @@ pub const IDS: [&str; 21] = [
 /// data files of 2.9 and 4.4 are embedded, every example of the collection is included.
 pub const NOT_INCLUDED: [(&str, &str); 0] = [];
 
-const BB01103: &str = include_str!("../data/carex/BB01103.dat");
-const BB01104: &str = include_str!("../data/carex/BB01104.dat");
-const BB01105: &str = include_str!("../data/carex/BB01105.dat");
-const BB01106: &str = include_str!("../data/carex/BB01106.dat");
-const BB012091: &str = include_str!("../data/carex/BB012091.dat");
-const BB012092: &str = include_str!("../data/carex/BB012092.dat");
-const BB01404: &str = include_str!("../data/carex/BB01404.dat");
+const BB01103: &str = include_str!("../../data/carex/BB01103.dat");
+const BB01104: &str = include_str!("../../data/carex/BB01104.dat");
+const BB01105: &str = include_str!("../../data/carex/BB01105.dat");
+const BB01106: &str = include_str!("../../data/carex/BB01106.dat");
+const BB012091: &str = include_str!("../../data/carex/BB012091.dat");
+const BB012092: &str = include_str!("../../data/carex/BB012092.dat");
+const BB01404: &str = include_str!("../../data/carex/BB01404.dat");
 
 /// The number of masses l of example 4.4 that its data file `BB01404.dat` defines
 /// (BB01AD's default; n = 2l − 1 = 421, m = l).

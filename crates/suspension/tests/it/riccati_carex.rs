@@ -1,14 +1,14 @@
 //! The CARE solver on the CAREX benchmark collection (Abels & Benner, SLICOT Working
 //! Note 1999-14), against the reference residuals of scipy and SLICOT SB02MD in
 //! `tests/data/carex_reference.tsv` (produced by `tools/carex_reference.py`), and unit
-//! tests of the `carex` module itself.
+//! tests of the `riccati::carex` module itself.
 //!
 //! Run `cargo test --release -p suspension --test it riccati_carex -- --nocapture` to see
 //! the table of residuals.
 
 use std::collections::BTreeSet;
 
-use suspension::carex::{
+use suspension::riccati::carex::{
     example, imaginary_axis_case, parse_fortran_data, parse_fortran_real, test_set, CarexError,
     CarexExample, IDS, NOT_INCLUDED,
 };
@@ -313,7 +313,7 @@ fn imaginary_axis_case_is_reported() {
 }
 
 // ---------------------------------------------------------------------------------------
-// The carex module.
+// The riccati::carex module.
 
 /// (id, parameter, size) → (n, m) for every included example at its defaults and some
 /// non-default sizes.
