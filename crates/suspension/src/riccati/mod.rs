@@ -20,8 +20,8 @@
 //! `u = −K x`. (The thesis writes `u = +K x` with `K = −R⁻¹ bᵀ P`; the LQR design module
 //! converts.)
 
-/// Benchmark data: the CAREX collection of test CAREs (Abels & Benner 1999), used by the
-/// tests and benchmarks of [`solve_care`]; not part of the suspension API.
+// Benchmark data (the CAREX collection), used by the tests and benchmarks of
+// `solve_care`; not part of the suspension API. Its own doc says so.
 pub mod carex;
 mod checks;
 mod newton;
