@@ -239,7 +239,7 @@ impl FrequencyData {
 }
 
 impl StepData {
-    /// Check the samples: at least two, equal lengths, t[0] = 0, strictly increasing
+    /// Check the samples: at least two, equal lengths, t\[0\] = 0, strictly increasing
     /// finite times, finite values.
     pub fn validate(&self, what: &str) -> Result<(), ParameterError> {
         let n = self.time_s.len();

@@ -118,7 +118,7 @@ pub enum AnalysisError {
     },
     /// A sinusoidal run stopped early: its cycle-to-cycle changes do not shrink, or shrink
     /// too slowly to reach the tolerance within the allowed periods
-    /// ([`periodic`](crate::analysis::periodic) module documentation).
+    /// ([`periodic`] module documentation).
     #[error(
         "the response at {frequency_hz} Hz is not settling to a periodic one: after {periods} \
          periods the largest cycle-to-cycle change of the peak-to-peak value over the last \

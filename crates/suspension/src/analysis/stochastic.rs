@@ -8,7 +8,7 @@
 //!     A P + P Aᵀ + q g gᵀ = 0,
 //! ```
 //!
-//! and every output `y = c z` has E[y²] = c P cᵀ. The ISO 2631-1 weighted body
+//! and every output `y = c z` has E\[y²\] = c P cᵀ. The ISO 2631-1 weighted body
 //! acceleration is an output of the loop augmented with the weighting filter
 //! `w' = A_w w + b_w x2''`, `a_w = c_w w` (relative degree 3 for Wk, so no feedthrough).
 //! The mean actuator power is E[F (x4 − x3)] = c_F P c_vᵀ; since F and the relative

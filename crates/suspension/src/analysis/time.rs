@@ -47,7 +47,7 @@ pub enum RoadInput<'a> {
         /// Frequency (Hz).
         frequency_hz: f64,
     },
-    /// Samples x0[k] at t = k h (m); the response has as many samples.
+    /// Samples x0\[k\] at t = k h (m); the response has as many samples.
     Sampled {
         /// Road displacement samples (m).
         displacement_m: &'a [f64],

@@ -133,7 +133,7 @@ impl WeightingStepper {
         })
     }
 
-    /// Restart at rest with the first sample `a0` (m/s²); returns a_w[0] = d a0 (m/s²).
+    /// Restart at rest with the first sample `a0` (m/s²); returns a_w\[0\] = d a0 (m/s²).
     pub fn start(&mut self, a0_m_per_s2: f64) -> f64 {
         self.x.iter_mut().for_each(|v| *v = 0.0);
         self.u_prev = a0_m_per_s2;
