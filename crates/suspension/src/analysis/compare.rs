@@ -334,6 +334,44 @@ pub const SEMI_ACTIVE_INTEGRATOR: Integrator = Integrator::FixedStep {
 };
 
 /// Metrics of every controller in `controllers` on the road of `settings`.
+///
+/// ```
+/// use suspension::analysis::compare::{
+///     compare, ComparisonSettings, MetricsSource, SimulationSettings,
+/// };
+/// use suspension::analysis::Controller;
+/// use suspension::lqr::design;
+/// use suspension::params::Study;
+/// use suspension::road::{IsoRoad, RoadClass};
+///
+/// let study = Study::THESIS_RIG;
+/// let report = design(&study).unwrap();
+/// let on = |class| ComparisonSettings {
+///     road: IsoRoad::from_class(class),
+///     speed_m_per_s: 20.0,
+///     simulation: SimulationSettings::DEFAULT,
+///     simulate_linear: false,
+/// };
+/// let controllers = [Controller::Passive, Controller::Optimal];
+/// let c = compare(&study, &report, &controllers, &on(RoadClass::C)).unwrap();
+/// let d = compare(&study, &report, &controllers, &on(RoadClass::D)).unwrap();
+///
+/// // Linear laws get exact values (one Lyapunov solve each), no simulation.
+/// assert!(c.iter().all(|row| row.source == MetricsSource::Exact));
+/// // The optimal law rides better than the passive car: lower ISO 2631-1 a_w
+/// // (measured 1.18 against 1.73 m/s²).
+/// assert!(c[1].metrics.weighted_acceleration_rms < c[0].metrics.weighted_acceleration_rms);
+///
+/// // Independent check of the scaling: class D has four times the PSD of class C
+/// // (ISO 8608 table 1), and an RMS value of a linear loop scales with the square root
+/// // of the road intensity, so every RMS doubles, to rounding.
+/// for (rc, rd) in c.iter().zip(&d) {
+///     let ratio = rd.metrics.weighted_acceleration_rms / rc.metrics.weighted_acceleration_rms;
+///     assert!((ratio - 2.0).abs() < 1e-12);
+///     let ratio = rd.metrics.suspension_travel_rms / rc.metrics.suspension_travel_rms;
+///     assert!((ratio - 2.0).abs() < 1e-12);
+/// }
+/// ```
 pub fn compare(
     study: &Study,
     report: &DesignReport,

@@ -201,6 +201,34 @@ impl ComplexSolver {
 
 /// The response of `outputs` to the road displacement at every frequency of `grid_hz`
 /// (Hz, each finite and > 0), by one complex solve per frequency.
+///
+/// ```
+/// use suspension::analysis::frequency::{frequency_response, magnitude_db};
+/// use suspension::analysis::{linear_closed_loop, Controller, Output};
+/// use suspension::lqr::design;
+/// use suspension::params::Study;
+///
+/// let study = Study::THESIS_RIG;
+/// let report = design(&study).unwrap();
+/// let optimal = linear_closed_loop(Controller::Optimal, &study, &report).unwrap();
+/// let passive = linear_closed_loop(Controller::Passive, &study, &report).unwrap();
+///
+/// // Well below the wheel-hop frequency the body follows the road: |X2/X0| → 1.
+/// let low = frequency_response(&optimal, &[0.01], &[Output::BodyDisplacement]).unwrap();
+/// assert!(magnitude_db(low.values[0][0]).abs() < 0.01);
+///
+/// // The invariant point (thesis section 2.3.9): whatever force acts between the masses,
+/// // M1 x1'' + M2 x2'' = λ (x0 − x1), so at f1 = sqrt(λ/M1)/2π |X2/X0| = M1/M2. Two
+/// // different laws give that value; one small well-conditioned complex solve each, so
+/// // they agree to rounding (1e-9 leaves a wide margin).
+/// let v = study.vehicle;
+/// let f1_hz = (v.tyre_stiffness / v.axle_mass).sqrt() / (2.0 * std::f64::consts::PI);
+/// for closed_loop in [&optimal, &passive] {
+///     let h = frequency_response(closed_loop, &[f1_hz], &[Output::BodyDisplacement]).unwrap();
+///     let ratio = h.of(Output::BodyDisplacement).unwrap()[0].norm();
+///     assert!((ratio / (v.axle_mass / v.body_mass) - 1.0).abs() < 1e-9);
+/// }
+/// ```
 pub fn frequency_response(
     closed_loop: &LinearClosedLoop,
     grid_hz: &[f64],

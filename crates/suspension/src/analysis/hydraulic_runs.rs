@@ -494,6 +494,45 @@ pub fn rest_stability(study: &Study, law: DesiredForce) -> Result<RestStability,
 
 /// Simulate the hydraulic actuator with the desired force `law` on `input` for
 /// `duration_s`, reporting every `output_step_s` (module documentation).
+///
+/// ```
+/// use suspension::analysis::actuator::desired_force;
+/// use suspension::analysis::hydraulic_runs::{
+///     simulate_hydraulic, IntegratorKind, IntegratorRequest, RunInput, RunSettings,
+/// };
+/// use suspension::analysis::Controller;
+/// use suspension::lqr::design;
+/// use suspension::params::Study;
+///
+/// let study = Study::THESIS_RIG;
+/// let report = design(&study).unwrap();
+/// let law = desired_force(Controller::SubOptimal, &study, &report).unwrap();
+/// // The thesis's step test: the axle held 10.6 mm up and released, 0.5 s at 1 ms.
+/// let input = RunInput::ThesisStep { axle_offset_m: 0.0106, balanced: false };
+/// let run = |integrator| {
+///     let settings = RunSettings {
+///         integrator,
+///         relative_tolerance: 1e-9,
+///         ..RunSettings::DEFAULT
+///     };
+///     simulate_hydraulic(&study, law, &input, 0.5, 1e-3, &settings).unwrap()
+/// };
+/// let explicit = run(IntegratorRequest::Adaptive);
+/// let implicit = run(IntegratorRequest::Stiff);
+/// assert_eq!(explicit.plan.kind, IntegratorKind::Adaptive);
+/// assert_eq!(implicit.plan.kind, IntegratorKind::Stiff);
+///
+/// // Independent routes: Dormand–Prince 5(4) and RODAS4 at rtol 1e-9 agree to 1e-6 of
+/// // the peak body displacement (measured: 2e-9 of it).
+/// let peak_m = explicit.summary.peak_body_m;
+/// let (x, y) = (explicit.column("body_m").unwrap(), implicit.column("body_m").unwrap());
+/// assert_eq!(x.len(), 501);
+/// for (a, b) in x.iter().zip(y) {
+///     assert!((a - b).abs() < 1e-6 * peak_m);
+/// }
+/// // The spool stays inside its 1 mm travel on this test.
+/// assert!(explicit.summary.peak_spool_m < study.actuator.spool_limit);
+/// ```
 pub fn simulate_hydraulic(
     study: &Study,
     law: DesiredForce,
@@ -668,6 +707,62 @@ pub struct HydraulicPoint {
 /// The nonlinear frequency response of the hydraulic actuator with the desired force
 /// `law` on the sine road of amplitude `study.road.amplitude`, one sinusoidal steady
 /// state per frequency, spread over `threads` threads; `progress(done, total)` after each.
+///
+/// Load a configuration, change a key, design, and sweep:
+///
+/// ```
+/// use suspension::analysis::actuator::desired_force;
+/// use suspension::analysis::frequency::{magnitude_db, transfer_at};
+/// use suspension::analysis::hydraulic_runs::{hydraulic_frequency_response, RunSettings};
+/// use suspension::analysis::periodic::PeriodicOptions;
+/// use suspension::analysis::{linear_closed_loop, Controller, Output};
+/// use suspension::lqr::design;
+/// use suspension::params::Study;
+///
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// // A configuration file's text (the library reads no file); the keys it leaves out
+/// // keep the values of the thesis-rig preset.
+/// let toml = "[road]\namplitude = 0.0041\n\n[hydraulic]\nflow_coefficient = 3.0e-5\n";
+/// let loaded = Study::from_toml_str(toml)?;
+/// // Raise the spool flow coefficient fifty-fold: Csp·Kf from 3e−9 to 150e−9.
+/// let stiff = loaded.with("hydraulic.flow_coefficient", 1.5e-3)?;
+///
+/// let frequencies_hz = [2.0, 3.4, 8.0];
+/// let sweep = |study: &Study| -> Result<_, Box<dyn std::error::Error>> {
+///     let report = design(study)?;
+///     let law = desired_force(Controller::SubOptimal, study, &report)?;
+///     let points = hydraulic_frequency_response(
+///         study,
+///         law,
+///         &frequencies_hz,
+///         &RunSettings::DEFAULT,
+///         &PeriodicOptions::DEFAULT,
+///         1,
+///         |_, _| {},
+///     )?;
+///     // Independent route: the same law through an ideal actuator, exactly.
+///     let ideal = linear_closed_loop(Controller::SubOptimal, study, &report)?;
+///     let mut rows = Vec::new();
+///     for p in points {
+///         let h = transfer_at(&ideal, p.frequency_hz, Output::BodyDisplacement)?;
+///         rows.push((p.frequency_hz, p.body_db, magnitude_db(h)));
+///     }
+///     Ok(rows)
+/// };
+///
+/// // The rig as the thesis simulates it locks up near 3.4 Hz (spec 02 section 2.5): the
+/// // body moves far more than through an ideal actuator (measured: 13 dB more).
+/// let (_, body_db, ideal_db) = sweep(&loaded)?[1];
+/// assert!(body_db > ideal_db + 10.0);
+///
+/// // The stiff force loop tracks the ideal law within 0.75 dB from 1 to 15 Hz (spec 02
+/// // section 2.5; the gap is the loop's finite bandwidth, measured at most 0.5 dB here).
+/// for (f_hz, body_db, ideal_db) in sweep(&stiff)? {
+///     assert!((body_db - ideal_db).abs() < 0.75, "{f_hz} Hz");
+/// }
+/// # Ok(())
+/// # }
+/// ```
 pub fn hydraulic_frequency_response<P>(
     study: &Study,
     law: DesiredForce,

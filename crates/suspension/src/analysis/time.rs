@@ -82,6 +82,41 @@ impl TimeResponse {
 /// The response of `outputs` to `road`, sampled every `time_step_s` for `duration_s`
 /// (ignored for a sampled road, whose length sets it), from `initial_state` (z(0), in
 /// the loop's coordinates; `None` is rest in equilibrium on the road's initial height).
+///
+/// ```
+/// use suspension::analysis::time::{time_response, Interpolation, RoadInput};
+/// use suspension::analysis::{linear_closed_loop, Controller, Output};
+/// use suspension::lqr::design;
+/// use suspension::params::Study;
+///
+/// let study = Study::THESIS_RIG;
+/// let report = design(&study).unwrap();
+/// let closed_loop = linear_closed_loop(Controller::Optimal, &study, &report).unwrap();
+/// let outputs = [Output::BodyDisplacement, Output::SuspensionTravel];
+/// let (h_s, height_m) = (1e-3, 0.01);
+///
+/// // A 10 mm road step at t = 0, 2 s at 1 ms.
+/// let step = RoadInput::Step { amplitude_m: height_m };
+/// let a = time_response(&closed_loop, &step, h_s, 2.0, None, &outputs).unwrap();
+/// assert_eq!(a.time_s.len(), 2001);
+///
+/// // Independent route: the same step as a sampled road held between samples, rising at
+/// // the second sample. Both are exact discretisations, so the response is the same one
+/// // sample later, to rounding.
+/// let mut road_m = vec![height_m; 2002];
+/// road_m[0] = 0.0;
+/// let held = RoadInput::Sampled { displacement_m: &road_m, interpolation: Interpolation::Hold };
+/// let b = time_response(&closed_loop, &held, h_s, 0.0, None, &outputs).unwrap();
+/// for o in 0..outputs.len() {
+///     for k in 0..a.time_s.len() {
+///         assert!((a.values[o][k] - b.values[o][k + 1]).abs() < 1e-12 * height_m);
+///     }
+/// }
+/// // The body cannot jump: it starts at rest and ends on the new road height.
+/// let body_m = a.of(Output::BodyDisplacement).unwrap();
+/// assert_eq!(body_m[0], 0.0);
+/// assert!((body_m[2000] - height_m).abs() < 1e-3 * height_m);
+/// ```
 pub fn time_response(
     closed_loop: &LinearClosedLoop,
     road: &RoadInput<'_>,
@@ -290,6 +325,37 @@ pub const SETTLING_FRACTION: f64 = 0.02;
 /// from a linear loop or a simulation. The final values are exact for every controller
 /// of the toolkit, because each returns to equilibrium relative to the road: the
 /// absolute displacements end at the step height, every other output at 0.
+///
+/// ```
+/// use suspension::analysis::time::{step_metrics, time_response, RoadInput};
+/// use suspension::analysis::{linear_closed_loop, Controller, Output};
+/// use suspension::lqr::design;
+/// use suspension::params::Study;
+///
+/// let study = Study::THESIS_RIG;
+/// let report = design(&study).unwrap();
+/// let closed_loop = linear_closed_loop(Controller::Optimal, &study, &report).unwrap();
+/// let step = RoadInput::Step { amplitude_m: 0.01 };
+/// let response =
+///     time_response(&closed_loop, &step, 1e-3, 2.0, None, &[Output::BodyDisplacement]).unwrap();
+/// let body = &step_metrics(&response, 0.01)[0];
+///
+/// assert_eq!(body.final_value, 0.01);
+/// // The overshoot, recomputed from the samples themselves.
+/// let samples = response.of(Output::BodyDisplacement).unwrap();
+/// let peak = samples.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+/// assert_eq!(body.peak_value, peak);
+/// let overshoot = body.overshoot_percent.unwrap();
+/// assert!((overshoot - 100.0 * (peak - 0.01) / 0.01).abs() < 1e-9);
+/// // It settles within the run, and every sample after the settling time is in the band.
+/// let settled_s = body.settling_time_s.unwrap();
+/// assert!(settled_s < 2.0);
+/// for (t, y) in response.time_s.iter().zip(samples) {
+///     if *t > settled_s {
+///         assert!((y - 0.01).abs() <= 0.02 * 0.01);
+///     }
+/// }
+/// ```
 pub fn step_metrics(response: &TimeResponse, amplitude_m: f64) -> Vec<StepMetrics> {
     response
         .outputs

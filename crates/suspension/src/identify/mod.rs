@@ -814,6 +814,48 @@ fn start_points(n: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
 /// [`FitError::NonFiniteResidual`] (or `AllStartsFailed` for a model error) when the
 /// model fails on both sides of the chosen estimate, so that the statistics cannot be
 /// formed.
+///
+/// ```
+/// use suspension::identify::{fit, FitOptions, Parameter, ResidualError, Residuals};
+///
+/// /// Samples y(t) of a decay a e^(−b t), and the residuals r = a e^(−b t) − y.
+/// struct Decay {
+///     time_s: Vec<f64>,
+///     measured: Vec<f64>,
+/// }
+///
+/// impl Residuals for Decay {
+///     fn len(&self) -> usize {
+///         self.time_s.len()
+///     }
+///     fn evaluate(&self, p: &[f64], r: &mut [f64]) -> Result<(), ResidualError> {
+///         for ((r, t), y) in r.iter_mut().zip(&self.time_s).zip(&self.measured) {
+///             *r = p[0] * (-p[1] * t).exp() - y;
+///         }
+///         Ok(())
+///     }
+/// }
+///
+/// let time_s: Vec<f64> = (0..21).map(|k| 0.1 * k as f64).collect();
+/// let exact = |t: f64| 2.0 * (-3.0 * t).exp();
+/// let measured = time_s.iter().map(|&t| exact(t)).collect();
+/// let data = Decay { time_s, measured };
+/// let parameters = [
+///     Parameter::new("a", 1.0, 0.1, 10.0),
+///     Parameter::new("b", 1.0, 0.1, 10.0),
+/// ];
+/// let result = fit(&data, &parameters, &FitOptions::DEFAULT).unwrap();
+///
+/// // Noiseless samples of 2 e^(−3 t) at 21 times over 2 s: the fit recovers a = 2 and
+/// // b = 3 to the optimiser's tolerances (step 1e-8 in the unit box; 1e-6 leaves a
+/// // margin; measured 2e-14) ...
+/// assert!(result.converged);
+/// assert!((result.estimates[0] - 2.0).abs() < 1e-6);
+/// assert!((result.estimates[1] - 3.0).abs() < 1e-6);
+/// // ... the cost is near its exact minimum of zero, and both parameters are identifiable.
+/// assert!(result.cost < 1e-12);
+/// assert!(result.identifiability.is_empty());
+/// ```
 pub fn fit(
     residuals: &dyn Residuals,
     parameters: &[Parameter],

@@ -290,6 +290,34 @@ pub struct DesignReport {
 /// `study.sub_optimal_spring_stiffness`, the five-signal law for the same spring stiffness
 /// (so the two loop factors can be compared; also with the thesis's printed kb), and the frequency-shaped LQR (also the
 /// thesis's printed eq-4.10 law evaluated under the same cost).
+///
+/// ```
+/// use suspension::lqr::design;
+/// use suspension::params::Study;
+///
+/// let report = design(&Study::THESIS_RIG).unwrap();
+/// let lqr = &report.standard;
+///
+/// // The Riccati equation is solved to rounding level and the closed loop is stable.
+/// assert!(lqr.riccati_relative_residual() < 1e-10);
+/// assert!(lqr.closed_loop_poles.iter().all(|p| p.re < 0.0));
+///
+/// // The gain against the thesis's eq 4.3, [20825, −10000, 502.1, −1396]: the thesis
+/// // worked from the rounded matrices of its eq 4.2 and printed four or five figures,
+/// // so the entries agree to 0.5 % (measured: at most 0.16 %, on K4).
+/// for (k, printed) in lqr.gain.iter().zip(report.thesis.standard_gain) {
+///     assert!((k - printed).abs() <= 5e-3 * printed.abs());
+/// }
+///
+/// // Independent route: the five-signal law realises the optimal law exactly (thesis
+/// // eq 2.22–2.25), and its step index comes from a Lyapunov equation of its own closed
+/// // loop, not from the Riccati solution: the two indices agree to rounding.
+/// let five = &report.five_signal.optimal;
+/// assert!((five.performance_index / lqr.performance_index - 1.0).abs() < 1e-9);
+///
+/// // The four-signal law does without the road measurement and pays for it (thesis: 7.3 %).
+/// assert!((report.sub_optimal.increase_percent - 7.3).abs() < 0.05);
+/// ```
 pub fn design(study: &Study) -> Result<DesignReport, DesignError> {
     study.validate()?;
     let vehicle = study.vehicle;

@@ -153,6 +153,34 @@ pub struct CareSolution {
 ///
 /// Returns X, K = R⁻¹ Bᵀ X and the diagnostics, or a [`CareError`] that says why no
 /// stabilising solution exists or why the data are unusable.
+///
+/// ```
+/// use suspension::riccati::{solve_care, CareOptions};
+/// use suspension::DMatrix;
+///
+/// // The double integrator x'' = u with Q = I, R = 1. Its stabilising solution is known
+/// // in closed form: X = [[√3, 1], [1, √3]], K = [1, √3], closed-loop poles −√3/2 ± j/2.
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+/// let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+/// let q = DMatrix::identity(2, 2);
+/// let r = DMatrix::identity(1, 1);
+/// let s = solve_care(&a, &b, &q, &r, &CareOptions::default()).unwrap();
+///
+/// let sqrt3 = 3.0_f64.sqrt();
+/// let exact = DMatrix::from_row_slice(2, 2, &[sqrt3, 1.0, 1.0, sqrt3]);
+/// // A well-conditioned 2 × 2 problem: X to a few units of rounding.
+/// assert!((&s.x - &exact).norm() < 1e-13 * exact.norm());
+/// assert!((s.gain[(0, 1)] - sqrt3).abs() < 1e-13);
+/// assert!(s.diagnostics.relative_residual < 1e-14);
+///
+/// // The residual recomputed here from X, by the equation itself.
+/// let lhs = a.transpose() * &s.x + &s.x * &a - &s.x * &b * b.transpose() * &s.x + &q;
+/// assert!(lhs.norm() < 1e-14 * s.x.norm());
+///
+/// for p in &s.diagnostics.closed_loop_poles {
+///     assert!((p.re + sqrt3 / 2.0).abs() < 1e-13 && (p.im.abs() - 0.5).abs() < 1e-13);
+/// }
+/// ```
 pub fn solve_care(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
