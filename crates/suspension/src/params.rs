@@ -10,6 +10,7 @@ use crate::quarter_car::QuarterCar;
 /// unit and what would be accepted.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{key} = {value} {unit} is not accepted: {accepted}")]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct ParameterError {
     /// Dotted configuration key, e.g. `vehicle.axle_mass`.
     pub key: String,
@@ -67,12 +68,16 @@ pub fn require_finite(key: &str, value: f64, unit: &'static str) -> Result<(), P
 /// Weights of the standard LQR cost (thesis eq 2.12, 4.1):
 /// `J = ∫ ( r u² + q1 (x1 − x0)² + q2 (x1 − x2)² ) dt`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct LqrWeights {
     /// q1: weight on dynamic tyre deflection (x1 − x0)², road holding (1/m² in the units of J).
+    #[cfg_attr(feature = "serde", serde(rename = "q1"))]
     pub road_holding: f64,
     /// q2: weight on suspension travel (x1 − x2)² (1/m²).
+    #[cfg_attr(feature = "serde", serde(rename = "q2"))]
     pub suspension_travel: f64,
     /// r: weight on the control force u² (1/N²).
+    #[cfg_attr(feature = "serde", serde(rename = "r"))]
     pub control: f64,
 }
 
@@ -96,27 +101,37 @@ impl LqrWeights {
 /// The conceptual PID filter of the frequency-shaped design (thesis eq 2.33):
 /// `y2 = Kp y1 + Ki ∫ y1 dt + Kd y1'` with `y1 = x2 − x1`, i.e. `(Kd s² + Kp s + Ki)/s`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct PidFilter {
     /// Kp, proportional coefficient (dimensionless).
+    #[cfg_attr(feature = "serde", serde(rename = "kp"))]
     pub proportional: f64,
     /// Ki, integral coefficient (1/s).
+    #[cfg_attr(feature = "serde", serde(rename = "ki"))]
     pub integral: f64,
     /// Kd, derivative coefficient (s).
+    #[cfg_attr(feature = "serde", serde(rename = "kd"))]
     pub derivative: f64,
 }
 
 /// Frequency-shaped LQR settings (thesis eq 2.39, 4.8–4.10).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FrequencyShapedSettings {
     /// The PID filter on the relative displacement.
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub filter: PidFilter,
     /// q1: weight on (x1 − x0)² (1/m²).
+    #[cfg_attr(feature = "serde", serde(rename = "q1"))]
     pub road_holding: f64,
     /// q2: weight on (x2 − x1)² (1/m²).
+    #[cfg_attr(feature = "serde", serde(rename = "q2"))]
     pub suspension_travel: f64,
     /// q3: weight on the filter output y2² (1/m²).
+    #[cfg_attr(feature = "serde", serde(rename = "q3"))]
     pub filtered_travel: f64,
     /// R: weight on u² (1/N²).
+    #[cfg_attr(feature = "serde", serde(rename = "r"))]
     pub control: f64,
 }
 
@@ -151,6 +166,7 @@ impl FrequencyShapedSettings {
 /// The electro-hydraulic actuator of the rig (spec 02, thesis Figure 4.1 b). Stored and
 /// validated now; simulated by a later part of the toolkit.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct HydraulicActuator {
     /// β, oil bulk modulus (Pa).
     pub bulk_modulus: f64,
@@ -255,6 +271,7 @@ impl HydraulicActuator {
 
 /// Everything a study needs, in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct Study {
     /// The quarter car.
     pub vehicle: QuarterCar,
@@ -277,6 +294,7 @@ pub struct Study {
 
 /// The road of the nonlinear (hydraulic) runs, whose response depends on its amplitude.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct RoadSettings {
     /// X0, amplitude of the sinusoidal road x0 = X0 sin(2π f t) (m); the thesis's 4.1 mm
     /// (8.2 mm peak to peak, Figure 4.1 b).

@@ -18,6 +18,7 @@ use crate::params::{require_positive, ParameterError};
 
 /// Masses and stiffnesses of a quarter car.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct QuarterCar {
     /// M1, axle (unsprung) mass (kg).
     pub axle_mass: f64,

@@ -26,24 +26,32 @@ use crate::quarter_car::QuarterCar;
 /// Standard gravity (m/s²), ISO 80000-3, for the static wheel load.
 pub const STANDARD_GRAVITY: f64 = 9.806_65;
 
-/// The outputs of a closed loop.
+/// The outputs of a closed loop. With the `serde` feature each serialises as its
+/// [`Output::key`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Output {
     /// x2, body displacement (m).
+    #[cfg_attr(feature = "serde", serde(rename = "body"))]
     BodyDisplacement,
     /// x1, axle displacement (m).
+    #[cfg_attr(feature = "serde", serde(rename = "axle"))]
     AxleDisplacement,
     /// x2'', body acceleration (m/s²).
     BodyAcceleration,
     /// x1 − x2, suspension travel (m; positive when the suspension is compressed).
+    #[cfg_attr(feature = "serde", serde(rename = "travel"))]
     SuspensionTravel,
     /// x1 − x0, dynamic tyre deflection (m; negative when the tyre is compressed).
+    #[cfg_attr(feature = "serde", serde(rename = "tyre"))]
     TyreDeflection,
     /// λ (x0 − x1) / ((M1 + M2) g): dynamic tyre force relative to the static wheel load
     /// (dimensionless; 1 means the wheel leaves the ground on the downward swing).
     TyreLoadRatio,
     /// The force the actuator itself produces (N): the whole force between the masses
     /// less the passive spring and damper, `u − ks (x1 − x2) − cs (x3 − x4)`.
+    #[cfg_attr(feature = "serde", serde(rename = "force"))]
     ActuatorForce,
     /// x4 − x3, the extension rate of the actuator (m/s).
     RelativeVelocity,
@@ -141,14 +149,30 @@ impl fmt::Display for Output {
 
 /// A linear closed loop `z' = A z + g v`, `u = k z` (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct LinearClosedLoop {
     /// The quarter car.
     pub vehicle: QuarterCar,
     /// Closed-loop state matrix A (n × n, n ≥ 4; 1/s and 1/s²).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub state_matrix: DMatrix<f64>,
     /// g, the column through which the road velocity enters (n).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::vector"),
+        schemars(with = "Vec<f64>")
+    )]
     pub road_velocity_input: DVector<f64>,
     /// k, the whole force between the masses u = k z (N per unit state).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::row_vector"),
+        schemars(with = "Vec<f64>")
+    )]
     pub force_gain: RowDVector<f64>,
     /// Stiffness of the passive spring between the masses (N/m); the actuator supplies
     /// the rest of u.
@@ -256,8 +280,11 @@ impl LinearClosedLoop {
     }
 }
 
-/// The controllers of the toolkit, by their CLI names.
+/// The controllers of the toolkit, by their CLI names. With the `serde` feature each
+/// serialises as its [`Controller::name`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum Controller {
     /// Standard LQR with full state and road measurement (thesis eq 4.3).
     Optimal,

@@ -22,6 +22,7 @@ use crate::road::{white_velocity_road, IsoRoad, RoadSeries, SynthesisSettings};
 
 /// How a simulated row is computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct SimulationSettings {
     /// Length of the simulated record (s).
     pub duration_s: f64,
@@ -75,6 +76,7 @@ impl Default for SimulationSettings {
 
 /// The road and how to compare on it.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct ComparisonSettings {
     /// The road roughness.
     pub road: IsoRoad,
@@ -88,6 +90,8 @@ pub struct ComparisonSettings {
 
 /// Where a row's values come from.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(tag = "method", rename_all = "snake_case"))]
 pub enum MetricsSource {
     /// Exact, from the Lyapunov equation.
     Exact,
@@ -102,12 +106,15 @@ pub enum MetricsSource {
 
 /// One controller's metrics.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct ComparisonRow {
     /// The controller.
     pub controller: Controller,
     /// Its metrics.
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub metrics: RideMetrics,
     /// How they were computed.
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub source: MetricsSource,
 }
 
@@ -130,6 +137,7 @@ pub fn semi_active_law(controller: Controller, study: &Study) -> Option<SemiActi
 
 /// Owned ride signals of a simulation.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct SimulatedSignals {
     /// Sample interval (s).
     pub time_step_s: f64,

@@ -13,6 +13,8 @@ use super::AnalysisError;
 
 /// Spacing of a frequency grid.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Spacing {
     /// Equal steps in Hz.
     Linear,
@@ -22,6 +24,7 @@ pub enum Spacing {
 
 /// A grid of frequencies `from_hz ..= to_hz` with `points` points.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FrequencyGrid {
     /// First frequency (Hz), > 0.
     pub from_hz: f64,
@@ -96,12 +99,18 @@ impl FrequencyGrid {
 
 /// Frequency response of several outputs on one grid.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FrequencyResponse {
     /// Frequencies (Hz).
     pub frequency_hz: Vec<f64>,
     /// The outputs, in the order of `values`.
     pub outputs: Vec<Output>,
     /// `values[o][i]` = Y_o/X0 at `frequency_hz[i]` (unit: [`Output::per_road_unit`]).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::complex_lists"),
+        schemars(with = "Vec<Vec<crate::linalg::serialization::ComplexSchema>>")
+    )]
     pub values: Vec<Vec<Complex<f64>>>,
 }
 
@@ -254,6 +263,7 @@ pub fn transfer_at(
 /// An invariant point: a frequency where a response is the same for every force acting
 /// between the masses (spec 03 section 3.4).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct InvariantPoint {
     /// The output.
     pub output: Output,

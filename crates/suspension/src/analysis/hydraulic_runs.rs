@@ -32,6 +32,8 @@ pub const AUTO_RK4_FRACTION: f64 = 0.7;
 
 /// The integrator the user asks for.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "kebab-case"))]
 pub enum IntegratorRequest {
     /// Chosen from the linearised model.
     Auto,
@@ -48,6 +50,8 @@ pub enum IntegratorRequest {
 
 /// The integrator used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum IntegratorKind {
     /// Fixed-step RK4.
     Rk4,
@@ -70,6 +74,7 @@ impl IntegratorKind {
 
 /// How a run is integrated.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct RunSettings {
     /// Which integrator.
     pub integrator: IntegratorRequest,
@@ -106,6 +111,7 @@ impl Default for RunSettings {
 
 /// The integrator chosen and why.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct IntegratorPlan {
     /// The integrator.
     pub kind: IntegratorKind,
@@ -367,6 +373,8 @@ impl Propagator for ModelPropagator<'_> {
 
 /// What a time-domain run is driven by.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "kebab-case"))]
 pub enum RunInput {
     /// The thesis's step test (spec 02 section 2.4): the axle held `axle_offset_m` up
     /// (0.0106 m) and released at t = 0 on a flat road; `balanced` pre-loads the position
@@ -381,6 +389,7 @@ pub enum RunInput {
     /// flat road, the valve connected at t = 0 to an integrator whose output has drifted
     /// to `integrator_output_v` (V) while the valve was disconnected
     /// ([`HydraulicModel::initial_state_startup`]).
+    #[cfg_attr(feature = "serde", serde(rename = "startup"))]
     StartUp {
         /// Integrator output Klc·g_int·I(0) at connection (V).
         integrator_output_v: f64,
@@ -409,6 +418,7 @@ pub enum RunInput {
 
 /// Peaks and times of a run.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct HydraulicSummary {
     /// max |x2| (m).
     pub peak_body_m: f64,
@@ -437,10 +447,16 @@ pub struct HydraulicSummary {
 
 /// A time-domain run: samples of every signal, the summary and the integrator used.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct HydraulicSeries {
     /// Sample times (s).
     pub time_s: Vec<f64>,
     /// Named columns (name with unit, e.g. `body_m`), each one value per sample.
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::named_columns"),
+        schemars(with = "std::collections::BTreeMap<String, Vec<f64>>")
+    )]
     pub columns: Vec<(&'static str, Vec<f64>)>,
     /// Peaks and times.
     pub summary: HydraulicSummary,
@@ -646,8 +662,10 @@ pub fn simulate_hydraulic(
 
 /// One frequency of a nonlinear frequency response.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct HydraulicPoint {
     /// Frequency (Hz).
+    #[cfg_attr(feature = "serde", serde(rename = "freq_hz"))]
     pub frequency_hz: f64,
     /// 20 log10(peak-to-peak x2 / peak-to-peak x0) (dB; thesis eq 5.1).
     pub body_db: f64,
@@ -660,6 +678,7 @@ pub struct HydraulicPoint {
     /// Periods integrated until periodic.
     pub periods: usize,
     /// The integrator used.
+    #[cfg_attr(feature = "serde", serde(rename = "integrator"))]
     pub plan_kind: IntegratorKind,
     /// Function evaluations spent.
     pub function_evaluations: usize,

@@ -24,6 +24,7 @@ use crate::linalg::lyapunov::solve_lyapunov;
 
 /// The ride metrics of one controller on one road (SI units).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct RideMetrics {
     /// RMS body acceleration x2'' (m/s²).
     pub body_acceleration_rms: f64,
@@ -225,6 +226,7 @@ pub struct RideSignals<'a> {
 
 /// One sample of the signals the ride metrics are computed from (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct RideSample {
     /// Body acceleration (m/s²).
     pub body_acceleration: f64,

@@ -23,6 +23,8 @@ pub const MAX_SAMPLES: usize = 50_000_000;
 
 /// How a sampled road varies between samples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Interpolation {
     /// Linear between samples (first-order hold).
     Linear,
@@ -58,6 +60,7 @@ pub enum RoadInput<'a> {
 
 /// Samples of the outputs of a loop.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct TimeResponse {
     /// Sample times (s).
     pub time_s: Vec<f64>,
@@ -262,6 +265,7 @@ pub fn time_response(
 
 /// Step-response characteristics of one output.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct StepMetrics {
     /// The output.
     pub output: Output,

@@ -103,6 +103,7 @@ pub fn rated_flow_m3_per_s(flow_coefficient: f64, spool_limit_m: f64) -> f64 {
 
 /// What to size the valve for.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct ValveSizingRequest {
     /// F: the largest c_eq accepted, as a fraction of the body's critical damping
     /// 2 sqrt(ks M2) (dimensionless, finite, > 0). The thesis's 50-fold increase is
@@ -134,6 +135,8 @@ impl Default for ValveSizingRequest {
 
 /// The criterion that sets the recommended valve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum SizingCriterion {
     /// c_eq ≤ F·c_crit (no lock-up).
     LockUpDamping,
@@ -169,8 +172,10 @@ impl SizingCriterion {
 
 /// The flow-capacity criterion at the frequency of the sweep that needs the largest Csp.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FlowCapacity {
     /// The governing frequency of the sweep (Hz).
+    #[cfg_attr(feature = "serde", serde(rename = "freq_hz"))]
     pub frequency_hz: f64,
     /// X0, the road amplitude (m).
     pub road_amplitude_m: f64,
@@ -191,6 +196,10 @@ pub struct FlowCapacity {
     pub configured_open_flow_m3_per_s: f64,
     /// Csp_flow = Q_L/(Xmax·sqrt(edge drop)), the smallest flow coefficient that passes
     /// it (m³/s per m of spool per √Pa).
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "required_flow_coefficient_m3_per_s_per_m_per_sqrt_pa")
+    )]
     pub required_flow_coefficient: f64,
     /// The largest |P_L| over the sweep (Pa) (not necessarily at the governing
     /// frequency).
@@ -201,6 +210,7 @@ pub struct FlowCapacity {
 
 /// The recommended valve and how far the configured one falls short.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct ValveSizing {
     /// The force loop of the configured valve (c_eq, k_h, γ, …).
     pub diagnosis: ForceLoopDiagnosis,
@@ -229,8 +239,16 @@ pub struct ValveSizing {
     /// Xmax, kept (m).
     pub spool_limit_m: f64,
     /// Csp of the configuration (m³/s per m of spool per √Pa).
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "current_flow_coefficient_m3_per_s_per_m_per_sqrt_pa")
+    )]
     pub current_flow_coefficient: f64,
     /// Csp_required = m·Csp (m³/s per m of spool per √Pa).
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "required_flow_coefficient_m3_per_s_per_m_per_sqrt_pa")
+    )]
     pub required_flow_coefficient: f64,
     /// Csp·Kf of the configuration (m³/s per V per √Pa).
     pub current_flow_gain: f64,
@@ -531,8 +549,10 @@ impl ValveCheckRequest {
 
 /// One frequency of the simulated check.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct ValveCheckPoint {
     /// Frequency (Hz).
+    #[cfg_attr(feature = "serde", serde(rename = "freq_hz"))]
     pub frequency_hz: f64,
     /// Body, through the hydraulic actuator: 20 log10(p-p x2 / p-p x0) (dB, thesis eq 5.1).
     pub body_db: f64,
@@ -558,12 +578,18 @@ pub struct ValveCheckPoint {
 
 /// The nonlinear frequency response of one valve beside the ideal law.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct ValveCheck {
     /// Csp simulated (m³/s per m of spool per √Pa).
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "flow_coefficient_m3_per_s_per_m_per_sqrt_pa")
+    )]
     pub flow_coefficient: f64,
     /// Csp·Kf simulated (m³/s per V per √Pa).
     pub flow_gain: f64,
     /// One row per frequency, in the request's order.
+    #[cfg_attr(feature = "serde", serde(rename = "rows"))]
     pub points: Vec<ValveCheckPoint>,
     /// max |body_difference_db| (dB).
     pub max_abs_body_difference_db: f64,
@@ -574,6 +600,7 @@ pub struct ValveCheck {
     /// The largest body response through the actuator (dB) and its frequency (Hz).
     pub peak_body_db: f64,
     /// Frequency of [`ValveCheck::peak_body_db`] (Hz).
+    #[cfg_attr(feature = "serde", serde(rename = "peak_body_freq_hz"))]
     pub peak_body_frequency_hz: f64,
     /// The largest spool-saturated fraction over the sweep (1).
     pub max_spool_saturated_fraction: f64,
@@ -679,7 +706,7 @@ pub fn check_valve(
             }
         });
     Ok(ValveCheck {
-        flow_coefficient: flow_coefficient,
+        flow_coefficient,
         flow_gain: flow_coefficient * valve.actuator.spool_gain,
         max_abs_body_difference_db,
         max_abs_axle_difference_db,

@@ -25,6 +25,7 @@ use crate::quarter_car::QuarterCar;
 /// Gains of the baseline controllers (SI units). Defaults ([`BaselineSettings::DEFAULT`])
 /// are chosen for the thesis rig, not taken from the thesis (which has no baselines).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct BaselineSettings {
     /// cs, the passive damper between the masses of every baseline (N·s/m).
     pub passive_damping: f64,
@@ -104,6 +105,8 @@ impl Default for BaselineSettings {
 
 /// The linear baselines.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum LinearBaseline {
     /// Spring and damper only.
     Passive,
@@ -118,6 +121,7 @@ pub enum LinearBaseline {
 /// A linear law `u = K x̂` split into the passive elements between the masses and the
 /// active (actuator) part.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct LinearLaw {
     /// K in LQR coordinates, thesis sign u = +K x̂ (N/m, N/m, N·s/m, N·s/m).
     pub gain: [f64; 4],

@@ -21,6 +21,8 @@ use super::ComfortError;
 
 /// A comfort reaction of ISO 2631-1:1997 Annex C (spec 3.3), in increasing order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum ComfortReaction {
     /// a_w < 0.315 m/s².
     NotUncomfortable,

@@ -25,6 +25,7 @@ use super::ComfortError;
 /// The parameters of the upward-step section H_s (ISO 2631-1:1997 Annex A;
 /// spec 3.3).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct UpwardStep {
     /// Numerator corner frequency f5 (Hz).
     pub f5_hz: f64,
@@ -40,6 +41,7 @@ pub struct UpwardStep {
 /// Plain data, for display and reference: the weighting functions of this module read the
 /// constants of [`Weighting::parameters`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct WeightingParameters {
     /// High-pass (band-limiting) corner frequency f1 (Hz); 0.4 Hz for Wk and Wd.
     pub f1_hz: f64,
@@ -57,6 +59,8 @@ pub struct WeightingParameters {
 
 /// A frequency weighting of ISO 2631-1:1997 (Annex A) for whole-body vibration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Weighting {
     /// Wk: vertical (z-axis) acceleration, seated, standing or recumbent; the principal
     /// weighting for ride comfort.
@@ -283,12 +287,28 @@ pub fn weighted_rms_of_sine(
 /// a = C_v x_v + D_v w, use the series connection
 /// `[[A_v, 0], [b C_v, A]]`, `[[B_v], [b D_v]]`, output `[d C_v, c]` + `d D_v`.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct WeightingFilter {
     /// State matrix A (n × n, 1/s).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub a: DMatrix<f64>,
     /// Input matrix b (n × 1, 1/s): maps the acceleration (m/s²) to state rates (m/s³).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub b: DMatrix<f64>,
     /// Output matrix c (1 × n, dimensionless): maps the states (m/s²) to a_w (m/s²).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub c: DMatrix<f64>,
     /// Feed-through d (dimensionless); 0 for Wk and Wd (relative degree 3).
     pub d: f64,

@@ -26,6 +26,7 @@ use crate::quarter_car::QuarterCar;
 /// Vlpout = Klp·x2/(s² + a1 s + a2) with positive sign (about +4 N/m at DC for the rig's
 /// constants). It is a low-pass, not the drift-correcting integrator the text describes.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct DesiredForce {
     /// g_dy, gain on dy = x1 − x2 (N/m).
     pub relative_displacement_gain: f64,

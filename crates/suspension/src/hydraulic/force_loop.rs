@@ -16,6 +16,7 @@ use crate::quarter_car::QuarterCar;
 /// lag with corner ω_F = k_h/c_eq. When c_eq is comparable to the body's critical damping
 /// 2 sqrt(ks M2), the axle locks to the body (the thesis's "lock-up").
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct ForceLoopDiagnosis {
     /// γ, the loop factor of the acceleration feedback (dimensionless; 1 − ka/M2 for the
     /// sub-optimal law, see [`DesiredForce::loop_factor`](super::DesiredForce::loop_factor)).
@@ -28,10 +29,15 @@ pub struct ForceLoopDiagnosis {
     /// chamber pressures (√Pa; thesis eq 5.2–5.3).
     pub valve_drop_root_sqrt_pa: f64,
     /// Kq = Csp·d, the flow gain at null (m³/s per m of spool, i.e. m²/s; thesis eq 5.6).
+    #[cfg_attr(feature = "serde", serde(rename = "flow_gain_kq_m2_per_s"))]
     pub flow_gain_kq: f64,
     /// Kce = Kc + Ctp, the flow–pressure coefficient (m³/s per Pa): Kc = 0 for the
     /// critically centred valve at null, Ctp = Cp for the mass-conserving leakage
     /// (Ql = Cp·P_L). (The thesis's Figure 5.11 form cancels in P_L: Kce = 0 there.)
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "flow_pressure_coefficient_kce_m3_per_s_per_pa")
+    )]
     pub flow_pressure_coefficient_kce: f64,
     /// Kq·Kf·Klc, the force-loop gain from force error to load flow (m³/s per N).
     pub loop_flow_gain_m3_per_s_per_n: f64,

@@ -56,6 +56,7 @@ fn clamp_slope(v: f64, limit: f64) -> f64 {
 
 /// The linearised model at one (t, x): x' ≈ f(t, x) + A (x − x*).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct Linearisation {
     /// Time of the linearisation (s).
     pub time_s: f64,
@@ -63,8 +64,18 @@ pub struct Linearisation {
     pub state: Vec<f64>,
     /// A = ∂f/∂x, n × n (1/s in consistent units: entry (i, j) has the unit of x_i per
     /// unit of x_j per second).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub state_matrix: DMatrix<f64>,
     /// Eigenvalues of A (1/s), sorted by real then imaginary part.
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::complex_list"),
+        schemars(with = "Vec<crate::linalg::serialization::ComplexSchema>")
+    )]
     pub eigenvalues: Vec<Complex<f64>>,
     /// max |Re λ| / min |Re λ| over the eigenvalues with Re λ < −1e−10 max|λ|
     /// (dimensionless; real parts within rounding of 0 are neutral modes, not slow ones:

@@ -9,6 +9,8 @@ use crate::params::{require_non_negative, require_positive, ParameterError};
 /// How the piston leakage Ql = Cp·(Py − Pz) (from chamber y to chamber z) enters the
 /// pressure equations (spec 02 sections 2.2 and 2.5; thesis Figure 5.11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum LeakageForm {
     /// Leakage leaves y and enters z (spec 2.2, the intended form):
     /// `Py' = (Qy − Ay v − Ql)/Cy`, `Pz' = (Az v − Qz + Ql)/Cz`, v = x4 − x3.
@@ -21,6 +23,7 @@ pub enum LeakageForm {
     /// `Pz' = (Az v − Qz + Ql)/Cz`. It creates fluid (2 Ql per second); with equal areas
     /// and volumes the leakage cancels in the load pressure and only shifts the mean
     /// pressure, which is why the thesis saw "no significant effect on the steady state".
+    #[cfg_attr(feature = "serde", serde(rename = "thesis-figure-5.11"))]
     ThesisFigure511,
 }
 
@@ -28,6 +31,8 @@ pub enum LeakageForm {
 /// Figure 3.5, eq 3.3). The band-pass parameters are
 /// [`HydraulicOptions::velocity_filter`], kept whichever method is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum VelocityEstimation {
     /// The true velocities x3, x4 (the thesis model: "these characteristics were ignored
     /// as negligible", section 4.2.2).
@@ -44,6 +49,7 @@ pub enum VelocityEstimation {
 /// The band-pass "integrator" `K s/(s² + α s + β)` that turns a measured acceleration
 /// into a velocity estimate (thesis eq 3.3, Figure 3.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct BandPassIntegrator {
     /// K, the high-frequency gain relative to a perfect integrator (dimensionless:
     /// v̂ ≈ K ∫a dt well above the break frequency). 1 = calibrated chain.
@@ -81,11 +87,14 @@ impl BandPassIntegrator {
 /// section 5.2). The accumulator's parameters are [`HydraulicOptions::accumulator`],
 /// kept whichever supply is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum SupplyPressure {
     /// Ps = `HydraulicActuator::supply_pressure` at all times (the thesis model).
     #[default]
     Constant,
     /// The accumulator charging cycle of [`HydraulicOptions::accumulator`].
+    #[cfg_attr(feature = "serde", serde(rename = "accumulator"))]
     AccumulatorCycle,
 }
 
@@ -96,6 +105,7 @@ pub enum SupplyPressure {
 /// at three quarters, back to the mean at the full period. The true discharge/recharge
 /// shape was not recorded.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct AccumulatorCycle {
     /// Lowest supply pressure (Pa).
     pub min_pa: f64,
@@ -117,6 +127,7 @@ impl AccumulatorCycle {
 /// Options of the hydraulic model (spec 02 section 2.5). All off in
 /// [`THESIS`](Self::THESIS) (also the `Default`).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct HydraulicOptions {
     /// How the piston leakage enters the pressure equations.
     pub leakage_form: LeakageForm,

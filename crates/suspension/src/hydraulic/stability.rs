@@ -16,8 +16,15 @@ use super::{HydraulicError, HydraulicModel, Linearisation};
 /// One mode of the linearised closed loop: a real eigenvalue, or a complex pair
 /// (listed once, with Im λ > 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct Mode {
     /// The eigenvalue λ (1/s); Im λ ≥ 0.
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::complex"),
+        schemars(with = "crate::linalg::serialization::ComplexSchema")
+    )]
+    #[cfg_attr(feature = "serde", serde(rename = "eigenvalue_per_s"))]
     pub eigenvalue: Complex<f64>,
     /// |λ|/(2π), the undamped natural frequency (Hz); 0 for λ = 0.
     pub natural_frequency_hz: f64,
@@ -50,6 +57,8 @@ impl Mode {
 
 /// The verdict on the rig's small-signal stability at rest.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum StabilityVerdict {
     /// Every mode decays.
     Stable,
@@ -61,6 +70,7 @@ pub enum StabilityVerdict {
 
 /// The linearised closed loop at rest, mode by mode.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct RestStability {
     /// The linearisation the modes come from (the state, the Jacobian, the eigenvalues).
     pub linearisation: Linearisation,
@@ -71,6 +81,7 @@ pub struct RestStability {
     /// 1e−9 · max|λ|, well above the backward error of the eigenvalue computation
     /// (a few ulp of ‖A‖, and ‖A‖ ≈ max|λ| for this nearly normal scaling) and far below
     /// any physical damping the model represents.
+    #[cfg_attr(feature = "serde", serde(rename = "neutral_allowance_per_s"))]
     pub rounding_per_s: f64,
     /// Stable, neutral or unstable.
     pub verdict: StabilityVerdict,

@@ -106,6 +106,8 @@ use levenberg_marquardt::{run_start, Problem, StartOutcome};
 
 /// How a parameter is mapped to the optimiser's internal coordinate in [0, 1].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum ParameterScale {
     /// u = (p − lower)/(upper − lower).
     Linear,
@@ -129,6 +131,7 @@ impl ParameterScale {
 /// One parameter to estimate: its name, initial value and bounds (in its own unit), and
 /// how it is scaled for the optimiser.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct Parameter {
     /// Name used in messages and diagnostics (e.g. a dotted configuration key).
     pub name: String,
@@ -194,6 +197,7 @@ pub trait Residuals: Sync {
 
 /// Options of [`fit`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FitOptions {
     /// Number of starts, ≥ 1: start 0 is the given initial values, the others are points
     /// of a randomly shifted Halton sequence (Cranley & Patterson 1976) in
@@ -246,6 +250,8 @@ impl Default for FitOptions {
 
 /// Why a start stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Termination {
     /// The actual and predicted relative reductions of the cost fell below
     /// [`FitOptions::cost_tolerance`].
@@ -287,6 +293,7 @@ impl Termination {
 
 /// The outcome of one start.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct StartReport {
     /// Start point (physical units).
     pub initial: Vec<f64>,
@@ -305,6 +312,8 @@ pub struct StartReport {
 
 /// A diagnostic of what the data cannot determine.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "snake_case"))]
 pub enum Identifiability {
     /// The data do not depend on this parameter: its Jacobian column norm is at most
     /// 1e−10 times the largest one (or zero).
@@ -522,6 +531,7 @@ fn two_parameter_combination(
 
 /// The result of [`fit`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct Fit {
     /// Parameter names, in the order of the input.
     pub names: Vec<String>,

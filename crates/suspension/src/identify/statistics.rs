@@ -44,6 +44,7 @@ const PAIR_SHARE: f64 = 0.99;
 /// the linearised one over the other directions (the pseudo-inverse), so it does not
 /// inherit the huge variances of a and b.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct DeterminedCombination {
     /// Index of a.
     pub first: usize,

@@ -4,6 +4,8 @@
 pub mod dense;
 pub mod expm;
 pub mod lyapunov;
+#[cfg(feature = "serde")]
+pub(crate) mod serialization;
 
 use nalgebra::{Complex, DMatrix};
 

@@ -27,23 +27,45 @@ const LAW: &str = "five-signal law";
 
 /// Coefficients of the five-signal law (thesis eq 2.22).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FiveSignalCoefficients {
     /// ks, spring stiffness on (x1 − x2) (N/m).
+    #[cfg_attr(feature = "serde", serde(rename = "ks"))]
     pub spring_stiffness: f64,
     /// ka, gain on the body acceleration x2'' (N per m/s², i.e. kg).
+    #[cfg_attr(feature = "serde", serde(rename = "ka"))]
     pub body_acceleration_gain: f64,
     /// kb, gain on the axle acceleration x1'' (N per m/s², i.e. kg).
+    #[cfg_attr(feature = "serde", serde(rename = "kb"))]
     pub axle_acceleration_gain: f64,
     /// kd, gain on the relative velocity x3 − x4 (N·s/m).
+    #[cfg_attr(feature = "serde", serde(rename = "kd"))]
     pub relative_velocity_gain: f64,
     /// kv, gain on the axle velocity x3 (N·s/m).
+    #[cfg_attr(feature = "serde", serde(rename = "kv"))]
     pub axle_velocity_gain: f64,
+}
+
+impl FiveSignalCoefficients {
+    /// ks, ka, kb, kd, kv with their labels ([`super::labels::FIVE_SIGNAL_COEFFICIENTS`]).
+    pub fn labelled(&self) -> [(&'static super::GainLabel, f64); 5] {
+        let l = &super::labels::FIVE_SIGNAL_COEFFICIENTS;
+        [
+            (&l[0], self.spring_stiffness),
+            (&l[1], self.body_acceleration_gain),
+            (&l[2], self.axle_acceleration_gain),
+            (&l[3], self.relative_velocity_gain),
+            (&l[4], self.axle_velocity_gain),
+        ]
+    }
 }
 
 /// A five-signal law with its equivalent state feedback and performance.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FiveSignalLaw {
     /// ks, ka, kb, kd, kv.
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub coefficients: FiveSignalCoefficients,
     /// Loop factor 1 − ka/M2 + kb/M1 of the acceleration feedback (dimensionless; equals
     /// −ks/k2 for the derived coefficients).
@@ -55,6 +77,7 @@ pub struct FiveSignalLaw {
     /// (N/m, N/m, N·s/m, N·s/m); equals the LQR gain for the derived coefficients.
     pub equivalent_gain: Vec<f64>,
     /// Poles of A + b K (rad/s), sorted by real part.
+    #[cfg_attr(feature = "serde", serde(rename = "poles"))]
     pub closed_loop_poles: Vec<ClosedLoopPole>,
     /// Step performance index under the standard LQR cost (no ½ factor).
     pub performance_index: f64,
@@ -67,13 +90,21 @@ pub struct FiveSignalLaw {
 /// The five-signal law derived from the LQR, and the same law with the thesis's printed
 /// kb (spec 01 erratum 1.4).
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FiveSignalDesign {
     /// Coefficients derived from the LQR gain (thesis eq 2.23–2.25 with λ): optimal.
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub optimal: FiveSignalLaw,
     /// The derived coefficients with kb replaced by the thesis's printed
     /// [`thesis::FIVE_SIGNAL_AXLE_ACCELERATION_GAIN`] = −5.325 kg: no longer optimal.
     /// Meaningful for the thesis rig only; an error (e.g. an unstable closed loop) where
     /// the printed value does not suit the study's vehicle.
+    #[cfg_attr(feature = "serde", serde(rename = "with_thesis_kb"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::ok_or_error"),
+        schemars(with = "crate::linalg::serialization::OrError<FiveSignalLaw>")
+    )]
     pub with_thesis_axle_acceleration_gain: Result<FiveSignalLaw, DesignError>,
 }
 

@@ -30,16 +30,32 @@ const DESIGN: &str = "frequency-shaped LQR";
 
 /// The frequency-shaped LQR design.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FrequencyShapedLqr {
     /// The filter and weights.
     pub settings: FrequencyShapedSettings,
     /// Augmented state matrix Fa (5 × 5) of x̂a = [x1 − x0, x2 − x0, x3, x4, ∫(x2 − x1) dt].
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub state_matrix: DMatrix<f64>,
     /// Augmented input vector Ga (5 × 1; 1/kg).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub input_matrix: DMatrix<f64>,
     /// Filter output row c with y2 = c x̂a: [−Kp, Kp, −Kd, Kd, Ki].
     pub filter_output_vector: Vec<f64>,
     /// State weight Q = q3 c cᵀ + q1 on (1,1) + q2 on the (x2 − x1) block (5 × 5; thesis eq 4.9).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub state_weight: DMatrix<f64>,
     /// Control weight R (1/N²).
     pub control_weight: f64,
@@ -47,16 +63,19 @@ pub struct FrequencyShapedLqr {
     /// u = −K x).
     pub riccati: crate::riccati::CareSolution,
     /// Optimal gain Ka in the thesis sign, u = +Ka x̂a (N/m, N/m, N·s/m, N·s/m, N/(m·s)).
+    #[cfg_attr(feature = "serde", serde(rename = "k"))]
     pub gain: Vec<f64>,
     /// φ = λ + K1 + K2 (N/m).
     pub phi: f64,
     /// C1..C5 of the physical-signal law (thesis eq 2.37): [kg on x1'', N/m on x2 − x1,
     /// N·s/m on x3, N·s/m on x4 − x3, N/(m·s) on ∫(x2 − x1) dt].
+    #[cfg_attr(feature = "serde", serde(rename = "c"))]
     pub coefficients: Vec<f64>,
     /// The actuator's (x2 − x1) coefficient when the body springs supply ks (x1 − x2):
     /// C2 + ks (N/m).
     pub actuator_relative_displacement_coefficient: f64,
     /// Poles of Fa + Ga Ka (rad/s), sorted by real part.
+    #[cfg_attr(feature = "serde", serde(rename = "poles"))]
     pub closed_loop_poles: Vec<ClosedLoopPole>,
     /// Initial state of the unit road step, x̂a(0) = [−1, −1, 0, 0, 0].
     pub initial_state: Vec<f64>,
@@ -69,12 +88,41 @@ impl FrequencyShapedLqr {
     pub fn riccati_relative_residual(&self) -> f64 {
         self.riccati.diagnostics.relative_residual
     }
+
+    /// The gain Ka with its labels ([`super::labels::FREQUENCY_SHAPED_GAIN`]): K1..K5.
+    pub fn labelled_gain(&self) -> impl Iterator<Item = (&'static super::GainLabel, f64)> + '_ {
+        super::labels::pair(&super::labels::FREQUENCY_SHAPED_GAIN, &self.gain)
+    }
+
+    /// C1..C5 with their labels ([`super::labels::FREQUENCY_SHAPED_COEFFICIENTS`]).
+    pub fn labelled_coefficients(
+        &self,
+    ) -> impl Iterator<Item = (&'static super::GainLabel, f64)> + '_ {
+        super::labels::pair(
+            &super::labels::FREQUENCY_SHAPED_COEFFICIENTS,
+            &self.coefficients,
+        )
+    }
+}
+
+impl PhysicalSignalLaw {
+    /// C1..C5 with their labels ([`super::labels::FREQUENCY_SHAPED_COEFFICIENTS`]).
+    pub fn labelled_coefficients(
+        &self,
+    ) -> impl Iterator<Item = (&'static super::GainLabel, f64)> + '_ {
+        super::labels::pair(
+            &super::labels::FREQUENCY_SHAPED_COEFFICIENTS,
+            &self.coefficients,
+        )
+    }
 }
 
 /// A law in the physical signals of thesis eq 2.37, evaluated under the eq-2.39 cost.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct PhysicalSignalLaw {
     /// C1..C5 (kg, N/m, N·s/m, N·s/m, N/(m·s)), as in [`FrequencyShapedLqr::coefficients`].
+    #[cfg_attr(feature = "serde", serde(rename = "c"))]
     pub coefficients: Vec<f64>,
     /// Loop factor 1 + C1/M1 of the axle-acceleration feedback (dimensionless).
     pub loop_factor: f64,
@@ -83,6 +131,7 @@ pub struct PhysicalSignalLaw {
     /// The actuator's (x2 − x1) coefficient when the body springs supply ks: C2 + ks (N/m).
     pub actuator_relative_displacement_coefficient: f64,
     /// Poles of Fa + Ga K (rad/s), sorted by real part.
+    #[cfg_attr(feature = "serde", serde(rename = "poles"))]
     pub closed_loop_poles: Vec<ClosedLoopPole>,
     /// Step performance index under the eq-2.39 cost (no ½ factor).
     pub performance_index: f64,
@@ -94,12 +143,19 @@ pub struct PhysicalSignalLaw {
 
 /// The computed frequency-shaped LQR and the thesis's printed eq-4.10 law.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FrequencyShapedDesign {
     /// The stabilising-solution design.
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub optimal: FrequencyShapedLqr,
     /// The thesis's printed law (eq 4.10, [`thesis::FREQUENCY_SHAPED_COEFFICIENTS`]),
     /// labelled as the thesis's (spec 01 erratum 1.5), evaluated under the same cost; an
     /// error where it does not stabilise the study's vehicle.
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::ok_or_error"),
+        schemars(with = "crate::linalg::serialization::OrError<PhysicalSignalLaw>")
+    )]
     pub thesis_printed: Result<PhysicalSignalLaw, DesignError>,
 }
 

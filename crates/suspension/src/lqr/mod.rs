@@ -7,6 +7,7 @@
 //!   travel (eq 2.26–2.43, 4.8–4.10).
 //! * [`performance`]: the step performance index of any law written as an equivalent
 //!   state feedback, by a Lyapunov equation.
+//! * [`labels`]: the symbol, signal and unit of every gain and coefficient, defined once.
 //! * [`poles`]: closed-loop poles with natural frequency and damping ratio.
 //! * [`thesis`]: the values the thesis prints, and the errata, for display beside the
 //!   computed ones.
@@ -23,6 +24,7 @@
 
 pub mod five_signal;
 pub mod frequency_shaped;
+pub mod labels;
 pub mod performance;
 pub mod poles;
 pub mod standard;
@@ -53,6 +55,7 @@ pub use frequency_shaped::{
     gain_from_physical_coefficients, physical_coefficients_from_gain, FrequencyShapedDesign,
     FrequencyShapedLqr, PhysicalSignalLaw,
 };
+pub use labels::GainLabel;
 pub use performance::{
     closed_loop_state_matrix, evaluate_state_feedback, increase_percent, FeedbackEvaluation,
 };
@@ -76,6 +79,7 @@ pub use thesis::{Erratum, ThesisValues};
 ///
 /// (thesis eq 4.5 for the sub-optimal law, where the axle-acceleration gain is zero).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct ActuatorForceLaw {
     /// Gain on the axle velocity x3 (N·s/m).
     pub axle_velocity_gain: f64,
@@ -268,10 +272,12 @@ pub fn check_weight_positive_semidefinite(
 
 /// Every design of spec 01 for one study, with the thesis's printed values beside them.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct DesignReport {
     /// The quarter car the designs are for.
     pub vehicle: QuarterCar,
     /// Standard-form LQR (thesis eq 2.5–2.12, 4.1–4.3).
+    #[cfg_attr(feature = "serde", serde(rename = "lqr"))]
     pub standard: StandardLqr,
     /// Sub-optimal four-signal law with the study's spring stiffness (eq 2.13–2.21, 4.4, 4.5).
     pub sub_optimal: SubOptimalLaw,

@@ -19,12 +19,19 @@ use crate::linalg::lyapunov::solve_lyapunov;
 
 /// A state feedback evaluated under a quadratic cost.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FeedbackEvaluation {
     /// The gain K (thesis sign, u = +K x̂; N/m for displacements, N·s/m for velocities).
     pub gain: Vec<f64>,
     /// Poles of A + b K (rad/s), sorted by real part.
+    #[cfg_attr(feature = "serde", serde(rename = "poles"))]
     pub closed_loop_poles: Vec<ClosedLoopPole>,
     /// S of `(A + bK)ᵀ S + S (A + bK) + Q + Kᵀ r K = 0` (symmetric, n × n).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub cost_matrix: DMatrix<f64>,
     /// J = x̂(0)ᵀ S x̂(0) (units of the cost; m² times the weights' 1/m²).
     pub performance_index: f64,

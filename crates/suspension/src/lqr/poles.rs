@@ -6,7 +6,15 @@ use nalgebra::{Complex, DMatrix};
 use super::DesignError;
 
 /// One closed-loop pole λ (an eigenvalue of the closed-loop state matrix).
+///
+/// With the `serde` feature it serialises as `{ "re", "im", "natural_frequency_rad_per_s",
+/// "natural_frequency_hz", "damping_ratio" }`: the fields and [`Self::natural_frequency_hz`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, schemars::JsonSchema),
+    serde(into = "PoleRecord")
+)]
 pub struct ClosedLoopPole {
     /// Re λ (rad/s).
     pub re: f64,
@@ -49,6 +57,35 @@ impl ClosedLoopPole {
     /// Whether the pole is in the open left half plane (Re λ < 0).
     pub fn is_stable(&self) -> bool {
         self.re < 0.0
+    }
+}
+
+/// The serialised form of a [`ClosedLoopPole`]: its fields and its natural frequency in Hz.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, schemars::JsonSchema)]
+struct PoleRecord {
+    /// Re λ (rad/s).
+    re: f64,
+    /// Im λ (rad/s).
+    im: f64,
+    /// ωn = |λ| (rad/s).
+    natural_frequency_rad_per_s: f64,
+    /// ωn / 2π (Hz).
+    natural_frequency_hz: f64,
+    /// ζ = −Re λ / |λ| (dimensionless).
+    damping_ratio: f64,
+}
+
+#[cfg(feature = "serde")]
+impl From<ClosedLoopPole> for PoleRecord {
+    fn from(p: ClosedLoopPole) -> Self {
+        Self {
+            re: p.re,
+            im: p.im,
+            natural_frequency_rad_per_s: p.natural_frequency_rad_per_s,
+            natural_frequency_hz: p.natural_frequency_hz(),
+            damping_ratio: p.damping_ratio,
+        }
     }
 }
 

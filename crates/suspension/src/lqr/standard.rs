@@ -19,24 +19,42 @@ const DESIGN: &str = "standard LQR";
 
 /// The standard-form LQR design.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct StandardLqr {
     /// The weights q1 (1/m²), q2 (1/m²), r (1/N²).
     pub weights: LqrWeights,
     /// State matrix A of the LQR coordinates x̂ = [x1 − x0, x2 − x0, x3, x4] (4 × 4).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub state_matrix: DMatrix<f64>,
     /// Input vector b (4 × 1; 1/kg).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub input_matrix: DMatrix<f64>,
     /// State weight Q (4 × 4; 1/m² on displacements), from [`standard_state_weight`].
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub state_weight: DMatrix<f64>,
     /// Control weight r (1/N²).
     pub control_weight: f64,
     /// Optimal gain K = −r⁻¹ bᵀ P in the thesis sign, u = +K x̂ (thesis eq 2.8, 4.3):
     /// [N/m on x1 − x0, N/m on x2 − x0, N·s/m on x3, N·s/m on x4].
+    #[cfg_attr(feature = "serde", serde(rename = "k"))]
     pub gain: Vec<f64>,
     /// The Riccati solution P (`riccati.x`) with the solver's diagnostics. Note its `gain`
     /// field uses the solver's sign (u = −K x); [`StandardLqr::gain`] is the thesis's.
     pub riccati: CareSolution,
     /// Poles of A + b K (rad/s), sorted by real part.
+    #[cfg_attr(feature = "serde", serde(rename = "poles"))]
     pub closed_loop_poles: Vec<ClosedLoopPole>,
     /// Initial state of the unit road step, x̂(0) = [−1, −1, 0, 0] (m, m, m/s, m/s).
     pub initial_state: Vec<f64>,
@@ -53,6 +71,11 @@ impl StandardLqr {
     /// The Riccati solution P (4 × 4, symmetric; units of the cost per m²).
     pub fn riccati_solution(&self) -> &DMatrix<f64> {
         &self.riccati.x
+    }
+
+    /// The gain K with its labels ([`super::labels::STANDARD_GAIN`]): k1..k4.
+    pub fn labelled_gain(&self) -> impl Iterator<Item = (&'static super::GainLabel, f64)> + '_ {
+        super::labels::pair(&super::labels::STANDARD_GAIN, &self.gain)
     }
 }
 

@@ -25,21 +25,41 @@ const LAW: &str = "sub-optimal four-signal law";
 
 /// Coefficients of the sub-optimal law (thesis eq 2.18).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct SubOptimalCoefficients {
     /// ks, spring stiffness on (x1 − x2) (N/m).
+    #[cfg_attr(feature = "serde", serde(rename = "ks"))]
     pub spring_stiffness: f64,
     /// ka, gain on the body acceleration x2'' (N per m/s², i.e. kg).
+    #[cfg_attr(feature = "serde", serde(rename = "ka"))]
     pub body_acceleration_gain: f64,
     /// kd, gain on the relative velocity x3 − x4 (N·s/m).
+    #[cfg_attr(feature = "serde", serde(rename = "kd"))]
     pub relative_velocity_gain: f64,
     /// kv, gain on the body velocity x4 (N·s/m).
+    #[cfg_attr(feature = "serde", serde(rename = "kv"))]
     pub body_velocity_gain: f64,
+}
+
+impl SubOptimalCoefficients {
+    /// ks, ka, kd, kv with their labels ([`super::labels::SUB_OPTIMAL_COEFFICIENTS`]).
+    pub fn labelled(&self) -> [(&'static super::GainLabel, f64); 4] {
+        let l = &super::labels::SUB_OPTIMAL_COEFFICIENTS;
+        [
+            (&l[0], self.spring_stiffness),
+            (&l[1], self.body_acceleration_gain),
+            (&l[2], self.relative_velocity_gain),
+            (&l[3], self.body_velocity_gain),
+        ]
+    }
 }
 
 /// The sub-optimal law with its equivalent state feedback and performance.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct SubOptimalLaw {
     /// ks, ka, kd, kv.
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub coefficients: SubOptimalCoefficients,
     /// Loop factor 1 − ka/M2 of the acceleration feedback (= −ks/k2 for the derived ka;
     /// dimensionless).
@@ -51,6 +71,7 @@ pub struct SubOptimalLaw {
     /// [−k2, k2, k3, k4] (N/m, N/m, N·s/m, N·s/m).
     pub equivalent_gain: Vec<f64>,
     /// Poles of A + b K_sub (rad/s), sorted by real part.
+    #[cfg_attr(feature = "serde", serde(rename = "poles"))]
     pub closed_loop_poles: Vec<ClosedLoopPole>,
     /// Step performance index under the standard LQR cost (no ½ factor).
     pub performance_index: f64,

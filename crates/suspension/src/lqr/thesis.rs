@@ -75,6 +75,7 @@ pub const FREQUENCY_SHAPED_COEFFICIENTS: [f64; 5] = [11.90, -17_350.0, 360.2, -1
 
 /// One inconsistency of the printed thesis, with its explanation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct Erratum {
     /// Short identifier, e.g. `five-signal-kb`.
     pub id: &'static str,
@@ -140,6 +141,7 @@ pub const ERRATA: &[Erratum] = &[
 
 /// The thesis's printed values in one place, for display beside computed ones.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct ThesisValues {
     /// Standard LQR gain, eq 4.3.
     pub standard_gain: [f64; 4],

@@ -95,6 +95,7 @@ pub trait Stepper {
 
 /// Work counters of an integration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct IntegrationStatistics {
     /// Steps accepted (for a fixed-step method: all steps).
     pub accepted_steps: usize,
@@ -106,6 +107,7 @@ pub struct IntegrationStatistics {
 
 /// The state at the end of an integration.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct Solution {
     /// Final time (s).
     pub time_s: f64,

@@ -31,6 +31,8 @@ pub use checks::CareError;
 
 /// Which algorithm computes the stabilising solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum CareMethod {
     /// Balanced, scaled matrix-sign-function method followed by Newton refinement.
     #[default]
@@ -41,6 +43,7 @@ pub enum CareMethod {
 
 /// Options of [`solve_care`].
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct CareOptions {
     /// Algorithm.
     pub method: CareMethod,
@@ -50,6 +53,11 @@ pub struct CareOptions {
     pub max_refinement_steps: usize,
     /// Kleinman only: stabilising initial gain K0 (m × n, convention `u = −K0 x`).
     /// `None` lets the toolkit find one.
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::optional_matrix"),
+        schemars(with = "Option<Vec<Vec<f64>>>")
+    )]
     pub initial_gain: Option<DMatrix<f64>>,
     /// Kleinman only: when to stop.
     pub kleinman_stop: KleinmanStop,
@@ -73,6 +81,11 @@ impl Default for CareOptions {
 /// Stopping test of Kleinman's iteration, on the change of the squared Frobenius norm
 /// of the gain between two iterates, Δ = |‖K_{k+1}‖_F² − ‖K_k‖_F²|.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(
+    feature = "serde",
+    serde(tag = "kind", content = "tolerance", rename_all = "kebab-case")
+)]
 pub enum KleinmanStop {
     /// Δ ≤ tol · ‖K_{k+1}‖_F²: scale-free; the default (tol = 1e−10).
     Relative(f64),
@@ -105,24 +118,41 @@ impl KleinmanStop {
 
 /// One Kleinman iterate.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct KleinmanIterate {
     /// Gain of this iterate, `K_k = R⁻¹ Bᵀ X_k` (m × n).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub gain: DMatrix<f64>,
     /// Squared Frobenius norm of the gain.
     pub gain_norm_squared: f64,
     /// Eigenvalues of A − B K_k (rad/s), the closed loop this iterate solves the Lyapunov
     /// equation for.
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::complex_list"),
+        schemars(with = "Vec<crate::linalg::serialization::ComplexSchema>")
+    )]
     pub closed_loop_poles: Vec<Complex<f64>>,
 }
 
 /// Accuracy report attached to every solution.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct CareDiagnostics {
     /// ‖Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q‖_F / ‖X‖_F, evaluated in the original coordinates.
     pub relative_residual: f64,
     /// ‖X − Xᵀ‖_F / ‖X‖_F of the computed X before it was symmetrised.
     pub symmetry_error: f64,
     /// Eigenvalues of A − B K (rad/s).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::complex_list"),
+        schemars(with = "Vec<crate::linalg::serialization::ComplexSchema>")
+    )]
     pub closed_loop_poles: Vec<Complex<f64>>,
     /// Sign-function iterations (Direct) or Kleinman iterations (Kleinman).
     pub iterations: usize,
@@ -134,12 +164,25 @@ pub struct CareDiagnostics {
 
 /// The stabilising solution with its gain and diagnostics.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct CareSolution {
     /// Stabilising solution X (n × n, symmetric).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
     pub x: DMatrix<f64>,
     /// Gain K = R⁻¹ Bᵀ X (m × n); optimal control u = −K x.
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "crate::linalg::serialization::matrix"),
+        schemars(with = "Vec<Vec<f64>>")
+    )]
+    #[cfg_attr(feature = "serde", serde(rename = "k"))]
     pub gain: DMatrix<f64>,
     /// Accuracy report.
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub diagnostics: CareDiagnostics,
 }
 

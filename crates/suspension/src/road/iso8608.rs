@@ -18,6 +18,7 @@ use super::{finite_result, require_band, require_positive, RoadError};
 
 /// ISO 8608 road class, A (very good) to H (very poor).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub enum RoadClass {
     /// Gd(n0) = 16e−6 m³ (geometric mean), below 32e−6 m³.
     A,
@@ -141,6 +142,7 @@ impl FromStr for RoadClass {
 /// The fields are public plain data; every method validates them first
 /// ([`IsoRoad::validate`]) and returns an error instead of a non-finite value.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct IsoRoad {
     /// Gd(n0): one-sided displacement PSD at n0 = 0.1 cycles/m (m³). Finite, > 0.
     pub displacement_psd_at_reference_m3: f64,

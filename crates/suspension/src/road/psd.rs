@@ -11,6 +11,7 @@ use super::{require_positive, RoadError};
 
 /// A one-sided power spectral density estimate.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct Psd {
     /// Frequencies f_k = k/(L Δt), k = 0 … ⌊L/2⌋ (Hz).
     pub frequency_hz: Vec<f64>,

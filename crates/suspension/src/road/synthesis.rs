@@ -52,6 +52,8 @@ const LANES: usize = 8;
 
 /// How the sum-of-sines band is cut into bins.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Spacing {
     /// Bin edges n1 (n2/n1)^(i/M): equal ratios. Recommended for w ≈ 2 spectra, whose
     /// variance sits at the lowest frequencies: e.g. over 0.01–10 cycles/m a third of it
@@ -64,6 +66,8 @@ pub enum Spacing {
 
 /// How [`synthesize`] realises the road spectrum.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "snake_case"))]
 pub enum SynthesisMethod {
     /// Sum of `components` sinusoids over the spatial `band` (n1, n2) (cycles/m), bins
     /// spaced by `spacing` (see the module documentation). Cost O(components × samples);
@@ -132,6 +136,7 @@ impl SynthesisMethod {
 /// time steps in the duration (T/Δt rounded down, or to the nearest integer when within
 /// 1e−9 relative of it, so that 0.3 s / 0.1 s gives K = 3).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct SynthesisSettings {
     /// Vehicle speed V (m/s), finite, > 0.
     pub speed_m_per_s: f64,
@@ -177,6 +182,8 @@ impl SynthesisSettings {
 
 /// What [`RoadSeries::velocity_m_per_s`] holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum VelocityMeaning {
     /// vₖ = ż(tₖ), the exact derivative of the synthesised z(t) (sines, inverse FFT).
     Instantaneous,
@@ -188,6 +195,8 @@ pub enum VelocityMeaning {
 
 /// Where a [`RoadSeries`] came from.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "snake_case"))]
 pub enum SeriesMethod {
     /// [`synthesize`] of `road` by `method`.
     Iso {
@@ -205,6 +214,7 @@ pub enum SeriesMethod {
 
 /// A road time series: displacement and velocity at t_k = k Δt (every value finite).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct RoadSeries {
     /// Time step Δt (s).
     pub time_step_s: f64,
@@ -246,6 +256,7 @@ impl RoadSeries {
 
 /// One sinusoid of a sum-of-sines road: Aᵢ cos(2π nᵢ x + φᵢ), x in m.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct SineComponent {
     /// Spatial frequency nᵢ (cycles/m).
     pub spatial_frequency_cycles_per_m: f64,
