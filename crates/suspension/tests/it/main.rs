@@ -44,3 +44,5 @@ mod riccati_closed_form;
 mod road_iso8608;
 mod road_psd;
 mod road_synthesis;
+#[cfg(feature = "serde")]
+mod serialization;
