@@ -162,6 +162,10 @@ pub enum Command {
     /// Print the effective configuration as TOML, or list the keys with their units.
     #[command(long_about = CONFIG_LONG_ABOUT, after_help = CONFIG_EXAMPLES)]
     Config(ConfigCmdArgs),
+
+    /// Print the JSON Schema of a command's --json document
+    #[command(long_about = SCHEMA_LONG_ABOUT, after_help = SCHEMA_EXAMPLES)]
+    Schema(SchemaArgs),
 }
 
 /// Which actuator produces the controller's force.
@@ -1544,4 +1548,27 @@ pub enum DataKind {
     Freq,
     /// A step test (t, x1, x2, force).
     Step,
+}
+
+// ------------------------------------------------------------------------------ schema
+
+const SCHEMA_LONG_ABOUT: &str = "\
+The JSON Schema (draft 2020-12) of the document a command prints with --json, generated
+from the same typed results the document is serialised from, so it always describes the
+output exactly. Every document has the key schema_version; its value changes when a key
+is renamed or removed or its meaning changes (adding a key keeps it). Without COMMAND, the
+list of commands and whether each has a schema.";
+
+const SCHEMA_EXAMPLES: &str = "\
+Examples:
+  suspension schema                       the commands with a JSON document
+  suspension schema design > design.schema.json
+  suspension schema force-loop | jq '.properties | keys'";
+
+/// Arguments of `suspension schema`.
+#[derive(Debug, Args)]
+pub struct SchemaArgs {
+    /// The command whose --json document to describe (design, riccati, freq, ...).
+    #[arg(value_name = "COMMAND")]
+    pub command: Option<String>,
 }

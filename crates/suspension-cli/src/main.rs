@@ -12,6 +12,7 @@ mod error;
 mod files;
 mod flags;
 mod measured;
+mod model;
 mod output;
 mod plots;
 mod responses;
@@ -43,6 +44,7 @@ fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Synthesize(args) => commands::synthesize::run(args),
         Command::Riccati(args) => commands::riccati::run(args),
         Command::Config(args) => commands::config::run(args),
+        Command::Schema(args) => commands::schema::run(args),
     }
 }
 

@@ -11,6 +11,7 @@ pub mod freq;
 pub mod report;
 pub mod riccati;
 pub mod road;
+pub mod schema;
 pub mod simulate;
 pub mod size_valve;
 pub mod step;

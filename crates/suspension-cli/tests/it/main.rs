@@ -16,6 +16,7 @@ mod cli_measured;
 mod cli_report;
 mod cli_riccati;
 mod cli_road;
+mod cli_schema;
 mod cli_simulate;
 mod cli_size_valve;
 mod cli_step;

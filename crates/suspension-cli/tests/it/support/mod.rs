@@ -1,6 +1,8 @@
 //! Helpers shared by the command-line tests: run the binary, check error reports, make
 //! temporary files, and the output keys `freq` and `step` share.
 
+pub mod schema;
+
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
