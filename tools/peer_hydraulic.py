@@ -16,7 +16,7 @@ and, to print the differences from the toolkit's own sweep (same model, same val
         > /tmp/tk_150e9.json
     python3 tools/peer_hydraulic.py --toolkit /tmp/tk_3e9.json /tmp/tk_150e9.json
 
-What it computes: the 8-state rig model of spec 02 sections 2.1-2.4 (thesis Figure 4.1 a),
+What it computes: the 8-state rig model of docs/model.md sections 2.1-2.4 (thesis Figure 4.1 a),
 written to reproduce `HydraulicModel::derivative` of crates/suspension/src/hydraulic/
 model.rs with every option off (the preset `thesis-rig`), and its sinusoidal steady state
 at 1, 2, ..., 15 Hz with the sub-optimal law:
@@ -34,7 +34,7 @@ Values: the toolkit's own design for the rig (`suspension design --json`, sub_op
 M1 = 11.9 kg, M2 = 72.3 kg, lam = 31 500 N/m (the design value, not the 31 450 of the
 thesis's simulation constants), ks = 17 480 N/m, ka = -54.0804 kg,
 kd = 877.1575549473024 N s/m, kv - kd = -2436.350449116614 N s/m (kv = -1559.19289...);
-the other constants are spec 02 section 2.3 (Kf = 1e-4 m/V, Xmax = 1 mm, X0 = 4.1 mm).
+the other constants are docs/model.md section 2.3 (Kf = 1e-4 m/V, Xmax = 1 mm, X0 = 4.1 mm).
 Two servo gains: Csp = 3e-5 (Csp Kf = 3e-9, the rig) and Csp = 1.5e-3 (150e-9).
 
 Steady state (a SIMPLER criterion than the toolkit's, on purpose): start from the

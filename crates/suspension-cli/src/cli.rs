@@ -1105,7 +1105,7 @@ pub struct SweepArgs {
 // ------------------------------------------------------------------------ force-loop
 
 const FORCE_LOOP_LONG_ABOUT: &str = "\
-The force loop of the hydraulic actuator linearised at null (spec 03 section 3.6; thesis
+The force loop of the hydraulic actuator linearised at null (docs/model.md section 3.6; thesis
 section 5.4; Merritt 1967):
 
   F(s) = [A Kq Kf Klc Fd(s) − A² s X_rel(s)] / [(Vt/(4β)) s + Kce + γ A Kq Kf Klc]
@@ -1168,7 +1168,7 @@ pub struct ForceLoopArgs {
 // ------------------------------------------------------------------------ size-valve
 
 const SIZE_VALVE_LONG_ABOUT: &str = "\
-Size the servo valve of the hydraulic actuator from the force-loop analysis (spec 03
+Size the servo valve of the hydraulic actuator from the force-loop analysis (docs/model.md chapter 3
 section 3.6; thesis section 5.4; Merritt 1967). Kf (the drive electronics) and the spool
 limit Xmax are kept; the valve is resized through its flow coefficient Csp, so the flow
 gain Csp·Kf and the loop gain Kq·Kf·Klc grow by the same factor m. Three criteria, each
@@ -1292,7 +1292,7 @@ a·b^β the data determine when two parameters are not separately identifiable (
 while the spool stays inside its limit) with its own relative error, the correlation matrix, the residual of
 every data point, and warnings: a parameter the data do not depend on (for example the
 spool limit when the spool never reaches it), estimates that are not separately
-identifiable (without spool saturation only the product Csp·Kf matters, spec 02), an
+identifiable (without spool saturation only the product Csp·Kf matters, docs/model.md chapter 2), an
 estimate on a bound, and a fit that did not converge. A fit that did not converge prints
 its result, says so on stderr, and exits with status 3; with --json, `converged` is false.";
 

@@ -10,7 +10,7 @@
 //! --config FILE` does (the keys are listed by `suspension config keys`). The example then
 //! raises `hydraulic.flow_coefficient` (Csp) fifty-fold with [`Study::set`]: the servo loop
 //! gain Csp·Kf goes from the thesis's 3e−9 to 150e−9, and the lock-up resonance near
-//! 3.4 Hz of the rig as simulated in the thesis (spec 02 section 2.5) gives way to a force
+//! 3.4 Hz of the rig as simulated in the thesis (docs/model.md section 2.5) gives way to a force
 //! loop that tracks the ideal law.
 //!
 //! The library reads no file; this program does, and passes the text.

@@ -137,7 +137,7 @@ pub struct FrequencyShapedSettings {
 
 impl FrequencyShapedSettings {
     /// Thesis choice: filter (s² + 10 s + 40)/s, q1 = 10, q2 = 1, q3 = 1, R = 1e−7
-    /// (R's exponent is lost in the OCR; the printed gains imply 1e−7, spec 1.5).
+    /// (R's exponent is lost in the OCR; the printed gains imply 1e−7, docs/model.md section 1.5).
     pub const THESIS: Self = Self {
         filter: PidFilter {
             proportional: 10.0,
@@ -163,7 +163,7 @@ impl FrequencyShapedSettings {
     }
 }
 
-/// The electro-hydraulic actuator of the rig (spec 02, thesis Figure 4.1 b). Stored and
+/// The electro-hydraulic actuator of the rig (docs/model.md chapter 2, thesis Figure 4.1 b). Stored and
 /// validated now; simulated by a later part of the toolkit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
@@ -205,7 +205,7 @@ pub struct HydraulicActuator {
 }
 
 impl HydraulicActuator {
-    /// The rig's constants (spec 02 section 2.3, thesis Figure 4.1 b).
+    /// The rig's constants (docs/model.md section 2.3, thesis Figure 4.1 b).
     pub const THESIS_RIG: Self = Self {
         bulk_modulus: 1500e6,
         supply_pressure: 9.93e6,
@@ -312,7 +312,7 @@ impl RoadSettings {
 }
 
 impl Study {
-    /// The laboratory rig of the thesis (spec 01 section 1.1, spec 02 section 2.3), with
+    /// The laboratory rig of the thesis (docs/model.md section 1.1, docs/model.md section 2.3), with
     /// λ = 31 500 N/m of the design chapter and ks = 17 480 N/m of chapter 4.
     pub const THESIS_RIG: Self = Self {
         vehicle: QuarterCar::THESIS_RIG,

@@ -1,4 +1,4 @@
-//! The quarter-car model (thesis Figure 1.2, eq 2.9–2.10; spec 01 section 1.1).
+//! The quarter-car model (thesis Figure 1.2, eq 2.9–2.10; docs/model.md section 1.1).
 //!
 //! Displacements upward from static equilibrium: x0 road, x1 axle, x2 body; x3 = x1',
 //! x4 = x2'. The control force u acts between the masses, positive pushing the body up

@@ -114,7 +114,7 @@ fn road_is_described_in_si_units() {
         1024e-6
     );
     assert_eq!(number(&v, "/road/speed_m_per_s"), 25.0);
-    // q = 2π² n0² Gd(n0) V (spec 3.1), written out here.
+    // q = 2π² n0² Gd(n0) V (docs/model.md section 3.1), written out here.
     let q = 2.0 * std::f64::consts::PI.powi(2) * 0.01 * 1024e-6 * 25.0;
     assert_close(
         number(&v, "/road/velocity_intensity_m2_per_s"),

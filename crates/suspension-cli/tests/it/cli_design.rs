@@ -1,5 +1,5 @@
 //! `suspension design`: the table, the JSON object and its keys, overrides reaching the
-//! design, and the design's own input errors. Values are checked against spec 01.
+//! design, and the design's own input errors. Values are checked against docs/model.md chapter 1.
 
 use std::process::{Command, Stdio};
 
@@ -70,7 +70,7 @@ fn thesis_rig_values_match_the_spec() {
     let v = design_json(&[]);
     assert_eq!(number(&v, "/vehicle/axle_mass"), 11.9);
     assert_eq!(number(&v, "/vehicle/tyre_stiffness"), 31_500.0);
-    // Spec 01 section 1.2: exact matrices.
+    // docs/model.md section 1.2: exact matrices.
     let k = [20_819.3, -10_000.0, 501.81, -1_393.79];
     for (i, expected) in k.iter().enumerate() {
         assert_close(number(&v, &format!("/lqr/k/{i}")), *expected, 2e-5, "lqr.k");

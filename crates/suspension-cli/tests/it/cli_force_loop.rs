@@ -1,5 +1,5 @@
 //! `suspension force-loop`: the linearised force loop of the rig against the numbers of
-//! spec 03 section 3.6 and thesis section 5.4, the gain factor, the report, and errors.
+//! docs/model.md section 3.6 and thesis section 5.4, the gain factor, the report, and errors.
 
 use crate::support::{assert_close, assert_input_error, json, number, ok, run};
 
@@ -171,7 +171,7 @@ fn bad_inputs_are_input_errors() {
 #[test]
 fn the_whole_loop_at_rest_is_listed_mode_by_mode() {
     // The preset: stable but for the neutral mean-pressure mode; the least damped mode is
-    // the lock-up pair −4.01 ± 20.97 /s (spec 03 section 3.6 gives −4.00 ± 20.96 at
+    // the lock-up pair −4.01 ± 20.97 /s (docs/model.md section 3.6 gives −4.00 ± 20.96 at
     // λ = 31 450 N/m; the preset designs at 31 500 N/m).
     let v = json(&ok(&["force-loop", "--json"]));
     let rest = &v["rest_stability"];

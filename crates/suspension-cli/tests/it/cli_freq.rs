@@ -7,7 +7,7 @@ use crate::support::{
 };
 use serde_json::Value;
 
-/// Thesis rig (spec 01): M1, M2, λ, ks; and the preset's passive damper cs.
+/// Thesis rig (docs/model.md chapter 1): M1, M2, λ, ks; and the preset's passive damper cs.
 const M1: f64 = 11.9;
 const M2: f64 = 72.3;
 const LAMBDA: f64 = 31_500.0;
@@ -76,7 +76,7 @@ fn every_linear_controller_has_the_invariant_points() {
             "hybrid"
         ]
     );
-    // Written out here: sqrt(λ/M1) = 8.188 Hz, 20 log10(M1/M2) = −15.67 dB (spec 03 3.4).
+    // Written out here: sqrt(λ/M1) = 8.188 Hz, 20 log10(M1/M2) = −15.67 dB (docs/model.md section 3.4).
     let f1 = (LAMBDA / M1).sqrt() / (2.0 * std::f64::consts::PI);
     let db1 = 20.0 * (M1 / M2).log10();
     let f2 = (LAMBDA / (M1 + M2)).sqrt() / (2.0 * std::f64::consts::PI);

@@ -210,7 +210,7 @@ fn quarter_car_round_trip() {
     let input = quarter_car();
     let out = solve(&input, &[]);
     check_round_trip(&input, &out);
-    // Spec 01 section 1.2: thesis sign K = −R⁻¹ bᵀ P, so the solver's K is its negative.
+    // docs/model.md section 1.2: thesis sign K = −R⁻¹ bᵀ P, so the solver's K is its negative.
     let k1 = -number(&out, "/k/0/0");
     assert!((k1 - 20_819.3).abs() < 0.5, "k1 = {k1}");
     let k2 = -number(&out, "/k/0/1");

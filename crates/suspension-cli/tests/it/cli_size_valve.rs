@@ -1,4 +1,4 @@
-//! `suspension size-valve`: the servo valve the rig needs (spec 03 section 3.6, thesis
+//! `suspension size-valve`: the servo valve the rig needs (docs/model.md section 3.6, thesis
 //! section 5.4) through the binary: the JSON keys and the rig's figures, the report with
 //! its governing criterion and the simulated check's statement, the help, and errors.
 

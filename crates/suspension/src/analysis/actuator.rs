@@ -1,5 +1,5 @@
 //! Controllers through the hydraulic actuator's inner force loop: the desired force each
-//! law asks of the actuator (spec 02 section 2.2).
+//! law asks of the actuator (docs/model.md section 2.2).
 //!
 //! On the rig the body springs supply ks·dy (dy = x1 − x2), so the actuator is asked for
 //! the law's whole force u less ks·dy. For a state feedback u = K x̂, x̂ = [x1 − x0,

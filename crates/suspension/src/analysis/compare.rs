@@ -1,7 +1,7 @@
 //! One row of ride metrics per controller on one ISO 8608 road at one speed.
 //!
 //! Linear laws get the exact values of [`stochastic_metrics`] on the white road velocity of
-//! the road (q = 2π² n0² Gd(n0) V, spec 03 section 3.2). Nonlinear (semi-active) laws, and
+//! the road (q = 2π² n0² Gd(n0) V, docs/model.md section 3.2). Nonlinear (semi-active) laws, and
 //! linear ones when asked, are simulated on a seeded white-velocity road of the same q, so
 //! that both routes describe the same random road; their rows carry the record length and
 //! the seed, and the vibration dose value of the record.

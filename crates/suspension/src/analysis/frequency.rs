@@ -1,5 +1,5 @@
 //! Exact frequency responses of a closed loop to the road displacement, and the invariant
-//! points (spec 03 section 3.4, thesis section 2.3.9).
+//! points (docs/model.md section 3.4, thesis section 2.3.9).
 //!
 //! For a road X0(jω) the state is `Z = jω (jωI − A)⁻¹ g X0`, so each output has
 //! `Y/X0 = jω c (jωI − A)⁻¹ g + d`. One complex LU solve per frequency gives every output.
@@ -40,7 +40,7 @@ pub struct FrequencyGrid {
 pub const MAX_GRID_POINTS: usize = 10_000_000;
 
 impl FrequencyGrid {
-    /// The thesis's plotting range, 1–15 Hz (spec 01 section 1.6), 281 points (0.05 Hz).
+    /// The thesis's plotting range, 1–15 Hz (docs/model.md section 1.6), 281 points (0.05 Hz).
     pub const THESIS: Self = Self {
         from_hz: 1.0,
         to_hz: 15.0,
@@ -314,7 +314,7 @@ pub fn transfer_at(
 }
 
 /// An invariant point: a frequency where a response is the same for every force acting
-/// between the masses (spec 03 section 3.4).
+/// between the masses (docs/model.md section 3.4).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct InvariantPoint {
@@ -343,7 +343,7 @@ impl InvariantPoint {
     }
 }
 
-/// The invariant points of spec 03 section 3.4. With any force only between the masses,
+/// The invariant points of docs/model.md section 3.4. With any force only between the masses,
 /// M1 x1'' + M2 x2'' = λ (x0 − x1); hence
 ///
 /// * at ω1 = sqrt(λ/M1): |X2/X0| = M1/M2 and |X2''/X0| = λ/M2;

@@ -1,7 +1,7 @@
 //! Runs of the hydraulic actuator model in closed loop with any controller: the choice of
 //! integrator from the linearised model, time-domain runs (the thesis's step test, road
 //! steps, sines, road profiles) and the nonlinear frequency response by the sinusoidal
-//! steady state (spec 02 sections 2.4–2.6).
+//! steady state (docs/model.md sections 2.4–2.6).
 //!
 //! Integrators: fixed-step RK4 (as the thesis), adaptive Dormand–Prince 5(4), and RODAS4
 //! with the model's analytic Jacobian for the stiff case (high servo gain: an eigenvalue
@@ -376,7 +376,7 @@ impl Propagator for ModelPropagator<'_> {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 #[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "kebab-case"))]
 pub enum RunInput {
-    /// The thesis's step test (spec 02 section 2.4): the axle held `axle_offset_m` up
+    /// The thesis's step test (docs/model.md section 2.4): the axle held `axle_offset_m` up
     /// (0.0106 m) and released at t = 0 on a flat road; `balanced` pre-loads the position
     /// filter so that the valve error is zero at t = 0.
     ThesisStep {
@@ -769,12 +769,12 @@ pub struct HydraulicPoint {
 ///     Ok(rows)
 /// };
 ///
-/// // The rig as the thesis simulates it locks up near 3.4 Hz (spec 02 section 2.5): the
+/// // The rig as the thesis simulates it locks up near 3.4 Hz (docs/model.md section 2.5): the
 /// // body moves far more than through an ideal actuator (measured: 13 dB more).
 /// let (_, body_db, ideal_db) = sweep(&loaded)?[1];
 /// assert!(body_db > ideal_db + 10.0);
 ///
-/// // The stiff force loop tracks the ideal law within 0.75 dB from 1 to 15 Hz (spec 02
+/// // The stiff force loop tracks the ideal law within 0.75 dB from 1 to 15 Hz (docs/model.md chapter 2
 /// // section 2.5; the gap is the loop's finite bandwidth, measured at most 0.5 dB here).
 /// for (f_hz, body_db, ideal_db) in sweep(&stiff)? {
 ///     assert!((body_db - ideal_db).abs() < 0.75, "{f_hz} Hz");
@@ -806,7 +806,7 @@ where
     let rest = model.initial_state_sine();
     let plan = plan_integrator(&model, &rest, settings)?;
     // The sine steady state self-centres the mean chamber pressure to about (Ps + Pe)/2
-    // (spec 02 section 2.3); that neutral mode is slow, so start the periodic guess there.
+    // (docs/model.md section 2.3); that neutral mode is slow, so start the periodic guess there.
     let mut centred = rest.clone();
     let mean = 0.5 * (study.actuator.supply_pressure + study.actuator.return_pressure);
     centred[StateLayout::PY] = mean;

@@ -1,7 +1,7 @@
 //! Sinusoidal steady state of a nonlinear model: integrate period by period until the
 //! response has become periodic, and measure peak-to-peak values without sampling bias.
 //!
-//! The thesis integrated "until the transient has died" for a fixed time (spec 02
+//! The thesis integrated "until the transient has died" for a fixed time (docs/model.md
 //! section 2.4). Here each period T = 1/f ends exactly at k T, and the peak-to-peak value
 //! of each monitored signal is measured in every period; the run stops when the
 //! cycle-to-cycle change, *and* the change still to come estimated from the geometric

@@ -1,4 +1,4 @@
-//! Exact stochastic ride metrics on a random road (spec 03 sections 3.1–3.3).
+//! Exact stochastic ride metrics on a random road (docs/model.md sections 3.1–3.3).
 //!
 //! A road whose velocity is white noise of two-sided intensity q (the ISO 8608 road with
 //! waviness 2 at speed V: q = 2π² n0² Gd(n0) V) drives `z' = A z + g v`; the stationary

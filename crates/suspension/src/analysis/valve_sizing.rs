@@ -1,4 +1,4 @@
-//! Sizing the servo valve of the hydraulic actuator from the force-loop analysis (spec 03
+//! Sizing the servo valve of the hydraulic actuator from the force-loop analysis (docs/model.md
 //! section 3.6; thesis section 5.4; Merritt 1967): the flow gain Csp·Kf the actuator
 //! needs so that it does not lock the axle to the body, tracks the desired force to a
 //! given bandwidth and can pass the flow of the ideal law on the design road; how far
@@ -10,7 +10,7 @@
 //! gain Csp·Kf (m³/s per V per √Pa) and the loop gain Kq·Kf·Klc scale by the same
 //! factor. Three criteria, each a lower bound on that factor m (dimensionless):
 //!
-//! 1. **Lock-up** (thesis section 5.4, spec 03 section 3.6). The closed force loop puts
+//! 1. **Lock-up** (thesis section 5.4, docs/model.md section 3.6). The closed force loop puts
 //!    the damper c_eq = A²/(Kce + γ A Kq Kf Klc) between the masses; the axle locks to
 //!    the body when c_eq is comparable to the body's critical damping c_crit =
 //!    2 sqrt(ks M2). With c_eq(m) = A²/(Kce + γ A Kq Kf Klc·m), c_eq(m) = F·c_crit gives
@@ -22,7 +22,7 @@
 //!    ([`ForceLoopDiagnosis::gain_factor_to_reach`]). The thesis's "about 50-fold"
 //!    (Csp·Kf from 3e−9 to 150e−9) brings the rig's c_eq to ≈ 0.022 of critical; the
 //!    default F = 0.02 asks ≈ 55-fold.
-//! 2. **Force bandwidth** (Merritt 1967; spec 03 section 3.6). With the load
+//! 2. **Force bandwidth** (Merritt 1967; docs/model.md section 3.6). With the load
 //!    blocked the force follows the desired force through a first-order lag of corner
 //!    ω_F = k_h/c_eq = k_h (Kce + γ A Kq Kf Klc)/A². ω_F(m) ≥ 2π f_bw gives
 //!
@@ -44,7 +44,7 @@
 //!    flow A|x4 − x3|, plus the leakage and compressibility flows of the load pressure
 //!    P_L = F/A), must not exceed what the critically centred spool passes at Xmax with
 //!    the load pressure opposing the flow: each metering edge sees (Ps − Pe − |P_L|)/2
-//!    (spec 02 section 2.2 with Py + Pz = Ps + Pe), so
+//!    (docs/model.md section 2.2 with Py + Pz = Ps + Pe), so
 //!
 //!    ```text
 //!      Csp_flow = max_f Q_L(f) / (Xmax · sqrt((Ps − Pe − |P_L(f)|)/2))
@@ -57,9 +57,9 @@
 //!
 //! The recommended valve has Csp_required = Csp · max(m_damping, m_bw, Csp_flow/Csp, 1);
 //! the criterion that gives the maximum governs. Its rated flow at the Moog rating
-//! (1000 psi ≈ 70 bar total valve drop, 35 bar per metering edge; spec 03 section 3.6) is
+//! (1000 psi ≈ 70 bar total valve drop, 35 bar per metering edge; docs/model.md section 3.6) is
 //! Q_R = Csp·Xmax·sqrt(35e5 Pa): 3.37 L/min for the rig's Csp = 3e−5 at 1 mm, against the
-//! catalogue's rated 3.8 L/min of the Moog 077-101 (spec 02 section 2.3).
+//! catalogue's rated 3.8 L/min of the Moog 077-101 (docs/model.md section 2.3).
 //!
 //! [`check_valve`] runs the nonlinear hydraulic frequency response with a chosen Csp
 //! beside the ideal linear loop, so that the recommendation (and the configured valve's
@@ -76,14 +76,14 @@ use crate::params::{ParameterError, Study};
 use crate::Complex;
 
 /// The total valve drop at which Moog rates its servo valves' flow (Pa): 1000 psi ≈
-/// 70 bar (spec 03 section 3.6).
+/// 70 bar (docs/model.md section 3.6).
 pub const RATED_TOTAL_VALVE_DROP_PA: f64 = 70e5;
 
 /// The drop across each of the two metering edges in series at the rating (Pa): half of
 /// [`RATED_TOTAL_VALVE_DROP_PA`].
 pub const RATED_EDGE_DROP_PA: f64 = 0.5 * RATED_TOTAL_VALVE_DROP_PA;
 
-/// The rig's valve as catalogued (L/min): Moog 077-101, "rated 3.8 L/min" (spec 02
+/// The rig's valve as catalogued (L/min): Moog 077-101, "rated 3.8 L/min" (docs/model.md
 /// section 2.3, thesis chapter 3). A constant for display beside the computed rating.
 pub const CATALOGUE_RATED_FLOW_LPM: f64 = 3.8;
 

@@ -1,7 +1,7 @@
-//! Baseline controllers every comparison should include (spec 03 section 3.5).
+//! Baseline controllers every comparison should include (docs/model.md section 3.5).
 //!
 //! All act between the masses, with the force u positive pushing the body up and the axle
-//! down (spec 01 section 1.1). In LQR coordinates x̂ = [x1 − x0, x2 − x0, x3, x4] the
+//! down (docs/model.md section 1.1). In LQR coordinates x̂ = [x1 − x0, x2 − x0, x3, x4] the
 //! linear ones are state feedbacks `u = K x̂` (thesis sign), because
 //! x1 − x2 = x̂1 − x̂2 and the velocities are x̂3, x̂4:
 //!

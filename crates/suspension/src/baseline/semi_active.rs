@@ -1,10 +1,10 @@
-//! Semi-active skyhook suspensions on the quarter car (spec 03 section 3.5): a passive
+//! Semi-active skyhook suspensions on the quarter car (docs/model.md section 3.5): a passive
 //! spring ks and a controllable damper c(t) ∈ [c_min, c_max] between the masses. Source
 //! of the laws: S. M. Savaresi, C. Poussot-Vassal, C. Spelta, O. Sename, L. Dugard,
 //! *Semi-Active Suspension Control Design for Vehicles*, Butterworth-Heinemann 2010,
 //! p. 107 ff. (the skyhook family).
 //!
-//! # Model (physical coordinates, spec 01 section 1.1)
+//! # Model (physical coordinates, docs/model.md section 1.1)
 //!
 //! x1 axle, x2 body (m, upward from static equilibrium), x3 = x1', x4 = x2' (m/s), road
 //! x0 (m):

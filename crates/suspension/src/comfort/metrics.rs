@@ -1,6 +1,6 @@
 //! Metrics of a sampled weighted acceleration `a_w[k] = a_w(k Δt)`, k = 0 … N − 1 (m/s²):
 //! the r.m.s. value, the vibration dose value and the maximum transient vibration value
-//! (ISO 2631-1:1997 clause 6; spec 3.3).
+//! (ISO 2631-1:1997 clause 6; docs/model.md section 3.3).
 //!
 //! Each sample stands for an interval of length Δt (rectangle rule), so the series lasts
 //! T = N Δt. All three are computed on the samples scaled by their largest magnitude, so
@@ -42,7 +42,7 @@ fn check_time_step(time_step_s: f64) -> Result<(), ComfortError> {
 }
 
 /// The r.m.s. value (m/s²) of a sampled weighted acceleration (m/s²):
-/// a_w = ((1/T) ∫0^T a_w(t)² dt)^{1/2} (ISO 2631-1:1997, 6.1; spec 3.3), by the rectangle
+/// a_w = ((1/T) ∫0^T a_w(t)² dt)^{1/2} (ISO 2631-1:1997, 6.1; docs/model.md section 3.3), by the rectangle
 /// rule: `a_w = ((1/N) Σ_k a_w[k]²)^{1/2}`, which needs no time step.
 ///
 /// # Errors
@@ -61,7 +61,7 @@ pub fn rms(samples_m_per_s2: &[f64]) -> Result<f64, ComfortError> {
 
 /// The vibration dose value (m/s^1.75) of a sampled weighted acceleration (m/s²) with
 /// time step `time_step_s` (s): VDV = (∫0^T a_w(t)⁴ dt)^{1/4}, not divided by T
-/// (ISO 2631-1:1997, 6.3.2; spec 3.3), by the rectangle rule:
+/// (ISO 2631-1:1997, 6.3.2; docs/model.md section 3.3), by the rectangle rule:
 /// `VDV = (Δt Σ_k a_w[k]⁴)^{1/4}`. So a constant a gives |a| T^{1/4} with T = N Δt.
 ///
 /// # Errors

@@ -1,7 +1,7 @@
 //! Ride comfort: the frequency weightings of ISO 2631-1:1997 Annex A (the same definitions
 //! as ISO 8041-1:2017), their exact state-space realisation, exact time-domain weighting of
 //! a sampled acceleration, the comfort metrics (r.m.s., VDV, MTVV) and the comfort
-//! reactions of ISO 2631-1:1997 Annex C. The definitions to implement are those of spec 3.3.
+//! reactions of ISO 2631-1:1997 Annex C. The definitions to implement are those of docs/model.md section 3.3.
 //!
 //! Units: accelerations in m/s², frequencies in Hz, time in s, the vibration dose value in
 //! m/s^1.75. Weighting factors are dimensionless (m/s² of weighted acceleration per m/s² of

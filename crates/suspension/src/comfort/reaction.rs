@@ -1,5 +1,5 @@
 //! Comfort reactions to a weighted r.m.s. acceleration, ISO 2631-1:1997 Annex C,
-//! as spec 3.3 states them. The ranges overlap on purpose, so a value can belong to two
+//! as docs/model.md section 3.3 states them. The ranges overlap on purpose, so a value can belong to two
 //! reactions.
 //!
 //! | reaction                | a_w (m/s²)   |
@@ -13,13 +13,13 @@
 //!
 //! The "x – y" ranges are read as closed intervals and "< 0.315", "> 2" as strict bounds.
 //! The upper bound 2.5 m/s² of "very uncomfortable" is unverified against the primary text
-//! (spec 3.3). Every a_w ≥ 0 lies in at least one range.
+//! (docs/model.md section 3.3). Every a_w ≥ 0 lies in at least one range.
 
 use std::fmt;
 
 use super::ComfortError;
 
-/// A comfort reaction of ISO 2631-1:1997 Annex C (spec 3.3), in increasing order.
+/// A comfort reaction of ISO 2631-1:1997 Annex C (docs/model.md section 3.3), in increasing order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
@@ -32,7 +32,7 @@ pub enum ComfortReaction {
     FairlyUncomfortable,
     /// 0.8 m/s² ≤ a_w ≤ 1.6 m/s².
     Uncomfortable,
-    /// 1.25 m/s² ≤ a_w ≤ 2.5 m/s² (the 2.5 m/s² bound is unverified, spec 3.3).
+    /// 1.25 m/s² ≤ a_w ≤ 2.5 m/s² (the 2.5 m/s² bound is unverified, docs/model.md section 3.3).
     VeryUncomfortable,
     /// a_w > 2 m/s².
     ExtremelyUncomfortable,
@@ -129,7 +129,7 @@ impl fmt::Display for ComfortReaction {
 
 /// Every comfort reaction whose range contains the weighted r.m.s. acceleration
 /// `a_w_m_per_s2` (m/s²), in increasing order: one or two, since the ranges overlap
-/// (ISO 2631-1:1997 Annex C; spec 3.3).
+/// (ISO 2631-1:1997 Annex C; docs/model.md section 3.3).
 ///
 /// # Errors
 /// [`ComfortError::WeightedAcceleration`] for a negative or non-finite value.

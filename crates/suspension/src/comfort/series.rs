@@ -1,6 +1,6 @@
 //! Time-domain frequency weighting of a sampled acceleration: the exact first-order-hold
 //! discretisation of the realisation [`WeightingFilter`](super::WeightingFilter)
-//! (ISO 2631-1:1997 Annex A; ISO 8041-1:2017; spec 3.3).
+//! (ISO 2631-1:1997 Annex A; ISO 8041-1:2017; docs/model.md section 3.3).
 
 use crate::linalg::expm::Discretisation;
 

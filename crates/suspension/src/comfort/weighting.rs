@@ -1,9 +1,9 @@
 //! The frequency weightings Wk (vertical) and Wd (horizontal) of ISO 2631-1:1997 Annex A
-//! (identical definitions in ISO 8041-1:2017), as spec 3.3 states them, and their minimal
+//! (identical definitions in ISO 8041-1:2017), as docs/model.md section 3.3 states them, and their minimal
 //! state-space realisation.
 //!
 //! With p = j 2π f and ω_i = 2π f_i the weighting is the product of four sections
-//! (ISO 2631-1:1997 Annex A; spec 3.3):
+//! (ISO 2631-1:1997 Annex A; docs/model.md section 3.3):
 //!
 //! ```text
 //!     H_h = 1 / (1 + √2 ω1/p + (ω1/p)²)                          high-pass, f1 = 0.4 Hz
@@ -23,7 +23,7 @@ use nalgebra::{Complex, DMatrix};
 use super::ComfortError;
 
 /// The parameters of the upward-step section H_s (ISO 2631-1:1997 Annex A;
-/// spec 3.3).
+/// docs/model.md section 3.3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct UpwardStep {
@@ -37,7 +37,7 @@ pub struct UpwardStep {
     pub q6: f64,
 }
 
-/// The parameters of a frequency weighting (ISO 2631-1:1997 Annex A; spec 3.3).
+/// The parameters of a frequency weighting (ISO 2631-1:1997 Annex A; docs/model.md section 3.3).
 /// Plain data, for display and reference: the weighting functions of this module read the
 /// constants of [`Weighting::parameters`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,7 +70,7 @@ pub enum Weighting {
 }
 
 /// Wk: f1 = 0.4 Hz, f2 = 100 Hz, f3 = f4 = 12.5 Hz, Q4 = 0.63, f5 = 2.37 Hz, Q5 = 0.91,
-/// f6 = 3.35 Hz, Q6 = 0.91 (ISO 2631-1:1997 Annex A; spec 3.3).
+/// f6 = 3.35 Hz, Q6 = 0.91 (ISO 2631-1:1997 Annex A; docs/model.md section 3.3).
 const WK: WeightingParameters = WeightingParameters {
     f1_hz: 0.4,
     f2_hz: 100.0,
@@ -86,7 +86,7 @@ const WK: WeightingParameters = WeightingParameters {
 };
 
 /// Wd: f1 = 0.4 Hz, f2 = 100 Hz, f3 = f4 = 2.0 Hz, Q4 = 0.63, no upward step
-/// (ISO 2631-1:1997 Annex A; spec 3.3).
+/// (ISO 2631-1:1997 Annex A; docs/model.md section 3.3).
 const WD: WeightingParameters = WeightingParameters {
     f1_hz: 0.4,
     f2_hz: 100.0,
@@ -100,7 +100,7 @@ impl Weighting {
     /// Both weightings.
     pub const ALL: [Weighting; 2] = [Weighting::Wk, Weighting::Wd];
 
-    /// The parameters of spec 3.3 (ISO 2631-1:1997 Annex A).
+    /// The parameters of docs/model.md section 3.3 (ISO 2631-1:1997 Annex A).
     pub fn parameters(self) -> WeightingParameters {
         match self {
             Weighting::Wk => WK,
@@ -173,7 +173,7 @@ fn normalised_biquad(n2: f64, n1: f64, n0: f64, d1: f64, x: f64) -> Complex<f64>
 }
 
 /// The complex weighting factor H(j 2π f) (dimensionless) of ISO 2631-1:1997 Annex A
-/// (ISO 8041-1:2017; spec 3.3): H = H_h H_l H_t H_s with p = j 2π f,
+/// (ISO 8041-1:2017; docs/model.md section 3.3): H = H_h H_l H_t H_s with p = j 2π f,
 ///
 /// ```text
 ///     H_h = 1 / (1 + √2 ω1/p + (ω1/p)²)
@@ -212,7 +212,7 @@ pub fn frequency_response(weighting: Weighting, f_hz: f64) -> Result<Complex<f64
 }
 
 /// The weighting factor |H(j 2π f)| (dimensionless) of [`frequency_response`]
-/// (ISO 2631-1:1997 Annex A; ISO 8041-1:2017; spec 3.3).
+/// (ISO 2631-1:1997 Annex A; ISO 8041-1:2017; docs/model.md section 3.3).
 ///
 /// # Errors
 /// [`ComfortError::Frequency`] when `f_hz` is NaN or infinite.
@@ -222,7 +222,7 @@ pub fn magnitude(weighting: Weighting, f_hz: f64) -> Result<f64, ComfortError> {
 
 /// The weighted r.m.s. acceleration (m/s²) of a steady sine a(t) = A sin(2π f t) of
 /// amplitude `amplitude_m_per_s2` (m/s²) at `f_hz` (Hz): a_w = A |H(j 2π f)| / √2
-/// (ISO 2631-1:1997 Annex A, spec 3.3). Exact, in the frequency domain; a check for the
+/// (ISO 2631-1:1997 Annex A, docs/model.md section 3.3). Exact, in the frequency domain; a check for the
 /// time-domain route [`super::weight_series`] followed by [`super::rms`].
 ///
 /// # Errors
@@ -242,7 +242,7 @@ pub fn weighted_rms_of_sine(
     Ok(amplitude_m_per_s2 * magnitude(weighting, f_hz)? * std::f64::consts::FRAC_1_SQRT_2)
 }
 
-/// A minimal state-space realisation of a weighting (ISO 2631-1:1997 Annex A; spec 3.3):
+/// A minimal state-space realisation of a weighting (ISO 2631-1:1997 Annex A; docs/model.md section 3.3):
 ///
 /// ```text
 ///     x' = A x + b a,      a_w = c x + d a
@@ -281,7 +281,7 @@ pub fn weighted_rms_of_sine(
 /// and d = 0. The weighted acceleration of a system driven by white noise therefore has
 /// finite variance even when the unweighted acceleration has a direct feed-through from
 /// the noise: a_w is a state output of the augmented system, and its variance follows
-/// from one Lyapunov equation (spec 3.1, 3.3).
+/// from one Lyapunov equation (docs/model.md section 3.1, 3.3).
 ///
 /// To append the filter to a model x_v' = A_v x_v + B_v w with acceleration
 /// a = C_v x_v + D_v w, use the series connection

@@ -515,7 +515,7 @@ pub static KEYS: &[Key] = &[
         key: "hydraulic.leakage_form",
         unit: "",
         description: "Ql form: how the piston leakage enters the pressure equations",
-        source: "spec 02 section 2.2; Figure 5.11 (the thesis's own form, labelled)",
+        source: "docs/model.md section 2.2; Figure 5.11 (the thesis's own form, labelled)",
         kind: KeyKind::Choice(LEAKAGE_FORMS),
         get: |s: &Study| match s.hydraulic_options.leakage_form {
             LeakageForm::MassConserving => 0.0,
@@ -540,14 +540,14 @@ pub static KEYS: &[Key] = &[
         "hydraulic.spool_lap",
         "m",
         "u, equal lap of the spool lands (> 0 overlap, < 0 underlap, 0 critically centred)",
-        "spec 02 section 2.5 (0: critically centred, as the thesis)",
+        "docs/model.md section 2.5 (0: critically centred, as the thesis)",
         hydraulic_options.spool_lap_m
     ),
     optional_key!(
         "hydraulic.drive_filter_cutoff",
         "Hz",
         "fc, cut-off of the third-order Butterworth low-pass in the valve drive (0 = none)",
-        "spec 02 section 2.5 (the thesis's −42 dB at 50 Hz implies 10 Hz); off in the model",
+        "docs/model.md section 2.5 (the thesis's −42 dB at 50 Hz implies 10 Hz); off in the model",
         drive_filter_cutoff_hz
     ),
     Key {
@@ -632,14 +632,14 @@ pub static KEYS: &[Key] = &[
         "hydraulic.drive_limit",
         "m",
         "Xcmd, limit of the spool command Kf·Vdrive before the spool clamp (0 = none)",
-        "spec 02 section 2.5 (drive-current limit; none in the thesis)",
+        "docs/model.md section 2.5 (drive-current limit; none in the thesis)",
         drive_limit_m
     ),
     key!(
         "hydraulic.coulomb_friction",
         "N",
         "Fc, Coulomb friction between piston and cylinder (0 = none)",
-        "spec 02 section 2.5 (hydrostatic bearings: too low to measure, under 5 N); 0 in the model",
+        "docs/model.md section 2.5 (hydrostatic bearings: too low to measure, under 5 N); 0 in the model",
         hydraulic_options.coulomb_friction_n
     ),
     key!(

@@ -1,4 +1,4 @@
-//! The force the actuator is asked for (thesis eq 4.15; spec 02 section 2.2).
+//! The force the actuator is asked for (thesis eq 4.15; docs/model.md section 2.2).
 
 use crate::lqr::ActuatorForceLaw;
 use crate::params::{require_finite, ParameterError};
@@ -6,7 +6,7 @@ use crate::quarter_car::QuarterCar;
 
 /// The actuator's desired force Fd (N), i.e. the law's force *beyond* the body springs'
 /// ks·dy (the springs supply that part themselves), as a linear combination of measured
-/// signals (spec 02 section 2.2):
+/// signals (docs/model.md section 2.2):
 ///
 /// ```text
 ///   Fd = g_dy·(x1 − x2) + g_tyre·(x1 − x0) + g_road·(x2 − x0)
@@ -19,10 +19,10 @@ use crate::quarter_car::QuarterCar;
 /// on the pressures and dy, x1'' = (λ (x0 − x1) − Fa − ks dy)/M1 also on the road, so
 /// there is no algebraic loop (the Pascal code's one-step lag of x4dot is not
 /// reproduced). Through them Fd contains (g_a2/M2 − g_a1/M1)·Fa, which multiplies the
-/// force loop's gain by γ = 1 − g_a2/M2 + g_a1/M1 ([`DesiredForce::loop_factor`]; spec 03
+/// force loop's gain by γ = 1 − g_a2/M2 + g_a1/M1 ([`DesiredForce::loop_factor`]; docs/model.md
 /// section 3.6).
 ///
-/// The last term is the thesis's body-position feedback as coded (spec 2.2): the filter
+/// The last term is the thesis's body-position feedback as coded (docs/model.md section 2.2): the filter
 /// Vlpout = Klp·x2/(s² + a1 s + a2) with positive sign (about +4 N/m at DC for the rig's
 /// constants). It is a low-pass, not the drift-correcting integrator the text describes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,7 +79,7 @@ impl DesiredForce {
         }
     }
 
-    /// The force-loop factor γ = 1 − g_a2/M2 + g_a1/M1 (dimensionless; spec 03 section
+    /// The force-loop factor γ = 1 − g_a2/M2 + g_a1/M1 (dimensionless; docs/model.md section
     /// 3.6): the desired force contains (g_a2/M2 − g_a1/M1)·Fa through the measured
     /// accelerations, so the loop Fd − Fa has the gain γ on Fa. 1.748 for the rig's
     /// sub-optimal law (ka = −54.08 kg, M2 = 72.3 kg).

@@ -1,11 +1,11 @@
-//! The linearised force loop and the lock-up diagnosis (spec 03 section 3.6; thesis
+//! The linearised force loop and the lock-up diagnosis (docs/model.md section 3.6; thesis
 //! section 5.4, Figures 5.14–5.15; Merritt 1967).
 
 use super::HydraulicError;
 use crate::params::HydraulicActuator;
 use crate::quarter_car::QuarterCar;
 
-/// The force loop linearised at null (spec 03 section 3.6):
+/// The force loop linearised at null (docs/model.md section 3.6):
 ///
 /// ```text
 ///   F(s) = [A Kq Kf Klc Fd(s) − A² s X_rel(s)] / [(Vt/(4β)) s + Kce + γ A Kq Kf Klc]
@@ -63,7 +63,7 @@ pub struct ForceLoopDiagnosis {
     pub force_time_constant_s: f64,
 }
 
-/// The force-loop diagnosis of spec 03 section 3.6 for an actuator, a vehicle and a loop
+/// The force-loop diagnosis of docs/model.md section 3.6 for an actuator, a vehicle and a loop
 /// factor γ (dimensionless, > 0). The actuator is validated with the prefix
 /// `hydraulic`, the vehicle with `vehicle`.
 ///

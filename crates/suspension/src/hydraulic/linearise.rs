@@ -1,4 +1,4 @@
-//! Analytic Jacobian, linearisation and the RK4 step-size limit (spec 02 section 2.6).
+//! Analytic Jacobian, linearisation and the RK4 step-size limit (docs/model.md section 2.6).
 
 use nalgebra::{Complex, DMatrix};
 
@@ -100,7 +100,7 @@ impl HydraulicModel {
     /// volume-dependent compliances. At a kink (a clamp exactly at its limit, a spool
     /// exactly at a land edge) the Jacobian takes the mean of the two one-sided slopes:
     /// at null with a critically centred spool the flow gain is then
-    /// Csp·(S(Ps − Py) + S(Py − Pe))/2 ≈ Csp·d (Merritt's null flow gain, spec 03 3.6).
+    /// Csp·(S(Ps − Py) + S(Py − Pe))/2 ≈ Csp·d (Merritt's null flow gain, docs/model.md section 3.6).
     ///
     /// Errors: wrong lengths, non-finite t or x, a chamber volume ≤ 0, an open edge at
     /// exactly zero pressure drop with the exact law ([`HydraulicError::UnboundedFlowSlope`]),
@@ -380,7 +380,7 @@ pub fn rk4_stability_radius(theta_rad: f64) -> f64 {
 
 /// The largest fixed step h (s) for which h·λ lies in RK4's stability region for every
 /// eigenvalue λ of the linearisation: min over λ of ρ(arg λ)/|λ| with
-/// [`rk4_stability_radius`] (spec 02 section 2.6). Eigenvalues with |λ| ≤ 1e−12 max|λ|
+/// [`rk4_stability_radius`] (docs/model.md section 2.6). Eigenvalues with |λ| ≤ 1e−12 max|λ|
 /// (zero modes) set no limit; those with |Re λ| ≤ 1e−10 max|λ| count as on the imaginary
 /// axis (rounding). Errors if an eigenvalue has Re λ above that allowance (the system
 /// itself grows, so no step is "stable"), or if no eigenvalue limits the step.

@@ -1,5 +1,5 @@
-//! The electro-hydraulic actuator and the laboratory rig model (spec 02; thesis chapters
-//! 3, 4.2 and 5, Figure 4.1 a/b; spec 03 section 3.6).
+//! The electro-hydraulic actuator and the laboratory rig model (docs/model.md chapter 2; thesis chapters
+//! 3, 4.2 and 5, Figure 4.1 a/b; docs/model.md section 3.6).
 //!
 //! The thesis simulates its rig with an 8-state nonlinear model: the two chamber
 //! pressures, the quarter car's displacements and velocities, and the two states of the
@@ -18,7 +18,7 @@
 //! ```
 //!
 //! - [`HydraulicOptions`]: the elements a complete model offers beyond the thesis's
-//!   (spec 2.5): leakage form, valve lag, spool lap, drive filter, velocity estimation,
+//!   (docs/model.md section 2.5): leakage form, valve lag, spool lap, drive filter, velocity estimation,
 //!   supply-pressure cycle, drive limit, Coulomb friction, sgnsqrt smoothing. All off by
 //!   default ([`HydraulicOptions::THESIS`]).
 //! - [`DesiredForce`]: the force the actuator is asked for, as gains on measured signals.
@@ -29,8 +29,8 @@
 //!   [`HydraulicModel::check_state`].
 //! - [`HydraulicModel::jacobian`], [`HydraulicModel::linearise`] and
 //!   [`rk4_stability_limit_s`]: the analytic Jacobian, its eigenvalues, stiffness and the
-//!   largest stable RK4 step (spec 2.6).
-//! - [`force_loop_diagnosis`]: the linearised force loop of spec 03 section 3.6
+//!   largest stable RK4 step (docs/model.md section 2.6).
+//! - [`force_loop_diagnosis`]: the linearised force loop of docs/model.md section 3.6
 //!   (Merritt 1967): flow gain, hydraulic stiffness, the equivalent damper c_eq that
 //!   locks the axle to the body, and the gain increase needed to avoid lock-up.
 //! - [`HydraulicModel::rest_stability`]: the whole closed loop linearised at rest, mode
@@ -191,7 +191,7 @@ pub enum HydraulicError {
     },
 
     /// The force loop's gain factor γ is not positive: the acceleration feedback
-    /// cancels or inverts the force feedback (spec 03 section 3.6).
+    /// cancels or inverts the force feedback (docs/model.md section 3.6).
     #[error(
         "the force-loop factor γ = {gamma} is not accepted: it must be finite and > 0 \
          (γ = 1 − ka/M2 + kb/M1; γ ≤ 0 means the acceleration feedback cancels or \

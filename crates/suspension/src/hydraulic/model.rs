@@ -1,4 +1,4 @@
-//! The nonlinear rig model as an [`OdeSystem`] (spec 02 sections 2.1–2.4; thesis
+//! The nonlinear rig model as an [`OdeSystem`] (docs/model.md sections 2.1–2.4; thesis
 //! Figure 4.1 a, eq 4.11–4.25).
 
 use super::options::{
@@ -16,7 +16,7 @@ pub const MAX_STATES: usize = 17;
 
 /// Where each state lives in the state vector of a [`HydraulicModel`].
 ///
-/// The first eight are fixed (spec 02 section 2.1):
+/// The first eight are fixed (docs/model.md section 2.1):
 ///
 /// | index | state | unit |
 /// |---|---|---|
@@ -240,7 +240,7 @@ pub(super) struct Signals {
 }
 
 /// The rig model: the quarter car, the servo valve, the actuator chambers and the desired
-/// force (spec 02; thesis Figure 4.1 a), with the options of [`HydraulicOptions`].
+/// force (docs/model.md chapter 2; thesis Figure 4.1 a), with the options of [`HydraulicOptions`].
 ///
 /// ```text
 ///   x0 = road(t);  dy = x1 − x2;  v = x4 − x3
@@ -266,7 +266,7 @@ pub(super) struct Signals {
 ///        g_int r(t) I with the soft start r, 1 in the thesis)
 /// ```
 ///
-/// With u = 0 and no options this is exactly the thesis's derivative (spec 2.2) except
+/// With u = 0 and no options this is exactly the thesis's derivative (docs/model.md section 2.2) except
 /// that x4' in Fd is evaluated from the current state rather than lagged one call.
 ///
 /// # Non-physical states
@@ -851,7 +851,7 @@ impl HydraulicModel {
     }
 
     /// The zero state with Py = Pz = Py0 (`initial_chamber_pressure`), as the thesis
-    /// starts its sinusoidal runs (spec 02 section 2.4). Every optional state is 0.
+    /// starts its sinusoidal runs (docs/model.md section 2.4). Every optional state is 0.
     pub fn initial_state_sine(&self) -> Vec<f64> {
         let mut x = vec![0.0; self.layout.dimension];
         x[StateLayout::PY] = self.actuator.initial_chamber_pressure;
@@ -859,7 +859,7 @@ impl HydraulicModel {
         x
     }
 
-    /// The thesis's step test (spec 02 section 2.4): the axle held `axle_offset_m` up
+    /// The thesis's step test (docs/model.md section 2.4): the axle held `axle_offset_m` up
     /// (0.0106 m on the rig) and released at t = 0, the body at rest at 0, the pressures
     /// balancing the body spring, Py Ay − Pz Az = −ks x1(0), with the mean
     /// (Py + Pz)/2 = Py0; filter states, spool lag, drive filter and velocity estimates 0
@@ -913,7 +913,7 @@ impl HydraulicModel {
     }
 
     /// As [`initial_state_step`](Self::initial_state_step), with the position filter
-    /// pre-loaded so that the valve error is zero at t = 0 (spec 02 section 2.4):
+    /// pre-loaded so that the valve error is zero at t = 0 (docs/model.md section 2.4):
     /// Vlpout(0) = (F(0) − Fd_rest(0))/(Klpfilter/Klc), where Fd_rest is the desired force
     /// without the position term, evaluated with the road at t = 0; Vlpd(0) = 0. Errors if
     /// the law has no position feedback or Klpfilter = 0.

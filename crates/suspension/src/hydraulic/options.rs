@@ -1,24 +1,24 @@
-//! Options of the hydraulic model beyond the thesis's 8-state model (spec 02 sections
+//! Options of the hydraulic model beyond the thesis's 8-state model (docs/model.md sections
 //! 2.2 and 2.5). Every option is off in [`HydraulicOptions::THESIS`], which reproduces
-//! the thesis's Figure 4.1 a model (with the mass-conserving leakage of the spec 2.2
+//! the thesis's Figure 4.1 a model (with the mass-conserving leakage of the docs/model.md section 2.2
 //! erratum; the leakage coefficient itself is `HydraulicActuator::leakage_coefficient`,
 //! 0 for the rig).
 
 use crate::params::{require_non_negative, require_positive, ParameterError};
 
 /// How the piston leakage Ql = Cp·(Py − Pz) (from chamber y to chamber z) enters the
-/// pressure equations (spec 02 sections 2.2 and 2.5; thesis Figure 5.11).
+/// pressure equations (docs/model.md sections 2.2 and 2.5; thesis Figure 5.11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum LeakageForm {
-    /// Leakage leaves y and enters z (spec 2.2, the intended form):
+    /// Leakage leaves y and enters z (docs/model.md section 2.2, the intended form):
     /// `Py' = (Qy − Ay v − Ql)/Cy`, `Pz' = (Az v − Qz + Ql)/Cz`, v = x4 − x3.
     /// The fluid in the two chambers changes only by the valve flows:
     /// `Cy Py' + Cz Pz' + Vy' + Vz' = Qy − Qz` whatever Cp is.
     #[default]
     MassConserving,
-    /// The thesis's Figure 5.11 code, labelled as such (spec 2.2 erratum): Ql is *added*
+    /// The thesis's Figure 5.11 code, labelled as such (docs/errata.md erratum 2.2): Ql is *added*
     /// to both chambers' net flow, `Py' = (Qy − Ay v + Ql)/Cy`,
     /// `Pz' = (Az v − Qz + Ql)/Cz`. It creates fluid (2 Ql per second); with equal areas
     /// and volumes the leakage cancels in the load pressure and only shifts the mean
@@ -83,7 +83,7 @@ impl BandPassIntegrator {
     };
 }
 
-/// Where the supply pressure Ps(t) at the valve comes from (spec 02 section 2.5; thesis
+/// Where the supply pressure Ps(t) at the valve comes from (docs/model.md section 2.5; thesis
 /// section 5.2). The accumulator's parameters are [`HydraulicOptions::accumulator`],
 /// kept whichever supply is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -124,7 +124,7 @@ impl AccumulatorCycle {
     };
 }
 
-/// Options of the hydraulic model (spec 02 section 2.5). All off in
+/// Options of the hydraulic model (docs/model.md section 2.5). All off in
 /// [`THESIS`](Self::THESIS) (also the `Default`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
@@ -145,7 +145,7 @@ pub struct HydraulicOptions {
     /// the spool limit.
     pub spool_lap_m: f64,
     /// Cut-off of the third-order Butterworth low-pass in the valve drive (Hz); `None` =
-    /// no filter. The thesis's −42 dB at 50 Hz implies 10 Hz (spec 2.5). Three states
+    /// no filter. The thesis's −42 dB at 50 Hz implies 10 Hz (docs/model.md section 2.5). Three states
     /// (V): H(s) = ωc³/((s + ωc)(s² + ωc s + ωc²)), ωc = 2π fc, on the force error Verr.
     pub drive_filter_cutoff_hz: Option<f64>,
     /// How the velocities in the desired force are measured.

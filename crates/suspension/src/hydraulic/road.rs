@@ -1,4 +1,4 @@
-//! The road displacement x0(t) under the tyre (thesis eq 4.11; spec 02 sections 2.2, 2.4).
+//! The road displacement x0(t) under the tyre (thesis eq 4.11; docs/model.md sections 2.2, 2.4).
 
 use super::HydraulicError;
 

@@ -3,7 +3,7 @@
 //!
 //! The load-blocked force loop of [`force_loop_diagnosis`](super::force_loop_diagnosis)
 //! is first order, so it cannot show what a lag in the error path does. With a drive
-//! filter (spec 02 section 2.5: "check the stability of the force loop with it") or a
+//! filter (docs/model.md section 2.5: "check the stability of the force loop with it") or a
 //! valve lag, the phase lag at the hydraulic resonance of the two masses on the oil
 //! column, sqrt(k_h (1/M1 + 1/M2))/2π (110 Hz on the rig), turns the loop's damping of
 //! that mode negative. Only the eigenvalues of the whole closed loop tell whether the

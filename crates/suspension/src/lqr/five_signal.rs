@@ -1,4 +1,4 @@
-//! Optimal law with five measured signals (thesis eq 2.22–2.25, 4.6, 4.7; spec 01 section 1.4).
+//! Optimal law with five measured signals (thesis eq 2.22–2.25, 4.6, 4.7; docs/model.md section 1.4).
 //!
 //! Eliminating the road with the axle equation, `x1 − x0 = −(M1 x1'' + u)/λ`, gives a law
 //! that is fully optimal without a road measurement:
@@ -12,7 +12,7 @@
 //! ```
 //!
 //! The thesis prints kb = −5.325, which is `(k1 + k2) M1 ks / (k2 φ)` (φ where λ belongs);
-//! the correct value is −7.145 (spec 01 erratum 1.4).
+//! the correct value is −7.145 (docs/errata.md erratum 1.4).
 
 use super::performance::increase_percent;
 use super::poles::ClosedLoopPole;
@@ -88,7 +88,7 @@ pub struct FiveSignalLaw {
 }
 
 /// The five-signal law derived from the LQR, and the same law with the thesis's printed
-/// kb (spec 01 erratum 1.4).
+/// kb (docs/errata.md erratum 1.4).
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct FiveSignalDesign {

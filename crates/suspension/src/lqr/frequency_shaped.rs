@@ -1,4 +1,4 @@
-//! Frequency-shaped LQR (thesis eq 2.26–2.43, 4.8–4.10; spec 01 section 1.5).
+//! Frequency-shaped LQR (thesis eq 2.26–2.43, 4.8–4.10; docs/model.md section 1.5).
 //!
 //! The state is augmented with x5 = ∫ (x2 − x1) dt (thesis eq 2.32), x̂a = [x̂, x5]. A
 //! conceptual PID filter on the suspension travel y1 = x2 − x1 has output
@@ -149,7 +149,7 @@ pub struct FrequencyShapedDesign {
     #[cfg_attr(feature = "serde", serde(flatten))]
     pub optimal: FrequencyShapedLqr,
     /// The thesis's printed law (eq 4.10, [`thesis::FREQUENCY_SHAPED_COEFFICIENTS`]),
-    /// labelled as the thesis's (spec 01 erratum 1.5), evaluated under the same cost; an
+    /// labelled as the thesis's (docs/errata.md erratum 1.5), evaluated under the same cost; an
     /// error where it does not stabilise the study's vehicle.
     #[cfg_attr(
         feature = "serde",

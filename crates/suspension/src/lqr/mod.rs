@@ -1,4 +1,4 @@
-//! LQR designs of the quarter car (thesis chapters 2 and 4.1; spec 01 sections 1.2–1.5).
+//! LQR designs of the quarter car (thesis chapters 2 and 4.1; docs/model.md sections 1.2–1.5).
 //!
 //! * [`standard`]: the standard-form LQR of thesis eq 2.5–2.12 and 4.1–4.3.
 //! * [`sub_optimal`]: the four-signal law without road measurement (eq 2.13–2.21, 4.4, 4.5).
@@ -270,7 +270,7 @@ pub fn check_weight_positive_semidefinite(
     Ok(())
 }
 
-/// Every design of spec 01 for one study, with the thesis's printed values beside them.
+/// Every design of docs/model.md chapter 1 for one study, with the thesis's printed values beside them.
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct DesignReport {
@@ -289,7 +289,7 @@ pub struct DesignReport {
     pub thesis: ThesisValues,
 }
 
-/// Run every design of spec 01 for `study`.
+/// Run every design of docs/model.md chapter 1 for `study`.
 ///
 /// Validates the study ([`Study::validate`]), checks that the state weights are positive
 /// semidefinite and R > 0, then computes the standard LQR, the sub-optimal law for

@@ -9,7 +9,7 @@
 //!     (A + b K)ᵀ S + S (A + b K) + Q + Kᵀ r K = 0.
 //! ```
 //!
-//! No ½ factor (spec 01 section 1.2).
+//! No ½ factor (docs/model.md section 1.2).
 
 use nalgebra::DMatrix;
 

@@ -1,4 +1,4 @@
-//! Standard-form LQR of the quarter car (thesis eq 2.5–2.12, 4.1–4.3; spec 01 section 1.2).
+//! Standard-form LQR of the quarter car (thesis eq 2.5–2.12, 4.1–4.3; docs/model.md section 1.2).
 //!
 //! ```text
 //!     J = ∫0^∞ ( r u² + q1 (x1 − x0)² + q2 (x1 − x2)² ) dt           (thesis eq 2.12)
@@ -58,7 +58,7 @@ pub struct StandardLqr {
     pub closed_loop_poles: Vec<ClosedLoopPole>,
     /// Initial state of the unit road step, x̂(0) = [−1, −1, 0, 0] (m, m, m/s, m/s).
     pub initial_state: Vec<f64>,
-    /// Step performance index J = x̂(0)ᵀ P x̂(0) (no ½ factor; spec 01 section 1.2).
+    /// Step performance index J = x̂(0)ᵀ P x̂(0) (no ½ factor; docs/model.md section 1.2).
     pub performance_index: f64,
 }
 

@@ -1,5 +1,5 @@
 //! Sub-optimal law with four measured signals and no road measurement
-//! (thesis eq 2.13–2.21, 4.4, 4.5; spec 01 section 1.3).
+//! (thesis eq 2.13–2.21, 4.4, 4.5; docs/model.md section 1.3).
 //!
 //! The optimal law `u = k1 (x1 − x0) + k2 (x2 − x0) + k3 x3 + k4 x4` is rewritten (eq 2.14)
 //! and the unmeasurable `(x1 − x0)` term dropped (eq 2.15), leaving

@@ -1,7 +1,7 @@
 //! Values the thesis prints for the LQR designs (thesis eq 4.2–4.10, 4.16), for display
-//! beside the computed ones, and the errata of spec 01 sections 1.3–1.5.
+//! beside the computed ones, and the errata of docs/model.md sections 1.3–1.5.
 //!
-//! These are the thesis's numbers as printed (after correcting the OCR where spec 01 says
+//! These are the thesis's numbers as printed (after correcting the OCR where docs/model.md chapter 1 says
 //! how), not results of this toolkit: the computed designs are in the sibling modules.
 
 use nalgebra::DMatrix;
@@ -95,7 +95,7 @@ pub struct Erratum {
     pub explanation: &'static str,
 }
 
-/// The errata of the LQR designs (spec 01 sections 1.3–1.5).
+/// The errata of the LQR designs (docs/model.md sections 1.3–1.5).
 pub const ERRATA: &[Erratum] = &[
     Erratum {
         id: "sub-optimal-scaled-labels",

@@ -1,11 +1,11 @@
-//! ISO 8608:2016 road roughness classes and the displacement PSD (spec 3.2).
+//! ISO 8608:2016 road roughness classes and the displacement PSD (docs/model.md section 3.2).
 //!
 //! One-sided displacement PSD in spatial frequency n (cycles/m):
 //! Gd(n) = Gd(n0) (n/n0)^−w with n0 = 0.1 cycles/m and waviness w (2 for the classes).
 //! At a constant speed V the road seen by the wheel is z(t) = z(V t), with the one-sided
 //! temporal PSD G_z(f) = Gd(f/V)/V (m²/Hz). For w = 2 this is Gd(n0) n0² V / f², so the
 //! road *velocity* is white with one-sided PSD 4π² n0² Gd(n0) V and two-sided intensity
-//! q = 2π² n0² Gd(n0) V (spec 3.1, 3.2).
+//! q = 2π² n0² Gd(n0) V (docs/model.md section 3.1, 3.2).
 //!
 //! The thesis (section 2.2) writes the spectrum as S(Ω) = θ Ω^−n, one-sided in cycles/m,
 //! so θ = Gd(n0) n0^w (θ = n0² Gd(n0) for n = 2) and q = 2π² θ V.
@@ -38,7 +38,7 @@ pub enum RoadClass {
     H,
 }
 
-/// Geometric means Gd(n0) of classes A–H (m³), ISO 8608:2016 table 1 (spec 3.2).
+/// Geometric means Gd(n0) of classes A–H (m³), ISO 8608:2016 table 1 (docs/model.md section 3.2).
 const GEOMETRIC_MEAN_M3: [f64; 8] = [
     16e-6, 64e-6, 256e-6, 1024e-6, 4096e-6, 16384e-6, 65536e-6, 262144e-6,
 ];
@@ -67,7 +67,7 @@ impl RoadClass {
 
     /// The class value Gd(n0) (m³) at n0 = 0.1 cycles/m: the geometric mean of the class,
     /// 16e−6 · 4^k m³ for the k-th class (A 16e−6 … H 262144e−6), ISO 8608:2016 table 1
-    /// (spec 3.2). These are the class *means*, not the upper limits that some public
+    /// (docs/model.md section 3.2). These are the class *means*, not the upper limits that some public
     /// code uses.
     pub fn geometric_mean_psd(self) -> f64 {
         GEOMETRIC_MEAN_M3[self.index()]
@@ -75,7 +75,7 @@ impl RoadClass {
 
     /// Class limits of Gd(n0) (m³) as (lower, upper): the geometric midpoints between
     /// neighbouring class means, √(Gd_k Gd_{k+1}) = 2 Gd_k (32e−6, 128e−6, 512e−6, …),
-    /// ISO 8608:2016 table 1 (spec 3.2). ISO gives class A only as "below 32e−6 m³", so
+    /// ISO 8608:2016 table 1 (docs/model.md section 3.2). ISO gives class A only as "below 32e−6 m³", so
     /// its lower limit is returned as 0 m³ (a PSD is not negative); ISO gives class H only
     /// as "from 131072e−6 m³", so its upper limit is `None`.
     pub fn limits(self) -> (f64, Option<f64>) {
@@ -137,7 +137,7 @@ impl FromStr for RoadClass {
 }
 
 /// An ISO 8608 road spectrum Gd(n) = Gd(n0) (n/n0)^−w (one-sided, m³ = m²/(cycles/m)),
-/// n0 = [`IsoRoad::REFERENCE_SPATIAL_FREQUENCY`] = 0.1 cycles/m (ISO 8608:2016, spec 3.2).
+/// n0 = [`IsoRoad::REFERENCE_SPATIAL_FREQUENCY`] = 0.1 cycles/m (ISO 8608:2016, docs/model.md section 3.2).
 ///
 /// The fields are public plain data; every method validates them first
 /// ([`IsoRoad::validate`]) and returns an error instead of a non-finite value.
@@ -202,7 +202,7 @@ impl IsoRoad {
         require_positive("waviness w", self.waviness, "1", "a finite number > 0")
     }
 
-    /// The thesis's θ = Gd(n0) n0^w (thesis section 2.2, spec 3.2), in m³ (cycles/m)^w
+    /// The thesis's θ = Gd(n0) n0^w (thesis section 2.2, docs/model.md section 3.2), in m³ (cycles/m)^w
     /// (m for w = 2): the coefficient of S(n) = θ n^−w.
     pub fn thesis_theta(&self) -> Result<f64, RoadError> {
         self.validate()?;
@@ -214,7 +214,7 @@ impl IsoRoad {
     }
 
     /// One-sided displacement PSD Gd(n) = Gd(n0) (n/n0)^−w (m³) at the spatial frequency
-    /// `n_cycles_per_m` (finite, > 0 cycles/m); ISO 8608:2016 eq. (spec 3.2).
+    /// `n_cycles_per_m` (finite, > 0 cycles/m); ISO 8608:2016 eq. (docs/model.md section 3.2).
     pub fn spatial_psd(&self, n_cycles_per_m: f64) -> Result<f64, RoadError> {
         self.validate()?;
         require_positive(
@@ -235,7 +235,7 @@ impl IsoRoad {
     /// One-sided temporal PSD of the road displacement seen at speed V:
     /// G_z(f) = Gd(f/V)/V (m²/Hz), at the frequency `f_hz` (Hz) and the speed
     /// `speed_m_per_s` (m/s), both finite and > 0. For w = 2: G_z(f) = Gd(n0) n0² V / f²
-    /// (spec 3.2).
+    /// (docs/model.md section 3.2).
     pub fn temporal_psd(&self, f_hz: f64, speed_m_per_s: f64) -> Result<f64, RoadError> {
         self.validate()?;
         require_positive("frequency", f_hz, "Hz", "a finite number > 0 Hz")?;
@@ -249,7 +249,7 @@ impl IsoRoad {
     /// Two-sided intensity q (m²/s) of the white road velocity at the speed
     /// `speed_m_per_s` V (m/s, finite and > 0): E[ż(t) ż(t + τ)] = q δ(τ) with
     /// q = 2π² n0² Gd(n0) V ≈ 0.19739 Gd(n0) V
-    /// (spec 3.1, 3.2; = 2π² θ V in the thesis form). The one-sided velocity PSD is 2q.
+    /// (docs/model.md section 3.1, 3.2; = 2π² θ V in the thesis form). The one-sided velocity PSD is 2q.
     /// Only for w = 2 (otherwise the velocity is not white): [`RoadError::WavinessNotTwo`].
     pub fn velocity_intensity(&self, speed_m_per_s: f64) -> Result<f64, RoadError> {
         self.validate()?;
@@ -265,7 +265,7 @@ impl IsoRoad {
     /// Displacement variance (m²) of the road restricted to the spatial band
     /// [`lower_cycles_per_m`, `upper_cycles_per_m`] (0 < n1 < n2, finite):
     /// σ² = ∫_{n1}^{n2} Gd(n) dn = Gd(n0) n0^w (n2^{1−w} − n1^{1−w}) / (1 − w)
-    /// (Gd(n0) n0 ln(n2/n1) for w = 1; Gd(n0) n0² (1/n1 − 1/n2) for w = 2, spec 3.2).
+    /// (Gd(n0) n0 ln(n2/n1) for w = 1; Gd(n0) n0² (1/n1 − 1/n2) for w = 2, docs/model.md section 3.2).
     /// Evaluated as Gd(n0) n0 (n0/n1)^{w−1} ln(n2/n1) · expm1(t)/t with
     /// t = (1 − w) ln(n2/n1), which has no cancellation near w = 1.
     pub fn band_variance(

@@ -1,5 +1,5 @@
 //! Road roughness: the ISO 8608 displacement spectrum, random road time series, and a
-//! Welch spectrum estimator to check them (spec 3.1 and 3.2).
+//! Welch spectrum estimator to check them (docs/model.md section 3.1 and 3.2).
 //!
 //! - [`iso8608`]: [`RoadClass`] A–H and [`IsoRoad`], the one-sided displacement PSD
 //!   Gd(n) = Gd(n0) (n/n0)^−w in spatial frequency n (cycles/m), its temporal form at a
@@ -7,7 +7,7 @@
 //!   thesis's θ form (thesis section 2.2).
 //! - [`synthesis`]: seeded time series z(t) = z(V t) by a sum of sinusoids, an inverse
 //!   FFT, the exact discrete first-order shaping filter, and the white road-velocity
-//!   input of spec 3.1.
+//!   input of docs/model.md section 3.1.
 //! - [`psd`]: [`welch_psd`], Welch's (1967) averaged modified periodogram.
 //!
 //! Every fallible function returns a [`RoadError`] that carries the offending value and

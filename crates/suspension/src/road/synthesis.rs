@@ -1,9 +1,9 @@
-//! Seeded random road time series z(t) = z(V t) at a constant speed V (spec 3.1, 3.2).
+//! Seeded random road time series z(t) = z(V t) at a constant speed V (docs/model.md section 3.1, 3.2).
 //!
 //! Three ways to realise an [`IsoRoad`] spectrum ([`SynthesisMethod`]):
 //!
 //! - **Sines**: z(x) = Σᵢ Aᵢ cos(2π nᵢ x + φᵢ) with independent uniform phases φᵢ
-//!   (spec 3.2). The band [n1, n2] is cut into `components` bins
+//!   (docs/model.md section 3.2). The band [n1, n2] is cut into `components` bins
 //!   (logarithmic or linear, [`Spacing`]); component i sits at a frequency nᵢ drawn
 //!   uniformly inside its bin (this jitter removes the exact periodicity 1/Δn of an
 //!   evenly spaced sum) and carries the bin's whole variance, Aᵢ²/2 = ∫_bin Gd(n) dn.
@@ -11,11 +11,11 @@
 //!   integral form makes Σ Aᵢ²/2 equal [`IsoRoad::band_variance`] exactly.
 //! - **InverseFft**: the same construction on the frequency grid of an FFT, with
 //!   Hermitian random phases, evaluated by one inverse FFT (rustfft).
-//! - **Filter**: the first-order shaping filter ż = −a z + b w(t) of spec 3.2, sampled
+//! - **Filter**: the first-order shaping filter ż = −a z + b w(t) of docs/model.md section 3.2, sampled
 //!   exactly; its spectrum is Gd(n0) n0² / (n² + n_c²), the ISO w = 2 spectrum above the
 //!   cut-off n_c.
 //!
-//! and [`white_velocity_road`], the white road-velocity input of spec 3.1.
+//! and [`white_velocity_road`], the white road-velocity input of docs/model.md section 3.1.
 //!
 //! **Reproducibility.** The random numbers are bit-identical on every platform
 //! ([`crate::random`]); the series also use the platform's `sin`, `cos`, `exp`, `ln` and
@@ -80,7 +80,7 @@ pub enum SynthesisMethod {
         /// Bin spacing.
         spacing: Spacing,
     },
-    /// The exact discrete first-order shaping filter (spec 3.2) with cut-off
+    /// The exact discrete first-order shaping filter (docs/model.md section 3.2) with cut-off
     /// `cutoff_cycles_per_m` n_c (cycles/m); needs w = 2. Series velocity: the mean over
     /// each time step.
     Filter {
@@ -97,12 +97,12 @@ pub enum SynthesisMethod {
 }
 
 impl SynthesisMethod {
-    /// The usual spatial band (0.01, 10) cycles/m (spec 3.2; tyre envelopment filters
+    /// The usual spatial band (0.01, 10) cycles/m (docs/model.md section 3.2; tyre envelopment filters
     /// shorter waves).
     pub const DEFAULT_BAND: (f64, f64) = (0.01, 10.0);
     /// Default number of sinusoids (1).
     pub const DEFAULT_COMPONENTS: usize = 2000;
-    /// Default shaping-filter cut-off n_c = 0.01 cycles/m (spec 3.2).
+    /// Default shaping-filter cut-off n_c = 0.01 cycles/m (docs/model.md section 3.2).
     pub const DEFAULT_FILTER_CUTOFF: f64 = 0.01;
     /// Largest accepted number of sinusoids (1).
     pub const MAX_COMPONENTS: usize = 1_000_000;
@@ -334,7 +334,7 @@ pub fn sine_components(
 ///   [`IsoRoad::band_variance`] to rounding.
 /// - Filter: z₀ is drawn from the stationary distribution N(0, b²/(2a)) and
 ///   z_{k+1} = α z_k + b √((1 − α²)/(2a)) ξ_k, ξ_k ~ N(0, 1), with a = 2π n_c V,
-///   α = e^{−aΔt}, b = π n0 √(2 Gd(n0) V) (spec 3.2). This is the exact discretisation
+///   α = e^{−aΔt}, b = π n0 √(2 Gd(n0) V) (docs/model.md section 3.2). This is the exact discretisation
 ///   of ż = −a z + b w for unit-intensity white noise w, whose stationary variance is
 ///   b²/(2a) = π n0² Gd(n0)/(2 n_c) for every Δt; its spatial PSD is
 ///   Gd(n0) n0²/(n² + n_c²). Needs w = 2. Being exact samples of a process that is not
@@ -392,7 +392,7 @@ pub fn synthesize(
     )
 }
 
-/// The white road-velocity input of spec 3.1: the velocity is piecewise constant,
+/// The white road-velocity input of docs/model.md section 3.1: the velocity is piecewise constant,
 /// vₖ ~ N(0, q/Δt) independent on each step [tₖ, tₖ₊₁), so that ∫ v dt over a step has
 /// variance q Δt as for white noise of two-sided intensity q
 /// (E[ż(t) ż(t + τ)] = q δ(τ)); its one-sided PSD is 2q (m²/s² per Hz) up to 1/(2Δt).

@@ -115,10 +115,10 @@ fn passive_response_matches_the_two_mass_closed_form() {
 
 #[test]
 fn optimal_and_sub_optimal_are_within_about_2_db_from_1_to_10_hz() {
-    // Spec 01 section 1.3 quotes 1.84 dB (body) and 2.37 dB (axle). The body figure is
+    // docs/model.md section 1.3 quotes 1.84 dB (body) and 2.37 dB (axle). The body figure is
     // confirmed; the axle difference grows with frequency and peaks at the 10 Hz end of
     // the range at 2.4260 dB (an independent scipy computation from the same K gives
-    // 2.42602), so the spec's 2.37 is not reproduced: both are "about 2 dB".
+    // 2.42602), so the design notes' 2.37 (docs/model.md section 1.3) is not reproduced: both are "about 2 dB".
     let study = Study::THESIS_RIG;
     let all = loops(&study);
     let get = |c| &all.iter().find(|(k, _)| *k == c).unwrap().1;

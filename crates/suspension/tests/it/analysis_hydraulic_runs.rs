@@ -1,4 +1,4 @@
-//! The hydraulic actuator in closed loop: the thesis's behaviours (spec 02 section 2.5),
+//! The hydraulic actuator in closed loop: the thesis's behaviours (docs/model.md section 2.5),
 //! integrator agreement and order, the small-signal limit, and the step-size guard.
 
 use suspension::analysis::actuator::desired_force;
@@ -19,7 +19,7 @@ fn sub_optimal(study: &Study) -> suspension::hydraulic::DesiredForce {
 
 #[test]
 fn the_preset_locks_up_near_3_4_hz() {
-    // Spec 02 section 2.5: with Csp·Kf = 3e−9 a sharp single resonance near 3.3–3.4 Hz,
+    // docs/model.md section 2.5: with Csp·Kf = 3e−9 a sharp single resonance near 3.3–3.4 Hz,
     // body and axle moving almost together. Grid 2.5–4.5 Hz at 0.1 Hz: the peak of the
     // body response lies in 3.2–3.5 Hz, well above the ideal law's level there, and the
     // body and axle responses are within 3 dB of each other at the peak.
@@ -63,14 +63,14 @@ fn the_preset_locks_up_near_3_4_hz() {
         "lock-up {} dB against ideal {ideal_db} dB",
         peak.body_db
     );
-    // The literal constants do not reach the 1 mm spool limit (spec 2.5: peak ≈ 0.47 mm).
+    // The literal constants do not reach the 1 mm spool limit (docs/model.md section 2.5: peak ≈ 0.47 mm).
     assert!(r.iter().all(|p| p.spool_saturated_fraction == 0.0));
     assert!(r.iter().map(|p| p.peak_spool_m).fold(0.0, f64::max) < 1e-3);
 }
 
 #[test]
 fn a_stiff_force_loop_tracks_the_ideal_law_within_0_75_db() {
-    // Spec 02 section 2.5 and the issue: with Csp·Kf = 150e−9 the responses are within
+    // docs/model.md section 2.5 and the issue: with Csp·Kf = 150e−9 the responses are within
     // about 0.75 dB of the ideal linear sub-optimal loop from 1 to 15 Hz.
     let mut study = Study::THESIS_RIG;
     study.actuator.flow_coefficient = 1.5e-3;
@@ -257,7 +257,7 @@ fn small_signals_follow_the_linearisation() {
 
 #[test]
 fn an_rk4_step_beyond_the_stability_limit_is_refused_unless_allowed() {
-    // Spec 02 section 2.6: at Csp·Kf = 150e−9 RK4 needs h < 28 µs.
+    // docs/model.md section 2.6: at Csp·Kf = 150e−9 RK4 needs h < 28 µs.
     let mut study = Study::THESIS_RIG;
     study.actuator.flow_coefficient = 1.5e-3;
     let law = sub_optimal(&study);
@@ -292,7 +292,7 @@ fn an_rk4_step_beyond_the_stability_limit_is_refused_unless_allowed() {
 
 #[test]
 fn the_other_reading_of_the_valve_saturates_between_2_5_and_4_hz() {
-    // Spec 02 section 2.5, the unresolved tension: the same product Csp·Kf = 3e−9 split
+    // docs/model.md section 2.5, the unresolved tension: the same product Csp·Kf = 3e−9 split
     // as Kf = 3e−4 m/V, Csp = 1e−5 drives the spool into its 1 mm limit around the
     // lock-up frequency (the thesis's "limiting over about 2.5–4.0 Hz"), while the literal
     // split (Kf = 1e−4, Csp = 3e−5) never reaches it (tested above).
@@ -324,7 +324,7 @@ fn the_other_reading_of_the_valve_saturates_between_2_5_and_4_hz() {
 
 #[test]
 fn mass_conserving_leakage_relieves_lock_up_and_the_thesis_form_creates_fluid() {
-    // Spec 02 section 2.5: with the mass-conserving form a leak of Cp = 1e−10 m³/s/Pa
+    // docs/model.md section 2.5: with the mass-conserving form a leak of Cp = 1e−10 m³/s/Pa
     // bypasses the piston and removes the lock-up peak, changing the response by several
     // dB at 3.3 Hz. The thesis's Figure 5.11 form adds the leak to both chambers' net
     // flow with the same sign, which does not conserve fluid: the mean chamber pressure

@@ -152,7 +152,7 @@ fn not_separately_identifiable(result: &Fit) -> bool {
 #[test]
 fn saturating_valve_gives_csp_and_kf_separately_from_a_frequency_response() {
     // The reading Kf = 3e−4, Csp = 1e−5 (same product 3e−9) clamps the spool around the
-    // lock-up frequency (spec 02 section 2.5), so the clamp separates the two.
+    // lock-up frequency (docs/model.md section 2.5), so the clamp separates the two.
     let truth = with_valve(1e-5, 3e-4, 1e-3);
     let data = frequency_data(&truth, 1);
     let (result, t) = fit_valve(&truth, &data, &["csp", "kf"], &[2e-5, 1.5e-4], 0.99);
@@ -167,7 +167,7 @@ fn saturating_valve_gives_csp_and_kf_separately_from_a_frequency_response() {
 #[test]
 fn without_saturation_only_the_product_is_identifiable() {
     // The literal constants: the spool peaks at about 0.41 mm of its 1 mm, so the model
-    // depends on Csp·Kf only (spec 02 section 2.3), and the fit must say so.
+    // depends on Csp·Kf only (docs/model.md section 2.3), and the fit must say so.
     let truth = with_valve(3e-5, 1e-4, 1e-3);
     let data = frequency_data(&truth, 2);
     let (result, _) = fit_valve(&truth, &data, &["csp", "kf"], &[5e-5, 1.5e-4], 0.99);

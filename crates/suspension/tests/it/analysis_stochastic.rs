@@ -1,5 +1,5 @@
-//! Exact stochastic metrics: the passive closed forms of spec 3.5, the frequency-domain
-//! integral, the step-integral equivalence of spec 3.1, and the Wk-weighted value.
+//! Exact stochastic metrics: the passive closed forms of docs/model.md section 3.5, the frequency-domain
+//! integral, the step-integral equivalence of docs/model.md section 3.1, and the Wk-weighted value.
 
 use suspension::analysis::frequency::frequency_response;
 use suspension::analysis::stochastic::{
@@ -24,7 +24,7 @@ fn variance(l: &LinearClosedLoop, q: f64, o: Output) -> f64 {
 
 #[test]
 fn passive_variances_match_the_closed_forms() {
-    // Spec 03 section 3.5; the Lyapunov solve is backward stable, so agreement to ~1e−12
+    // docs/model.md section 3.5; the Lyapunov solve is backward stable, so agreement to ~1e−12
     // relative is expected; 1e−10 leaves room for the conditioning of the 4×4 problem.
     for (ms, mu, ks, cs, kt) in [
         (72.3, 11.9, 17_480.0, 675.0, 31_500.0),
@@ -136,7 +136,7 @@ fn lyapunov_variances_equal_the_frequency_domain_integral() {
 
 #[test]
 fn variance_equals_intensity_times_the_step_integral() {
-    // Spec 03 section 3.1: E[y²] = q ∫0^∞ y_step(t)² dt for outputs that settle to 0.
+    // docs/model.md section 3.1: E[y²] = q ∫0^∞ y_step(t)² dt for outputs that settle to 0.
     // The step response is exact at the samples; the trapezoid rule at h = 1e−5 s has a
     // relative error ~ (h ω_max)²/12 ≈ 1e−7 (ω_max ≈ 300 rad/s for the frequency-shaped law).
     let study = Study::THESIS_RIG;

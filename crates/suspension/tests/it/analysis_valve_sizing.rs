@@ -1,4 +1,4 @@
-//! Valve sizing (spec 03 section 3.6; thesis section 5.4): the lock-up factor against the
+//! Valve sizing (docs/model.md section 3.6; thesis section 5.4): the lock-up factor against the
 //! closed form and against the force-loop diagnosis at the scaled valve, the bandwidth
 //! factor's closed form, the flow-capacity Csp against a direct computation by another
 //! output of the linear loop, the simulated check (the recommended valve within 1 dB of
@@ -31,7 +31,7 @@ fn request(fraction: f64, bandwidth_hz: f64) -> ValveSizingRequest {
     }
 }
 
-/// γ = 1 − ka/M2 of the sub-optimal law, from the design's actuator law (spec 03 section
+/// γ = 1 − ka/M2 of the sub-optimal law, from the design's actuator law (docs/model.md section
 /// 3.6), written out here rather than through `DesiredForce::loop_factor`.
 fn gamma(study: &Study, report: &DesignReport) -> f64 {
     1.0 - report.sub_optimal.actuator.body_acceleration_gain / study.vehicle.body_mass
@@ -51,7 +51,7 @@ fn critical(study: &Study) -> f64 {
 
 #[test]
 fn the_thesis_fraction_gives_about_fifty_fold() {
-    // Thesis section 5.4: "about 50-fold"; spec 03 section 3.6: c_eq ≈ 2.45 kN·s/m at
+    // Thesis section 5.4: "about 50-fold"; docs/model.md section 3.6: c_eq ≈ 2.45 kN·s/m at
     // Csp·Kf = 3e−9, ≈ 49 N·s/m at 150e−9, i.e. c_eq ≈ 0.022 of the critical 2.25 kN·s/m.
     // With Kce = 0 the factor is the closed form m = c_eq/(F c_crit); the library goes
     // through (A²/(F c_crit) − Kce)/(γ A Kq Kf Klc), so the two agree to rounding
@@ -305,7 +305,7 @@ fn the_flow_capacity_against_a_direct_computation() {
 
 #[test]
 fn rated_flows_at_the_moog_rating() {
-    // Spec 02 section 2.5: the literal Csp matches the 3.8 L/min rating, 3.3–4.0 L/min at
+    // docs/model.md section 2.5: the literal Csp matches the 3.8 L/min rating, 3.3–4.0 L/min at
     // 1 mm; here Csp·Xmax·sqrt(35 bar) = 3e−5 · 1e−3 · 1870.8 m³/s = 3.367 L/min.
     let (study, report) = rig();
     let s = size_valve(

@@ -3,7 +3,7 @@
 //! comfort reactions.
 //!
 //! Independent routes: printed values of ISO 8041-1 Annex B and ISO 2631-1 Table 3; the
-//! spec 3.3 formula evaluated literally; the realisation's transfer function through a
+//! docs/model.md section 3.3 formula evaluated literally; the realisation's transfer function through a
 //! complex linear solve written here; analytic poles and Markov parameters; the exact
 //! discrete-time gain of a first-order-hold sine (a Poisson sum over the continuous
 //! response); an RK4 integration of the continuous filter; closed forms of the metrics.
@@ -34,7 +34,7 @@ fn log_grid(lo: f64, hi: f64, points: usize) -> Vec<f64> {
 // Frequency response against printed values
 // ---------------------------------------------------------------------------------------
 
-/// ISO 8041-1 Annex B check values of spec 3.3, at the exact band centres. Each is printed
+/// ISO 8041-1 Annex B check values of docs/model.md section 3.3, at the exact band centres. Each is printed
 /// to 4 significant digits, so the exact value lies within half a unit of the last digit.
 #[test]
 fn wk_matches_iso_8041_annex_b_check_values() {
@@ -150,7 +150,7 @@ fn wk_and_wd_match_iso_2631_table_3_within_one_printed_unit() {
 }
 
 /// The library evaluates each section in a normalised variable (to avoid overflow and
-/// 0/0); here the spec 3.3 formula is evaluated literally with p = j 2π f. Each side has a
+/// 0/0); here the docs/model.md section 3.3 formula is evaluated literally with p = j 2π f. Each side has a
 /// few roundings per section on O(1) quantities, so they agree to a small multiple of the
 /// unit roundoff u = 1.1e-16 in relative terms; 1e-14 leaves a factor ~100.
 #[test]
@@ -419,7 +419,7 @@ fn state_space_orders_feedthrough_and_relative_degree_3() {
     }
 }
 
-/// The section poles, from the denominators of spec 3.3: roots of
+/// The section poles, from the denominators of docs/model.md section 3.3: roots of
 /// p² + (ω0/Q) p + ω0² for each section.
 fn section_poles(weighting: Weighting) -> Vec<Complex<f64>> {
     let mut sections = vec![(0.4, SQRT_2.recip()), (100.0, SQRT_2.recip())];

@@ -1,5 +1,5 @@
-//! The linearised force loop (spec 03 section 3.6; thesis section 5.4): the spec's
-//! numbers, a reduced 5-state model with the equivalent damper against the 8-state
+//! The linearised force loop (docs/model.md section 3.6; thesis section 5.4): the
+//! documented numbers, a reduced 5-state model with the equivalent damper against the 8-state
 //! linearisation's lock-up poles, and the gain factor of the thesis's "50-fold".
 
 use crate::support::hydraulic::{actuator, model, rig_vehicle, thesis_law};
@@ -15,7 +15,7 @@ fn gamma() -> f64 {
 
 #[test]
 fn spec_numbers_of_the_rig() {
-    // Spec 3.6 prints: γ = 1.748, d = 2217 √Pa, c_eq ≈ 2.45 kN·s/m at Csp·Kf = 3e−9 and
+    // docs/model.md section 3.6 prints: γ = 1.748, d = 2217 √Pa, c_eq ≈ 2.45 kN·s/m at Csp·Kf = 3e−9 and
     // ≈ 49 N·s/m at 150e−9, 2 sqrt(ks M2) ≈ 2.25 kN·s/m ("about 1.1 times"), k_h ≈ 4.9e6
     // N/m, 41 Hz (body), 102 Hz (axle), about 110 Hz (relative). Each is checked to half
     // a unit of its last printed digit.
@@ -73,7 +73,7 @@ fn the_thesis_fifty_fold_gain_increase() {
 
 #[test]
 fn equivalent_damper_reproduces_the_lock_up_poles() {
-    // Spec 3.6: "a damper of 2.45 kN·s/m between the masses reproduces the 8-state
+    // docs/model.md section 3.6: "a damper of 2.45 kN·s/m between the masses reproduces the 8-state
     // model's lock-up poles, −4.03 ± 20.97j against −4.00 ± 20.96j". The reduced model,
     // built here by hand: the two masses on ks and λ, the ideal sub-optimal law with its
     // acceleration loop solved (F_law = [kd x3 + (kv − kd) x4 + ka ks dy/M2]/γ), and the

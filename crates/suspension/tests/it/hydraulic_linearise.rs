@@ -1,4 +1,4 @@
-//! Analytic Jacobian, eigenvalues and RK4 step limits of the rig model (spec 02 sections
+//! Analytic Jacobian, eigenvalues and RK4 step limits of the rig model (docs/model.md sections
 //! 2.5–2.6): the Jacobian against central differences, the lock-up pole pair, the
 //! leakage damping ratios, the stiff fast pole at high servo gain, the RK4 limits (also
 //! confirmed by stepping), the drive filter and the velocity band-pass.
@@ -320,7 +320,7 @@ fn rig_linearisation(a: HydraulicActuator, options: HydraulicOptions) -> Lineari
 
 #[test]
 fn lock_up_pole_pair_of_the_rig() {
-    // Spec 03 section 3.6: the 8-state model's lock-up poles are −4.00 ± 20.96j at
+    // docs/model.md section 3.6: the 8-state model's lock-up poles are −4.00 ± 20.96j at
     // Csp·Kf = 3e−9 (sub-optimal law, λ = 31 450 N/m). Checked to the printed precision
     // (±0.005).
     let lin = rig_linearisation(actuator(3e-5, 1e-4), HydraulicOptions::THESIS);
@@ -351,10 +351,10 @@ fn lock_up_pole_pair_of_the_rig() {
 
 #[test]
 fn mass_conserving_leakage_relieves_lock_up() {
-    // Spec 2.5: the lock-up mode's damping ratio rises with Cp, "about 0.19, 0.26, 0.41"
+    // docs/model.md section 2.5: the lock-up mode's damping ratio rises with Cp, "about 0.19, 0.26, 0.41"
     // for Cp = 0, 1e−11, 3e−11, and at Cp = 1e−10 the lock-up pair is gone. The
     // linearisation gives 0.1875, 0.2548, 0.4095 (the same to 4 digits at λ = 31 500 N/m
-    // or P0 = 5.015 MPa): the spec's 0.26 is 0.255 rounded up. So two checks: the spec's
+    // or P0 = 5.015 MPa): the model's 0.26 (docs/model.md section 3.6) is 0.255 rounded up. So two checks: the model's
     // "about" values within 0.01, and the computed ones within half a unit of their 4th
     // decimal as a regression guard.
     for (cp, about, computed) in [
@@ -400,7 +400,7 @@ fn mass_conserving_leakage_relieves_lock_up() {
 
 #[test]
 fn fast_pole_at_high_servo_gain_and_rk4_limits() {
-    // Spec 2.6 at Csp·Kf = 150e−9. The thesis raised Csp (Figs 5.12–5.13): Csp = 1.5e−3,
+    // docs/model.md section 2.6 at Csp·Kf = 150e−9. The thesis raised Csp (Figs 5.12–5.13): Csp = 1.5e−3,
     // Kf = 1e−4. Inside the spool limit only the product matters, so Csp = 3e−5,
     // Kf = 5e−3 gives the same linearisation at null (to rounding).
     let a = rig_linearisation(actuator(1.5e-3, 1e-4), HydraulicOptions::THESIS);
@@ -408,7 +408,7 @@ fn fast_pole_at_high_servo_gain_and_rk4_limits() {
     let scale = a.state_matrix.abs().max();
     assert!((&a.state_matrix - &b.state_matrix).abs().max() <= 1e-12 * scale);
     // The fastest eigenvalue is real, near −1e5 /s: the force loop's corner k_h/c_eq of
-    // spec 3.6 (4.8735e6 N/m / 49.03 N·s/m = 9.94e4 /s). The coupling to the masses and
+    // docs/model.md section 3.6 (4.8735e6 N/m / 49.03 N·s/m = 9.94e4 /s). The coupling to the masses and
     // the velocity feedback shift it by ~0.1 %; 1 % is the check.
     let fastest = a
         .eigenvalues
@@ -420,11 +420,11 @@ fn fast_pole_at_high_servo_gain_and_rk4_limits() {
     let corner = 4.8735e6 / 49.0289;
     assert!((fastest.re + corner).abs() <= 0.01 * corner, "{fastest}");
     assert_eq!(a.fastest_eigenvalue_magnitude, fastest.norm());
-    // RK4 needs h < 2.785/|λ| ≈ 28 µs there (spec 2.6).
+    // RK4 needs h < 2.785/|λ| ≈ 28 µs there (docs/model.md section 2.6).
     let h = rk4_stability_limit_s(&a).unwrap();
     assert!((h - 2.785_293_563 / fastest.norm()).abs() <= 1e-9 * h);
     assert!(h > 27.5e-6 && h < 28.5e-6, "{h}");
-    // At the rig's 3e−9 the fastest pole is −1.6e3 /s: h ≈ 1.4 ms is stable (spec 2.6).
+    // At the rig's 3e−9 the fastest pole is −1.6e3 /s: h ≈ 1.4 ms is stable (docs/model.md section 2.6).
     let rig = rig_linearisation(actuator(3e-5, 1e-4), HydraulicOptions::THESIS);
     let h_rig = rk4_stability_limit_s(&rig).unwrap();
     assert!(h_rig > 1.4e-3, "{h_rig}");
@@ -554,7 +554,7 @@ fn drive_filter_is_a_third_order_butterworth() {
     // The filter block of the Jacobian, with its input column taken from the Jacobian
     // (∂w1'/∂Vlpout = ωc·∂Verr/∂Vlpout = ωc·Klpfilter): poles on the circle |s| = ωc at
     // 180° and ±120°, unity DC gain and −41.9 dB at 50 Hz for fc = 10 Hz (the thesis's
-    // −42 dB, spec 2.5): |H(j5ωc)| = 1/sqrt(1 + 5⁶).
+    // −42 dB, docs/model.md section 2.5): |H(j5ωc)| = 1/sqrt(1 + 5⁶).
     let lin = rig_linearisation(
         actuator(3e-5, 1e-4),
         HydraulicOptions {
@@ -593,7 +593,7 @@ fn drive_filter_is_a_third_order_butterworth() {
 
 #[test]
 fn drive_filter_destabilises_the_undamped_hydraulic_mode() {
-    // Spec 2.5 asks for the force loop's stability with the 10 Hz filter in the error
+    // docs/model.md section 2.5 asks for the force loop's stability with the 10 Hz filter in the error
     // path. With a critically centred leak-free valve at null (Kc = 0) the only damping of
     // the hydraulic mode (k_h with the masses, ~110 Hz = 690 rad/s) is the force loop;
     // the filter's lag at 110 Hz turns it into a slight negative damping: the pair near

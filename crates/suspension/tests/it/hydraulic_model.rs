@@ -1,4 +1,4 @@
-//! The nonlinear rig model (spec 02 sections 2.1–2.5): the derivative against an
+//! The nonlinear rig model (docs/model.md sections 2.1–2.5): the derivative against an
 //! independent transcription of the thesis's Pascal code (Figure 4.1 a, 5.11), fluid
 //! conservation, initial conditions, options, state guards and validation errors.
 
@@ -14,7 +14,7 @@ use suspension::params::HydraulicActuator;
 const PI: f64 = std::f64::consts::PI;
 
 /// The thesis's `derivs` procedure (Figure 4.1 a), transcribed literally with the
-/// constants of Figure 4.1 b, except that x4dot is the current value (spec 2.2) and Cp
+/// constants of Figure 4.1 b, except that x4dot is the current value (docs/model.md section 2.2) and Cp
 /// and the leakage form of Figure 5.11 are parameters. Written independently of the
 /// library (edge by edge, as the Pascal does).
 fn pascal_derivs(t: f64, y: &[f64], f_hz: f64, cp: f64, figure_511: bool) -> [f64; 8] {
@@ -199,7 +199,7 @@ fn option_sets() -> Vec<HydraulicOptions> {
 #[test]
 fn mass_conserving_leakage_conserves_fluid_and_figure_511_does_not() {
     // With the linearised density ρ = ρ0 (1 + P/β) the fluid in the chambers changes only
-    // by the valve flows: Cy Py' + Cz Pz' + Vy' + Vz' = Qy − Qz whatever Cp is (spec 2.2).
+    // by the valve flows: Cy Py' + Cz Pz' + Vy' + Vz' = Qy − Qz whatever Cp is (docs/model.md section 2.2).
     // Figure 5.11 adds Ql to both chambers, so the same balance is off by exactly 2 Ql.
     // Tolerance: each term is computed with a handful of roundings, so 1e−12 of the sum
     // of the magnitudes of the terms (~5000 ε); 2 Ql is ≥ 1e−6 of that sum here.
@@ -298,7 +298,7 @@ fn body_acceleration_is_zero_at_rest_with_equal_pressures() {
 
 #[test]
 fn step_initial_state_balances_the_body_spring() {
-    // Spec 2.4: Py Ay − Pz Az = −ks x1(0), (Py + Pz)/2 = Py0, so x4'(0) = 0. Rounding:
+    // docs/model.md section 2.4: Py Ay − Pz Az = −ks x1(0), (Py + Pz)/2 = Py0, so x4'(0) = 0. Rounding:
     // Fa is a difference of two ~1.4 kN terms (error ~1e−12 N), so |x4'| ≤ 1e−12 m/s².
     let m = model(
         actuator(3.0e-5, 1.0e-4),
@@ -406,7 +406,7 @@ fn spool_clamps_at_its_limit_and_at_the_drive_limit() {
 
 #[test]
 fn reverse_flow_when_the_chamber_is_above_supply() {
-    // sgnsqrt allows reverse flow (spec 2.2): Py > Ps with the spool open to supply drives
+    // sgnsqrt allows reverse flow (docs/model.md section 2.2): Py > Ps with the spool open to supply drives
     // oil back into the supply, Qy = −Csp Xsp sqrt(Py − Ps).
     let m = model(
         actuator(3e-5, 1e-4),

@@ -90,7 +90,7 @@ fn modes_group_pairs_and_order_least_damped_first() {
 
 #[test]
 fn the_preset_rig_at_rest_has_the_lock_up_pair_and_one_neutral_mode() {
-    // Spec 03 section 3.6: the lock-up poles −4.00 ± 20.96j (3.40 Hz, ζ = 0.188) are the
+    // docs/model.md section 3.6: the lock-up poles −4.00 ± 20.96j (3.40 Hz, ζ = 0.188) are the
     // least damped; the mean chamber pressure of the closed, leak-free valve is neutral.
     let s = rig(None, 0.0).rest_stability().unwrap();
     assert_eq!(s.verdict, StabilityVerdict::Neutral);

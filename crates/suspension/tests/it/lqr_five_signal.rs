@@ -1,4 +1,4 @@
-//! Optimal five-signal law (spec 01 section 1.4; thesis eq 2.22–2.25, 4.6, 4.7).
+//! Optimal five-signal law (docs/model.md section 1.4; thesis eq 2.22–2.25, 4.6, 4.7).
 
 use crate::support::lqr::{assert_printed, assert_relative, standard_cost_by_rk4};
 use suspension::lqr::{
@@ -103,7 +103,7 @@ fn printed_kb_is_not_optimal() {
         .as_ref()
         .expect("thesis-kb law is stable");
     assert_eq!(law.coefficients.axle_acceleration_gain, -5.325);
-    // Spec 01 prints 0.34237; the computed value is 0.342382 (the spec's last digit is
+    // docs/model.md chapter 1 prints 0.34237; the computed value is 0.342382 (the last printed digit is
     // truncated, not rounded), so the tolerance is 1.5e−5 — still 100 × smaller than the
     // 1.3e−3 gap to the optimum 0.34106, so an optimal law cannot pass.
     assert!(
@@ -120,7 +120,7 @@ fn printed_kb_is_not_optimal() {
 #[test]
 fn actuator_velocity_gains_equal_sub_optimal() {
     // With the springs supplying ks, both acceleration-feedback laws have the same
-    // velocity gains (spec 01 1.4).
+    // velocity gains (docs/model.md section 1.4).
     let lqr = lqr();
     let five = design_five_signal(&RIG, &lqr, KS)
         .expect("five-signal")

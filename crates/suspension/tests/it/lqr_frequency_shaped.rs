@@ -1,4 +1,4 @@
-//! Frequency-shaped LQR (spec 01 section 1.5; thesis eq 2.26–2.43, 4.8–4.10).
+//! Frequency-shaped LQR (docs/model.md section 1.5; thesis eq 2.26–2.43, 4.8–4.10).
 
 // Index loops walk several parallel arrays (expected vs computed) at once.
 #![allow(clippy::needless_range_loop)]
@@ -210,7 +210,7 @@ fn printed_gain_is_not_stabilising() {
         "{err}"
     );
     // The printed C are the printed K with φ* = −(K1 + K2) in place of λ + K1 + K2 and
-    // λ = 31 450 in the numerators: 0.03 % (spec 01 1.5).
+    // λ = 31 450 in the numerators: 0.03 % (docs/model.md section 1.5).
     let [k1, k2, k3, k4, k5] = thesis::FREQUENCY_SHAPED_GAIN;
     let phi_star = -(k1 + k2);
     let lambda = 31_450.0;

@@ -1,4 +1,4 @@
-//! Standard-form LQR (spec 01 section 1.2; thesis eq 2.5–2.12, 4.1–4.3).
+//! Standard-form LQR (docs/model.md section 1.2; thesis eq 2.5–2.12, 4.1–4.3).
 
 use crate::support::lqr::{
     assert_printed, assert_relative, riccati_residual, standard_cost_by_rk4,
@@ -32,7 +32,7 @@ fn state_weight_matches_eq_2_12() {
 #[test]
 fn gain_matches_spec_with_exact_matrices() {
     let lqr = thesis_design();
-    // Spec 01 1.2 prints [20819.3, −10000, 501.81, −1393.79]: each entry must round to it.
+    // docs/model.md section 1.2 prints [20819.3, −10000, 501.81, −1393.79]: each entry must round to it.
     assert_eq!(lqr.gain.len(), 4);
     assert_printed("K1", lqr.gain[0], 20_819.3, 1);
     assert_printed("K2", lqr.gain[1], -10_000.0, 0);

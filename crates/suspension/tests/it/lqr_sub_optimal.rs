@@ -1,4 +1,4 @@
-//! Sub-optimal four-signal law (spec 01 section 1.3; thesis eq 2.13–2.21, 4.4, 4.5).
+//! Sub-optimal four-signal law (docs/model.md section 1.3; thesis eq 2.13–2.21, 4.4, 4.5).
 
 // Index loops walk several parallel arrays (expected vs computed) at once.
 #![allow(clippy::needless_range_loop)]
@@ -23,7 +23,7 @@ fn coefficients_match_spec() {
     let law = design_sub_optimal(&RIG, &lqr, 17_480.0).expect("sub-optimal");
     let c = law.coefficients;
     assert_eq!(c.spring_stiffness, 17_480.0);
-    // Spec 01 1.3, from the exact-matrix K: ka −54.080, kd 877.16, kv −1559.19.
+    // docs/model.md section 1.3, from the exact-matrix K: ka −54.080, kd 877.16, kv −1559.19.
     assert_printed("ka", c.body_acceleration_gain, -54.080, 3);
     assert_printed("kd", c.relative_velocity_gain, 877.16, 2);
     assert_printed("kv", c.body_velocity_gain, -1_559.19, 2);

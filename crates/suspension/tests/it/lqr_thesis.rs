@@ -1,4 +1,4 @@
-//! The thesis's printed values and errata (spec 01 sections 1.3–1.5).
+//! The thesis's printed values and errata (docs/model.md sections 1.3–1.5).
 
 use suspension::lqr::thesis::{self, ThesisValues, ERRATA};
 

@@ -1,4 +1,4 @@
-//! Tests of `road::iso8608`: the ISO 8608 class table (spec 3.2), the spectrum in its
+//! Tests of `road::iso8608`: the ISO 8608 class table (docs/model.md section 3.2), the spectrum in its
 //! spatial, temporal and thesis forms, the white road-velocity intensity, band variances
 //! against numerical quadrature, and the error paths.
 
@@ -120,7 +120,7 @@ fn spatial_and_temporal_psd_follow_the_power_law() {
     // w = 2: doubling n quarters the PSD; n = 1 cycle/m is 100 times below n0.
     assert!(rel(road.spatial_psd(0.2).unwrap(), gd / 4.0) < 1e-15);
     assert!(rel(road.spatial_psd(1.0).unwrap(), gd / 100.0) < 1e-15);
-    // G_z(f) = Gd n0² V / f² (spec 3.2), checked at a few (f, V).
+    // G_z(f) = Gd n0² V / f² (docs/model.md section 3.2), checked at a few (f, V).
     for (f, v) in [(0.5, 10.0), (3.0, 20.0), (12.5, 27.7)] {
         let expected = gd * N0 * N0 * v / (f * f);
         assert!(rel(road.temporal_psd(f, v).unwrap(), expected) < 1e-14);
@@ -138,7 +138,7 @@ fn spatial_and_temporal_psd_follow_the_power_law() {
 
 #[test]
 fn velocity_intensity_is_two_pi_squared_n0_squared_gd_v() {
-    // q = 2π² n0² Gd V ≈ 0.19739 Gd V (spec 3.1/3.2).
+    // q = 2π² n0² Gd V ≈ 0.19739 Gd V (docs/model.md section 3.1/3.2).
     let road = IsoRoad::from_class(RoadClass::C);
     let gd = road.displacement_psd_at_reference_m3;
     let v = 20.0;
@@ -146,7 +146,7 @@ fn velocity_intensity_is_two_pi_squared_n0_squared_gd_v() {
     assert!(rel(q, 2.0 * PI * PI * N0 * N0 * gd * v) < 1e-15);
     assert!(rel(q, 0.197_392_088_021_787_17 * gd * v) < 1e-15);
     // Independent route: the road velocity's one-sided PSD (2πf)² G_z(f) is flat and
-    // equal to 2q (two-sided intensity q, spec 3.1), at every frequency.
+    // equal to 2q (two-sided intensity q, docs/model.md section 3.1), at every frequency.
     for f in [0.1, 1.0, 7.3, 100.0] {
         let one_sided = (2.0 * PI * f).powi(2) * road.temporal_psd(f, v).unwrap();
         assert!(rel(one_sided, 2.0 * q) < 1e-14, "f = {f}");
@@ -168,7 +168,7 @@ fn velocity_intensity_needs_waviness_two() {
 
 #[test]
 fn the_thesis_theta_form_converts_both_ways() {
-    // θ = n0² Gd(n0) for n = 2 (spec 3.2): class C, 256e−6 m³ → θ = 2.56e−6 m.
+    // θ = n0² Gd(n0) for n = 2 (docs/model.md section 3.2): class C, 256e−6 m³ → θ = 2.56e−6 m.
     let c = IsoRoad::from_class(RoadClass::C);
     assert!(rel(c.thesis_theta().unwrap(), 2.56e-6) < 1e-15);
     let back = IsoRoad::from_thesis(2.56e-6, 2.0).unwrap();
@@ -224,7 +224,7 @@ fn simpson_log(f: impl Fn(f64) -> f64, n1: f64, n2: f64) -> f64 {
 
 #[test]
 fn band_variance_has_the_closed_form_and_matches_quadrature() {
-    // w = 2 closed form (spec 3.2): Gd n0² (1/n1 − 1/n2).
+    // w = 2 closed form (docs/model.md section 3.2): Gd n0² (1/n1 − 1/n2).
     let road = IsoRoad::from_class(RoadClass::B);
     let gd = road.displacement_psd_at_reference_m3;
     for (n1, n2) in [(0.01, 10.0), (0.1, 1.0), (0.05, 0.06), (1.0, 100.0)] {

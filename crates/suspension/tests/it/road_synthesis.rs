@@ -384,7 +384,7 @@ fn shaping_filter_reproduces_the_iso_spectrum_above_its_cutoff() {
 #[test]
 fn white_velocity_road_has_intensity_q() {
     // v_k ~ N(0, q/Δt): one-sided PSD 2q, which for an ISO road is the velocity PSD
-    // (2πf)² G_z(f) = 4π² n0² Gd V (spec 3.1); displacement its exact integral from 0.
+    // (2πf)² G_z(f) = 4π² n0² Gd V (docs/model.md section 3.1); displacement its exact integral from 0.
     let road = IsoRoad::from_class(RoadClass::D);
     let speed = 25.0;
     let q = road.velocity_intensity(speed).unwrap();

@@ -112,7 +112,7 @@ pub fn force_loop_section(ctx: &Context<'_>) -> Result<Section, CliError> {
     let a = &study.actuator;
     let mut body = String::new();
     body.push_str(&paragraph(&format!(
-        "The rig's actuator produces the desired force of the {} law through an inner force loop: the load-cell error (Klc = {} V/N) drives the servo valve's spool (Kf = {} m/V, limit Xmax = {} mm), and the spool meters oil into the cylinder. Linearised at null (spec 03 section 3.6; Merritt 1967), the loop has the numbers below. The loop factor γ comes from the law's acceleration feedback, which feeds the actuator's own force back into the desired force.",
+        "The rig's actuator produces the desired force of the {} law through an inner force loop: the load-cell error (Klc = {} V/N) drives the servo valve's spool (Kf = {} m/V, limit Xmax = {} mm), and the spool meters oil into the cylinder. Linearised at null (docs/model.md section 3.6; Merritt 1967), the loop has the numbers below. The loop factor γ comes from the law's acceleration feedback, which feeds the actuator's own force back into the desired force.",
         RIG_CONTROLLER.name(),
         fmt_shortest(a.load_cell_gain),
         fmt_shortest(a.spool_gain),
@@ -411,7 +411,7 @@ fn lockup_text(d: &ForceLoopDiagnosis, checks: Option<&Checks>) -> String {
 fn sizing_text(config: &Config, d: &ForceLoopDiagnosis, s: &ValveSizing) -> String {
     let f = &s.flow_capacity;
     let mut out = paragraph(&format!(
-        "Kf = {} m/V and Xmax = {} mm are kept; the valve is resized through its flow coefficient Csp, so Csp·Kf and the loop gain scale by one factor m (dimensionless). Each criterion is a lower bound on m; the largest governs (spec 03 section 3.6; Merritt 1967). Flow capacity is checked on the sine road of amplitude {} m from 1 to 15 Hz at 0.05 Hz.",
+        "Kf = {} m/V and Xmax = {} mm are kept; the valve is resized through its flow coefficient Csp, so Csp·Kf and the loop gain scale by one factor m (dimensionless). Each criterion is a lower bound on m; the largest governs (docs/model.md section 3.6; Merritt 1967). Flow capacity is checked on the sine road of amplitude {} m from 1 to 15 Hz at 0.05 Hz.",
         fmt_shortest(s.spool_gain_m_per_v),
         fmt_shortest(1e3 * s.spool_limit_m),
         fmt_shortest(f.road_amplitude_m),
@@ -557,7 +557,7 @@ fn check_text(config: &Config, s: &ValveSizing, c: &Checks) -> String {
         ]
     };
     let mut out = paragraph(&format!(
-        "The nonlinear hydraulic model (thesis chapter 5, spec 02) with the {} law on the sine road of amplitude {} m, at {} frequencies from {} to {} Hz, each run until it is periodic, beside the ideal actuator's exact linear response. Δ = hydraulic − ideal, both as 20 log10(peak to peak / road peak to peak) in dB.",
+        "The nonlinear hydraulic model (thesis chapter 5, docs/model.md chapter 2) with the {} law on the sine road of amplitude {} m, at {} frequencies from {} to {} Hz, each run until it is periodic, beside the ideal actuator's exact linear response. Δ = hydraulic − ideal, both as 20 log10(peak to peak / road peak to peak) in dB.",
         RIG_CONTROLLER.name(),
         fmt_shortest(config.study().road.amplitude),
         c.recommended.points.len(),

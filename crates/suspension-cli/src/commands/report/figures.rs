@@ -39,7 +39,7 @@ const HIGH_GAIN_PRODUCT: f64 = 150e-9;
 /// The servo-gain study of Figures 5.12 and 5.13: multiples of the configured Csp (for
 /// the preset 3e−5, 1.5e−4, 3e−4 and 1.5e−3, i.e. Csp·Kf = 3e−9 … 150e−9).
 const CSP_FACTORS: [f64; 4] = [1.0, 5.0, 10.0, 50.0];
-/// The spec's second reading of the rig's valve (spec 02 section 2.5): Kf this many
+/// The second reading of the rig's valve (docs/model.md section 2.5): Kf this many
 /// times larger and Csp as many times smaller (for the preset Kf = 3e−4 m/V, Csp = 1e−5).
 const SPLIT_FACTOR: f64 = 3.0;
 /// Piston leakage of Figure 5.10 (m³/s/Pa): the largest value the thesis studied.
@@ -384,7 +384,7 @@ fn figure_5_2(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
     let optimal_peak = peak(optimal_body.iter().copied());
     let combined = invariant(&invariants, Output::SuspensionTravel).map(|p| p.frequency_hz);
     let mut caption = format!(
-        "Figure 5.2. Body x2 and axle x1 response of the frequency-shaped LQR (PID filter on the suspension travel, with the integral ∫(x2 − x1) dt as a fifth state), ideal actuator, beside the optimal LQR. The thesis's figure shows the frequency-shaped law's body and axle curves (the OCR of its scale is unreadable); its law is the printed eq 4.10, whose gains are a non-stabilising Riccati solution turned into C1..C5 with the wrong φ (spec 01 erratum). Recomputed with the stabilising design: the integral term makes the suspension stiff at low frequency, so body and axle move together on the tyre spring and resonate: the body peaks at {} and the axle at {}, near sqrt(λ/(M1 + M2))/2π = {} Hz, where the optimal law's largest body response is {}.",
+        "Figure 5.2. Body x2 and axle x1 response of the frequency-shaped LQR (PID filter on the suspension travel, with the integral ∫(x2 − x1) dt as a fifth state), ideal actuator, beside the optimal LQR. The thesis's figure shows the frequency-shaped law's body and axle curves (the OCR of its scale is unreadable); its law is the printed eq 4.10, whose gains are a non-stabilising Riccati solution turned into C1..C5 with the wrong φ (docs/errata.md erratum 1.5). Recomputed with the stabilising design: the integral term makes the suspension stiff at low frequency, so body and axle move together on the tyre spring and resonate: the body peaks at {} and the axle at {}, near sqrt(λ/(M1 + M2))/2π = {} Hz, where the optimal law's largest body response is {}.",
         at(body_peak),
         at(axle_peak),
         combined.map_or("—".to_string(), |f| fmt_sig(f, 4)),
@@ -419,7 +419,7 @@ struct HydraulicFigure {
     ideal_fine: FrequencyResponse,
     /// The ideal loop's invariant points.
     invariants: Vec<InvariantPoint>,
-    /// The linearised force loop (spec 03 section 3.6).
+    /// The linearised force loop (docs/model.md section 3.6).
     force_loop: ForceLoopDiagnosis,
 }
 
@@ -712,7 +712,7 @@ fn spool_text(n: &HydraulicNumbers, limit_m: f64) -> String {
 }
 
 /// The force loop's equivalent damper between the masses, in words (thesis section 5.4,
-/// spec 03 section 3.6).
+/// docs/model.md section 3.6).
 fn damping_text(d: &ForceLoopDiagnosis) -> String {
     let ratio = d.damping_ratio_to_critical;
     format!(
@@ -739,7 +739,7 @@ fn hydraulic_figures(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
         or_note(config.and_then(|c| hydraulic_figure(ctx, c, controller)))
     };
     let high = || with_key(base, "hydraulic.flow_coefficient", HIGH_GAIN_PRODUCT / kf);
-    // The spec's second reading of the rig's constants (spec 02 section 2.5): the same
+    // The second reading of the rig's constants (docs/model.md section 2.5): the same
     // Csp·Kf with Kf three times larger, which limits the spool near the lock-up peak.
     let split = |k: f64| {
         with_key(base, "hydraulic.spool_gain", k * SPLIT_FACTOR * kf)
@@ -870,7 +870,7 @@ fn high_gain_figure(number: &str, id: &str, f: &HydraulicFigure) -> Result<Strin
     Ok(figure_html(id, &caption, &svg))
 }
 
-/// Figure 5.8: the rig's original set-up, with the spec's second reading when it ran.
+/// Figure 5.8: the rig's original set-up, with the second reading when it ran.
 fn figure_5_8(
     f58: &HydraulicFigure,
     split: Result<&HydraulicFigure, &CliError>,
@@ -907,8 +907,8 @@ fn figure_5_8(
         Ok(s) => {
             let ns = s.numbers();
             let tension = match (n58.clamped_hz, ns.clamped_hz) {
-                (None, Some(_)) => "The constants leave one thing unresolved (spec 02 section 2.5): here the lock-up needs no spool limiting, whereas the thesis says the limit shapes the peak.",
-                _ => "Only the product Csp·Kf matters while the spool is inside its limit; the split matters once it is limited (spec 02 section 2.5).",
+                (None, Some(_)) => "The constants leave one thing unresolved (docs/model.md section 2.5): here the lock-up needs no spool limiting, whereas the thesis says the limit shapes the peak.",
+                _ => "Only the product Csp·Kf matters while the spool is inside its limit; the split matters once it is limited (docs/model.md section 2.5).",
             };
             caption.push_str(&format!(
                 " {tension} With the same product split as {} the body peaks at {} and {}; but then the fully open valve passes Csp·Xmax·sqrt({} MPa) = {} L/min at the valve's rated {} MPa drop, against its {} L/min rating ({} L/min as configured).",
@@ -923,7 +923,7 @@ fn figure_5_8(
             ));
         }
         Err(e) => caption.push_str(&format!(
-            " The spec's second reading of the constants (the same Csp·Kf with Kf × {}) could not be computed: {}.",
+            " The second reading of the constants (the same Csp·Kf with Kf × {}) could not be computed: {}.",
             fmt_shortest(SPLIT_FACTOR),
             e.message.trim_end_matches('.')
         )),
@@ -1008,7 +1008,7 @@ fn figure_5_9(
             }
         }
         Err(e) => caption.push_str(&format!(
-            " The spec's second reading doubled could not be computed: {}.",
+            " The second reading doubled could not be computed: {}.",
             e.message.trim_end_matches('.')
         )),
     }
@@ -1196,7 +1196,7 @@ fn figure_5_10(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
             })
     };
     let mut caption = format!(
-        "Figure 5.10. The thesis's step test (axle released from {} mm), sub-optimal LQR at the configured gain ({}), with and without leakage across the piston, and with the ideal actuator. The thesis's figure compares a simulated and a recorded step: the model was more damped than the rig, and adding leakage Cp in its Figure 5.11 form brought the model toward the recording, \"with no significant effect on the steady state response\" up to Cp = 1e−10. Recomputed without leakage: the body dips to {} mm and settles (2 %) in {}, the axle undershoots to {} mm. With Cp = {cp} m³/s/Pa in the mass-conserving form: the body dips to {} mm, overshoots to {} mm and settles in {}, the axle undershoots to {} mm; with the ideal actuator the body dips to {} mm and settles in {}, the axle undershoots to {} mm. A mass-conserving leak is a bypass across the piston: it relieves the lock-up (the axle moves relative to the body again) instead of only shifting the mean chamber pressure, as the thesis's form does (spec 02 section 2.5), so it changes the steady state too{}.",
+        "Figure 5.10. The thesis's step test (axle released from {} mm), sub-optimal LQR at the configured gain ({}), with and without leakage across the piston, and with the ideal actuator. The thesis's figure compares a simulated and a recorded step: the model was more damped than the rig, and adding leakage Cp in its Figure 5.11 form brought the model toward the recording, \"with no significant effect on the steady state response\" up to Cp = 1e−10. Recomputed without leakage: the body dips to {} mm and settles (2 %) in {}, the axle undershoots to {} mm. With Cp = {cp} m³/s/Pa in the mass-conserving form: the body dips to {} mm, overshoots to {} mm and settles in {}, the axle undershoots to {} mm; with the ideal actuator the body dips to {} mm and settles in {}, the axle undershoots to {} mm. A mass-conserving leak is a bypass across the piston: it relieves the lock-up (the axle moves relative to the body again) instead of only shifting the mean chamber pressure, as the thesis's form does (docs/model.md section 2.5), so it changes the steady state too{}.",
         mm(suspension::hydraulic::HydraulicModel::THESIS_STEP_AXLE_OFFSET_M),
         gains_text(base),
         mm(column_min(&without, "body_m")),

@@ -410,10 +410,10 @@ fn quarter_car_html(ctx: &Context<'_>) -> String {
     out
 }
 
-/// The hydraulic actuator model of spec 02.
+/// The hydraulic actuator model of docs/model.md chapter 2.
 fn hydraulic_html(ctx: &Context<'_>) -> String {
     let mut out =
-        h3("1.2 The electro-hydraulic actuator (spec 02; thesis chapters 3, 4.2, 5, Figure 4.1)");
+        h3("1.2 The electro-hydraulic actuator (docs/model.md chapter 2; thesis chapters 3, 4.2, 5, Figure 4.1)");
     out.push_str(&paragraph(
         "The rig's actuator is a double-ended hydraulic cylinder between axle and body, fed \
          by a four-way critically centred spool valve, inside a force loop closed through a \

@@ -1,4 +1,4 @@
-//! Shared fixtures of the hydraulic tests: the thesis rig as simulated (spec 02 table 2.3,
+//! Shared fixtures of the hydraulic tests: the thesis rig as simulated (docs/model.md table 2.3,
 //! λ = 31 450 N/m), the sub-optimal law's force gains, and random physical states (drawn with
 //! [`super::Rng`]).
 
