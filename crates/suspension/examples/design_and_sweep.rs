@@ -7,7 +7,7 @@
 //!
 //! Without an argument the configuration is the embedded document below. A file given on
 //! the command line overrides the `thesis-rig` preset key by key, as `suspension
-//! --config FILE` does (the keys are listed by `suspension config keys`). The example then
+//! --config FILE` does (the keys are listed by `suspension config --list`). The example then
 //! raises `hydraulic.flow_coefficient` (Csp) fifty-fold with [`Study::set`]: the servo loop
 //! gain Csp·Kf goes from the thesis's 3e−9 to 150e−9, and the lock-up resonance near
 //! 3.4 Hz of the rig as simulated in the thesis (docs/model.md section 2.5) gives way to a force

@@ -4,7 +4,7 @@
 //! "theoretical" loops exactly (`analysis::frequency`, complex solves), the rig's
 //! hydraulic loop as periodic steady states of the nonlinear model
 //! (`analysis::hydraulic_runs::hydraulic_frequency_response`) and as time runs
-//! (`simulate_hydraulic`, through [`crate::simulate_cmd`]). The charts come from
+//! (`simulate_hydraulic`, through [`crate::runs`]). The charts come from
 //! [`crate::plots`]; the captions say what the thesis's figure showed, what the
 //! recomputation shows, in numbers, and why they differ where they do.
 
