@@ -65,6 +65,54 @@ pub const RIG_DIFFERENCE_STEP: f64 = 1e-3;
 /// [`DEFAULT_RANGE_FACTOR`]; without them a value ≤ 0 (or not finite) has no default range
 /// and `None` is returned. A start outside the range is moved 1 % of the range inside the
 /// nearest bound. The scale is [`crate::identify::ParameterScale::auto`] of the range.
+///
+/// A fit by configuration key, as `suspension fit --params hydraulic.flow_coefficient`
+/// does it: synthetic rig data from a "true" study, then Csp estimated from a start a
+/// factor 2 off, in its default range.
+///
+/// ```
+/// use suspension::analysis::actuator::desired_force;
+/// use suspension::analysis::hydraulic_runs::RunSettings;
+/// use suspension::analysis::identification::{
+///     key_parameter, synthetic_frequency_response, MeasurementNoise, RigData, RigResiduals,
+///     SignalWeights, RIG_DIFFERENCE_STEP,
+/// };
+/// use suspension::analysis::Controller;
+/// use suspension::config::find_key;
+/// use suspension::identify::{fit, FitOptions};
+/// use suspension::params::Study;
+///
+/// let truth = Study::THESIS_RIG.with("hydraulic.flow_coefficient", 6e-5).unwrap();
+/// let law = |s: &Study| {
+///     desired_force(Controller::SubOptimal, s, &suspension::lqr::design(s).unwrap()).unwrap()
+/// };
+/// let noise = MeasurementNoise { db: 0.05, displacement_m: 0.0, force_n: 0.0, seed: 1 };
+/// let frequencies = [2.0, 3.0, 4.0, 6.0, 9.0];
+/// let data = RigData {
+///     frequency: Some(
+///         synthetic_frequency_response(
+///             &truth, law(&truth), &frequencies, &noise, &RunSettings::DEFAULT, 1,
+///         )
+///         .unwrap(),
+///     ),
+///     step: None,
+/// };
+///
+/// let start = Study::THESIS_RIG.with("hydraulic.flow_coefficient", 3e-5).unwrap();
+/// let (_, key) = find_key("hydraulic.flow_coefficient").unwrap();
+/// let parameter = key_parameter(key, key.raw(&start), None).unwrap();
+/// // A decade either side of the start (v/10 and 10 v, to rounding).
+/// assert_eq!((parameter.lower, parameter.upper), (3e-5 / 10.0, 3e-5 * 10.0));
+/// let apply = |v: &[f64]| start.with_values(&[key], v).map_err(|e| e.to_string());
+/// let residuals =
+///     RigResiduals::new(&apply, law(&start), &data, SignalWeights::DEFAULT).unwrap();
+/// let options = FitOptions { difference_step: RIG_DIFFERENCE_STEP, ..FitOptions::DEFAULT };
+/// let result = fit(&residuals, &[parameter], &options).unwrap();
+/// assert!(result.converged);
+/// // The truth is recovered within the noise: 0.05 dB on 10 values moves Csp by well
+/// // under 1 %.
+/// assert!((result.estimates[0] / 6e-5 - 1.0).abs() < 0.01, "{}", result.estimates[0]);
+/// ```
 pub fn key_parameter(
     key: &'static crate::config::Key,
     value: f64,

@@ -34,8 +34,6 @@ pub use keys::{
     find_key, sections, Key, KeyKind, Value, KEYS, LEAKAGE_FORMS, SUPPLIES, VELOCITY_ESTIMATIONS,
 };
 
-use std::fmt;
-
 use crate::hydraulic::{DesiredForce, HydraulicError, HydraulicModel, RoadInput};
 use crate::params::{ParameterError, Study};
 
@@ -56,10 +54,11 @@ pub enum Expected {
 }
 
 /// Why a configuration cannot be read. Every variant names the key (or section, or
-/// document) and the text that was given; [`fmt::Display`] gives one line.
-#[derive(Debug, Clone, PartialEq)]
+/// document) and the text that was given; its message is one line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
     /// The document is not TOML.
+    #[error("cannot parse {document} as TOML{}: {message}", at_text(*.at))]
     Toml {
         /// The document, e.g. `config file 'my.toml'`.
         document: String,
@@ -69,6 +68,7 @@ pub enum ConfigError {
         message: String,
     },
     /// A bare `key = value` whose name is a section.
+    #[error("'{section}' in {document} must be a section [{section}], found {found}")]
     NotASection {
         /// The section name.
         section: String,
@@ -78,6 +78,10 @@ pub enum ConfigError {
         found: &'static str,
     },
     /// A `[section]` that does not exist.
+    #[error(
+        "unknown configuration section [{section}] in {document}{}",
+        suggestion.map_or(String::new(), |s| format!(" (did you mean [{s}]?)"))
+    )]
     UnknownSection {
         /// The section as written.
         section: String,
@@ -87,6 +91,7 @@ pub enum ConfigError {
         suggestion: Option<&'static str>,
     },
     /// A key that is not in [`KEYS`].
+    #[error("unknown configuration key '{key}'{place}{}", did_you_mean(*.suggestion))]
     UnknownKey {
         /// The key as written.
         key: String,
@@ -96,6 +101,7 @@ pub enum ConfigError {
         suggestion: Option<&'static str>,
     },
     /// A TOML string that is not one of the key's choices.
+    #[error("{key}{place}: '{text}' is not one of {}", choice_list(key))]
     NotAChoice {
         /// The key.
         key: &'static str,
@@ -105,6 +111,7 @@ pub enum ConfigError {
         place: String,
     },
     /// A TOML value of the wrong type.
+    #[error("{key}{place} must be {}, found {found}", expected_text(key, *.expected))]
     WrongType {
         /// The key.
         key: &'static str,
@@ -116,6 +123,7 @@ pub enum ConfigError {
         found: &'static str,
     },
     /// An override value (`KEY=VALUE`) that is not one of the key's choices.
+    #[error("{flag}: '{}' is not a choice of {key} ({})", text.trim(), description(key))]
     OverrideNotAChoice {
         /// The key.
         key: &'static str,
@@ -125,6 +133,12 @@ pub enum ConfigError {
         flag: String,
     },
     /// An override value that is not a number.
+    #[error(
+        "{flag}: '{}' is not a number ({} in {})",
+        text.trim(),
+        description(key),
+        unit_of(key)
+    )]
     NotANumber {
         /// The key.
         key: &'static str,
@@ -134,11 +148,13 @@ pub enum ConfigError {
         flag: String,
     },
     /// An override without `=`.
+    #[error("--set expects KEY=VALUE, got '{arg}'")]
     OverrideSyntax {
         /// The override as given.
         arg: String,
     },
     /// A preset name that is not in [`PRESETS`].
+    #[error("unknown preset '{name}'{}", did_you_mean(*.suggestion))]
     UnknownPreset {
         /// The name given.
         name: String,
@@ -146,6 +162,7 @@ pub enum ConfigError {
         suggestion: Option<&'static str>,
     },
     /// An embedded preset that does not set every key (a defect of the toolkit).
+    #[error("embedded preset '{preset}' does not set {key}")]
     IncompletePreset {
         /// The preset.
         preset: &'static str,
@@ -153,118 +170,44 @@ pub enum ConfigError {
         key: &'static str,
     },
     /// A value that is read but not accepted.
-    Parameter(ParameterError),
+    #[error("{}", parameter_message(.0))]
+    Parameter(#[from] ParameterError),
 }
 
-impl From<ParameterError> for ConfigError {
-    fn from(e: ParameterError) -> Self {
-        ConfigError::Parameter(e)
+/// ` at line L, column C`, or nothing.
+fn at_text(at: Option<(usize, usize)>) -> String {
+    at.map_or(String::new(), |(line, column)| {
+        format!(" at line {line}, column {column}")
+    })
+}
+
+/// ` (did you mean 'S'?)`, or nothing.
+fn did_you_mean(suggestion: Option<&str>) -> String {
+    suggestion.map_or(String::new(), |s| format!(" (did you mean '{s}'?)"))
+}
+
+/// The meaning of a key, for a message.
+fn description(key: &str) -> &'static str {
+    find_key(key).map_or("", |(_, k)| k.description)
+}
+
+/// The unit of a key for people, for a message.
+fn unit_of(key: &str) -> &'static str {
+    find_key(key).map_or("", |(_, k)| k.unit_label())
+}
+
+/// The choices of a key, `"a" | "b"`, for a message.
+fn choice_list(key: &str) -> String {
+    find_key(key).map_or(String::new(), |(_, k)| k.choice_list())
+}
+
+/// What a key takes, for [`ConfigError::WrongType`].
+fn expected_text(key: &str, expected: Expected) -> String {
+    match expected {
+        Expected::Choice => format!("one of {} (a string)", choice_list(key)),
+        Expected::Number => format!("a number in {}", unit_of(key)),
     }
 }
-
-impl fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let description = |key: &str| find_key(key).map_or("", |(_, k)| k.description);
-        let choice_list = |key: &str| find_key(key).map_or(String::new(), |(_, k)| k.choice_list());
-        match self {
-            ConfigError::Toml {
-                document,
-                at,
-                message,
-            } => {
-                let at = at.map_or(String::new(), |(line, column)| {
-                    format!(" at line {line}, column {column}")
-                });
-                write!(f, "cannot parse {document} as TOML{at}: {message}")
-            }
-            ConfigError::NotASection {
-                section,
-                document,
-                found,
-            } => write!(
-                f,
-                "'{section}' in {document} must be a section [{section}], found {found}"
-            ),
-            ConfigError::UnknownSection {
-                section,
-                document,
-                suggestion,
-            } => {
-                write!(f, "unknown configuration section [{section}] in {document}")?;
-                if let Some(s) = suggestion {
-                    write!(f, " (did you mean [{s}]?)")?;
-                }
-                Ok(())
-            }
-            ConfigError::UnknownKey {
-                key,
-                place,
-                suggestion,
-            } => {
-                write!(f, "unknown configuration key '{key}'{place}")?;
-                if let Some(s) = suggestion {
-                    write!(f, " (did you mean '{s}'?)")?;
-                }
-                Ok(())
-            }
-            ConfigError::NotAChoice { key, text, place } => write!(
-                f,
-                "{key}{place}: '{text}' is not one of {}",
-                choice_list(key)
-            ),
-            ConfigError::WrongType {
-                key,
-                place,
-                expected: Expected::Choice,
-                found,
-            } => write!(
-                f,
-                "{key}{place} must be one of {} (a string), found {found}",
-                choice_list(key)
-            ),
-            ConfigError::WrongType {
-                key,
-                place,
-                expected: Expected::Number,
-                found,
-            } => {
-                let unit = find_key(key).map_or("", |(_, k)| k.unit_label());
-                write!(f, "{key}{place} must be a number in {unit}, found {found}")
-            }
-            ConfigError::OverrideNotAChoice { key, text, flag } => write!(
-                f,
-                "{flag}: '{}' is not a choice of {key} ({})",
-                text.trim(),
-                description(key)
-            ),
-            ConfigError::NotANumber { key, text, flag } => {
-                let unit = find_key(key).map_or("", |(_, k)| k.unit_label());
-                write!(
-                    f,
-                    "{flag}: '{}' is not a number ({} in {unit})",
-                    text.trim(),
-                    description(key)
-                )
-            }
-            ConfigError::OverrideSyntax { arg } => {
-                write!(f, "--set expects KEY=VALUE, got '{arg}'")
-            }
-            ConfigError::UnknownPreset { name, suggestion } => {
-                write!(f, "unknown preset '{name}'")?;
-                if let Some(s) = suggestion {
-                    write!(f, " (did you mean '{s}'?)")?;
-                }
-                Ok(())
-            }
-            ConfigError::IncompletePreset { preset, key } => {
-                write!(f, "embedded preset '{preset}' does not set {key}")
-            }
-            ConfigError::Parameter(e) => write!(f, "{}", parameter_message(e)),
-        }
-    }
-}
-
-impl std::error::Error for ConfigError {}
 
 /// Where the effective value of a key came from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -780,6 +723,18 @@ impl Study {
         validate(&next)?;
         *self = next;
         Ok(())
+    }
+
+    /// This study with each of `keys` set to the matching plain value of `values` (a
+    /// number in the key's unit, a choice's index), checked as a whole ([`validate`]):
+    /// what a fit by key evaluates at each trial point.
+    pub fn with_values(&self, keys: &[&'static Key], values: &[f64]) -> Result<Self, ConfigError> {
+        let mut next = *self;
+        for (key, &value) in keys.iter().zip(values) {
+            key.set_raw(&mut next, value)?;
+        }
+        validate(&next)?;
+        Ok(next)
     }
 
     /// This study with the key `dotted` set, as [`set`](Self::set).

@@ -225,3 +225,38 @@ fn csp_is_recovered_from_a_step_test() {
     let (result, t) = fit_valve(&truth, &data, &["csp"], &[1.5e-5], 0.99);
     assert_recovered(&result, &t);
 }
+
+#[test]
+fn key_parameters_follow_the_documented_policy() {
+    use suspension::analysis::identification::{key_parameter, DEFAULT_RANGE_FACTOR};
+    use suspension::config::find_key;
+    use suspension::identify::ParameterScale;
+    let (_, csp) = find_key("hydraulic.flow_coefficient").unwrap();
+    // Default: a decade either side, two decades in all, so searched in logarithms.
+    let p = key_parameter(csp, 3e-5, None).unwrap();
+    assert_eq!(p.name, "hydraulic.flow_coefficient");
+    assert_eq!(
+        (p.lower, p.initial, p.upper),
+        (3e-5 / DEFAULT_RANGE_FACTOR, 3e-5, 3e-5 * 10.0)
+    );
+    assert_eq!(p.scale, ParameterScale::Logarithmic);
+    // Bounds replace the range; a start outside is moved 1 % of the range inside.
+    let p = key_parameter(csp, 3e-5, Some((1e-4, 2e-4))).unwrap();
+    assert_eq!(p.initial, 1e-4 + 0.01 * 1e-4);
+    assert_eq!(p.scale, ParameterScale::Linear);
+    let p = key_parameter(csp, 3e-5, Some((1e-6, 2e-6))).unwrap();
+    assert_eq!(p.initial, 2e-6 - 0.01 * 1e-6);
+    // No default range for a value ≤ 0 (or not finite): the caller must give bounds.
+    let (_, lap) = find_key("hydraulic.spool_lap").unwrap();
+    assert!(key_parameter(lap, 0.0, None).is_none());
+    assert!(key_parameter(lap, -1e-5, None).is_none());
+    assert!(key_parameter(lap, f64::NAN, None).is_none());
+    assert!(key_parameter(lap, 0.0, Some((-1e-5, 1e-5))).is_some());
+    // The study a fit evaluates: every key set, the whole study checked.
+    let keys = [csp, lap];
+    let s = Study::THESIS_RIG.with_values(&keys, &[6e-5, 1e-5]).unwrap();
+    assert_eq!(s.actuator.flow_coefficient, 6e-5);
+    assert_eq!(s.hydraulic_options.spool_lap_m, 1e-5);
+    // A lap beyond the spool limit is refused by the model's combined check.
+    assert!(Study::THESIS_RIG.with_values(&keys, &[6e-5, 2e-3]).is_err());
+}
