@@ -1268,12 +1268,18 @@ squares (projected Levenberg–Marquardt) from several starting points, on the n
 hydraulic model driven by the chosen controller (its gains stay those of the nominal
 design while the parameters change).
 
-Data (--measured FILE, once for each file; CSV with a header row, # comments):
+Data (--measured FILE, once for each file; CSV with a header row; separator , ; or tab,
+taken from the header line; quoted fields, a UTF-8 byte-order mark, # comments and blank
+lines are fine; in a ; or tab file numbers may have a decimal comma, one mark per file):
   frequency response  freq_hz, body_db, axle_db: 20 log10 of the peak-to-peak ratio to the
                       road's (thesis eq 5.1) at road amplitude road.amplitude; either dB
                       column may be missing, and cells may be empty
   step test           t, x1, x2 [, force]: s, m, m, N; the axle released at t = 0 from the
-                      measured x1(0) on a flat road (the thesis's step test)
+                      measured x1(0) on a flat road (the thesis's step test). The columns
+                      of `suspension simulate --csv` are read too (time_s, axle_m, body_m,
+                      force_n; road_m must be 0, the rest is ignored), so a simulated step
+                      test (--input step:thesis) can be fitted as it is.
+Column names are matched in any case; the unit suffix is optional (t or t_s, x1 or x1_m).
 
 Residuals are weight × (model − measured). Default weights make 1 dB, 1 mm and 10 N count
 alike (--weight body_db=1, axle_db=1, x1=1000, x2=1000, force=0.1, per unit); the
@@ -1313,8 +1319,9 @@ pub struct FitArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
 
-    /// A measured data file (CSV): a frequency response (freq_hz, body_db, axle_db) or a
-    /// step test (t, x1, x2 [, force]). Repeat for both kinds.
+    /// A measured data file (CSV, , ; or tab separated): a frequency response (freq_hz,
+    /// body_db, axle_db) or a step test (t, x1, x2 [, force], or simulate --csv output).
+    /// Repeat for both kinds.
     #[arg(long, value_name = "FILE", required = true)]
     pub measured: Vec<PathBuf>,
 
