@@ -8,32 +8,13 @@ use suspension::{Complex, DMatrix};
 
 /// Shortest decimal that reads back as the same `f64`, in plain notation for moderate
 /// magnitudes and in exponent notation otherwise (`11.9`, `-1`, `1e-8`, `1.5e9`); `nan`,
-/// `inf`, `-inf` for non-finite values.
-pub fn fmt_shortest(v: f64) -> String {
-    if v.is_nan() {
-        return "nan".to_string();
-    }
-    if v.is_infinite() {
-        return if v > 0.0 { "inf" } else { "-inf" }.to_string();
-    }
-    let a = v.abs();
-    if a == 0.0 || (1e-3..1e6).contains(&a) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
+/// `inf`, `-inf` for non-finite values. The library's, so that the configuration's own
+/// messages and the commands write a number the same way.
+pub use suspension::config::format_number as fmt_shortest;
 
 /// A TOML float literal that reads back as the same `f64` (always with a `.` or an
-/// exponent, so that it is a float and not an integer).
-pub fn toml_float(v: f64) -> String {
-    let s = fmt_shortest(v);
-    if s.contains(['.', 'e', 'n', 'i']) {
-        s
-    } else {
-        format!("{s}.0")
-    }
-}
+/// exponent, so that it is a float and not an integer): the library's.
+pub use suspension::config::toml_float;
 
 /// `v` with `digits` significant digits, plain notation between 1e−3 and 1e7, exponent
 /// notation outside.
