@@ -7,10 +7,9 @@ use crate::error::CliError;
 use crate::files::csv_field;
 use crate::files::csv_number;
 use crate::output::fmt_shortest;
-use crate::output::num;
 use crate::stderr::progress_bar;
-use serde_json::json;
-use serde_json::Map;
+use schemars::JsonSchema;
+use serde::Serialize;
 use serde_json::Value;
 use suspension::analysis::actuator::desired_force;
 use suspension::analysis::frequency::frequency_response;
@@ -23,6 +22,7 @@ use suspension::analysis::frequency::InvariantPoint;
 use suspension::analysis::frequency::Spacing;
 use suspension::analysis::hydraulic_runs::hydraulic_frequency_response;
 use suspension::analysis::hydraulic_runs::HydraulicPoint;
+use suspension::analysis::hydraulic_runs::IntegratorKind;
 use suspension::analysis::hydraulic_runs::RunSettings;
 use suspension::analysis::linear_closed_loop;
 use suspension::analysis::periodic::PeriodicOptions;
@@ -75,49 +75,159 @@ pub fn point_values(r: &FrequencyResponse, i: usize) -> Vec<(Output, f64, f64)> 
         .collect()
 }
 
-pub fn invariant_json(p: &InvariantPoint) -> Value {
-    json!({
-        "output": p.output.key(),
-        "description": p.output.description(),
-        "unit": p.output.per_road_unit(),
-        "frequency_hz": num(p.frequency_hz),
-        "predicted_magnitude": num(p.predicted_magnitude),
-        "computed_magnitude": num(p.computed_magnitude),
-        "predicted_db": num(p.predicted_db()),
-        "computed_db": num(p.computed_db()),
-        "relative_error": num(p.relative_error()),
-    })
+/// A number as the documents print it: `None` (JSON `null`) for NaN or ±∞, which JSON
+/// cannot hold (a zero response is −∞ dB).
+pub fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
 }
 
-/// One controller: `{"controller", "points": [..], "invariant_points": [..]}`.
-fn response_json(c: &ControllerResponse) -> Value {
-    let r = &c.response;
-    let points: Vec<Value> = r
-        .frequency_hz
-        .iter()
-        .enumerate()
-        .map(|(i, &f)| {
-            let mut point = Map::new();
-            point.insert("freq_hz".into(), num(f));
-            for (o, db, phase) in point_values(r, i) {
-                point.insert(db_column(o), num(db));
-                point.insert(phase_column(o), num(phase));
+/// An invariant point as the documents print it: the library's [`InvariantPoint`]
+/// (`output`, `frequency_hz`, `predicted_magnitude`, `computed_magnitude`) with the
+/// output's description and unit and the point's dB and relative error.
+#[derive(Serialize, JsonSchema)]
+pub struct InvariantPointJson<'a> {
+    #[serde(flatten)]
+    pub point: &'a InvariantPoint,
+    /// What the output is ([`Output::description`]).
+    pub description: &'static str,
+    /// The unit of the magnitudes ([`Output::per_road_unit`]).
+    pub unit: &'static str,
+    /// [`InvariantPoint::predicted_db`] (dB).
+    pub predicted_db: Option<f64>,
+    /// [`InvariantPoint::computed_db`] (dB).
+    pub computed_db: Option<f64>,
+    /// [`InvariantPoint::relative_error`] (1).
+    pub relative_error: Option<f64>,
+}
+
+impl<'a> InvariantPointJson<'a> {
+    pub fn new(p: &'a InvariantPoint) -> Self {
+        Self {
+            point: p,
+            description: p.output.description(),
+            unit: p.output.per_road_unit(),
+            predicted_db: finite(p.predicted_db()),
+            computed_db: finite(p.computed_db()),
+            relative_error: finite(p.relative_error()),
+        }
+    }
+}
+
+/// The invariant points of a response.
+pub fn invariant_points_json(points: &[InvariantPoint]) -> Vec<InvariantPointJson<'_>> {
+    points.iter().map(InvariantPointJson::new).collect()
+}
+
+/// A record as a JSON value. The records hold strings, numbers and options of them
+/// only (no map with non-string keys), for which serialising to a `Value` cannot fail.
+fn to_value<T: Serialize>(record: &T) -> Value {
+    serde_json::to_value(record).unwrap_or(Value::Null)
+}
+
+/// One frequency of a linear response: magnitude (dB, of |Y/X0| in the output's
+/// [`Output::per_road_unit`]) and phase (degrees) of every output of [`Output::ALL`],
+/// keyed [`db_column`] and [`phase_column`]; `null` for a zero response (−∞ dB, no
+/// phase) or an output the response does not hold.
+#[derive(Serialize, JsonSchema, Default)]
+pub struct ResponsePointJson {
+    /// Frequency (Hz).
+    pub freq_hz: Option<f64>,
+    pub body_db: Option<f64>,
+    pub body_phase_deg: Option<f64>,
+    pub axle_db: Option<f64>,
+    pub axle_phase_deg: Option<f64>,
+    pub body_acceleration_db: Option<f64>,
+    pub body_acceleration_phase_deg: Option<f64>,
+    pub travel_db: Option<f64>,
+    pub travel_phase_deg: Option<f64>,
+    pub tyre_db: Option<f64>,
+    pub tyre_phase_deg: Option<f64>,
+    pub tyre_load_ratio_db: Option<f64>,
+    pub tyre_load_ratio_phase_deg: Option<f64>,
+    pub force_db: Option<f64>,
+    pub force_phase_deg: Option<f64>,
+    pub relative_velocity_db: Option<f64>,
+    pub relative_velocity_phase_deg: Option<f64>,
+}
+
+impl ResponsePointJson {
+    /// Grid point `i` of `r`.
+    pub fn new(r: &FrequencyResponse, i: usize) -> Self {
+        let mut point = Self {
+            freq_hz: r.frequency_hz.get(i).copied().and_then(finite),
+            ..Self::default()
+        };
+        for (o, db, phase) in point_values(r, i) {
+            let (db_field, phase_field) = match o {
+                Output::BodyDisplacement => (&mut point.body_db, &mut point.body_phase_deg),
+                Output::AxleDisplacement => (&mut point.axle_db, &mut point.axle_phase_deg),
+                Output::BodyAcceleration => (
+                    &mut point.body_acceleration_db,
+                    &mut point.body_acceleration_phase_deg,
+                ),
+                Output::SuspensionTravel => (&mut point.travel_db, &mut point.travel_phase_deg),
+                Output::TyreDeflection => (&mut point.tyre_db, &mut point.tyre_phase_deg),
+                Output::TyreLoadRatio => (
+                    &mut point.tyre_load_ratio_db,
+                    &mut point.tyre_load_ratio_phase_deg,
+                ),
+                Output::ActuatorForce => (&mut point.force_db, &mut point.force_phase_deg),
+                Output::RelativeVelocity => (
+                    &mut point.relative_velocity_db,
+                    &mut point.relative_velocity_phase_deg,
+                ),
+                // Not in Output::ALL, so never in the responses of the commands.
+                Output::AxleVelocity | Output::BodyVelocity => continue,
+            };
+            *db_field = finite(db);
+            *phase_field = finite(phase);
+        }
+        point
+    }
+}
+
+/// One controller's linear response: `{"controller", "points": [..],
+/// "invariant_points": [..]}`.
+#[derive(Serialize, JsonSchema)]
+pub struct ControllerResponseJson<'a> {
+    pub controller: Controller,
+    pub points: Vec<ResponsePointJson>,
+    pub invariant_points: Vec<InvariantPointJson<'a>>,
+}
+
+impl<'a> ControllerResponseJson<'a> {
+    pub fn new(c: &'a ControllerResponse) -> Self {
+        let r = &c.response;
+        Self {
+            controller: c.controller,
+            points: (0..r.frequency_hz.len())
+                .map(|i| ResponsePointJson::new(r, i))
+                .collect(),
+            invariant_points: invariant_points_json(&c.invariant_points),
+        }
+    }
+}
+
+/// The responses of one controller (its object) or of several (`{"responses": [..]}`).
+#[derive(Serialize, JsonSchema)]
+#[serde(untagged)]
+#[schemars(rename = "OneOrMany{T}")]
+pub enum OneOrMany<T> {
+    /// One controller: its object.
+    One(T),
+    /// Several controllers.
+    Many { responses: Vec<T> },
+}
+
+impl<T> OneOrMany<T> {
+    /// One item as itself, any other number under `responses`.
+    pub fn of(mut items: Vec<T>) -> Self {
+        if items.len() == 1 {
+            if let Some(one) = items.pop() {
+                return OneOrMany::One(one);
             }
-            Value::Object(point)
-        })
-        .collect();
-    json!({
-        "controller": c.controller.name(),
-        "points": points,
-        "invariant_points": c.invariant_points.iter().map(invariant_json).collect::<Vec<_>>(),
-    })
-}
-
-/// The JSON document: one controller's object, or `{"responses": [..]}` for several.
-pub fn responses_json(responses: &[ControllerResponse]) -> Value {
-    match responses {
-        [one] => response_json(one),
-        many => json!({ "responses": many.iter().map(response_json).collect::<Vec<_>>() }),
+        }
+        OneOrMany::Many { responses: items }
     }
 }
 
@@ -241,32 +351,134 @@ pub fn ideal_db(response: &FrequencyResponse, output: Output, i: usize) -> f64 {
         .map_or(f64::NAN, |h| magnitude_db(*h))
 }
 
+/// One point of a nonlinear response as the documents print it: the library's
+/// [`HydraulicPoint`] less its count of function evaluations.
+#[derive(Serialize, JsonSchema)]
+pub struct HydraulicPointJson {
+    /// Frequency (Hz).
+    pub freq_hz: Option<f64>,
+    /// 20 log10(peak-to-peak x2 / peak-to-peak x0) (dB; thesis eq 5.1).
+    pub body_db: Option<f64>,
+    /// 20 log10(peak-to-peak x1 / peak-to-peak x0) (dB).
+    pub axle_db: Option<f64>,
+    /// Fraction of the last period's samples with the spool command clamped (1).
+    pub spool_saturated_fraction: Option<f64>,
+    /// max |Xsp| over the last period (m).
+    pub peak_spool_m: Option<f64>,
+    /// Periods integrated until periodic.
+    pub periods: usize,
+    /// The integrator used.
+    pub integrator: IntegratorKind,
+}
+
+impl HydraulicPointJson {
+    pub fn new(p: &HydraulicPoint) -> Self {
+        Self {
+            freq_hz: finite(p.frequency_hz),
+            body_db: finite(p.body_db),
+            axle_db: finite(p.axle_db),
+            spool_saturated_fraction: finite(p.spool_saturated_fraction),
+            peak_spool_m: finite(p.peak_spool_m),
+            periods: p.periods,
+            integrator: p.plan_kind,
+        }
+    }
+}
+
+/// One point of a nonlinear response beside the ideal actuator's dB at the same
+/// frequency.
+#[derive(Serialize, JsonSchema)]
+pub struct HydraulicPointVsIdealJson {
+    #[serde(flatten)]
+    pub point: HydraulicPointJson,
+    /// The ideal actuator's body response (dB).
+    pub ideal_body_db: Option<f64>,
+    /// The ideal actuator's axle response (dB).
+    pub ideal_axle_db: Option<f64>,
+}
+
+impl HydraulicPointVsIdealJson {
+    /// Point `p`, at grid point `i` of the ideal response `ideal`.
+    pub fn new(p: &HydraulicPoint, ideal: &FrequencyResponse, i: usize) -> Self {
+        Self {
+            point: HydraulicPointJson::new(p),
+            ideal_body_db: finite(ideal_db(ideal, Output::BodyDisplacement, i)),
+            ideal_axle_db: finite(ideal_db(ideal, Output::AxleDisplacement, i)),
+        }
+    }
+}
+
 /// One point of a nonlinear response as a JSON object (with the ideal dB at the same
 /// frequency when `ideal` is given).
 pub fn hydraulic_point_json(
     p: &HydraulicPoint,
     ideal: Option<(&FrequencyResponse, usize)>,
 ) -> Value {
-    let mut point = Map::new();
-    point.insert("freq_hz".into(), num(p.frequency_hz));
-    point.insert("body_db".into(), num(p.body_db));
-    point.insert("axle_db".into(), num(p.axle_db));
-    point.insert(
-        "spool_saturated_fraction".into(),
-        num(p.spool_saturated_fraction),
-    );
-    point.insert("peak_spool_m".into(), num(p.peak_spool_m));
-    point.insert("periods".into(), json!(p.periods));
-    point.insert("integrator".into(), json!(p.plan_kind.name()));
-    if let Some((r, i)) = ideal {
-        point.insert(
-            "ideal_body_db".into(),
-            num(ideal_db(r, Output::BodyDisplacement, i)),
-        );
-        point.insert(
-            "ideal_axle_db".into(),
-            num(ideal_db(r, Output::AxleDisplacement, i)),
-        );
+    match ideal {
+        Some((r, i)) => to_value(&HydraulicPointVsIdealJson::new(p, r, i)),
+        None => to_value(&HydraulicPointJson::new(p)),
     }
-    Value::Object(point)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fields of a response point are listed by hand: they must be the CSV's columns
+    /// ([`db_column`], [`phase_column`] of every output of [`Output::ALL`]), each set from
+    /// its own output.
+    #[test]
+    fn response_point_keys_are_the_csv_columns() {
+        let n = Output::ALL.len();
+        let response = FrequencyResponse {
+            frequency_hz: vec![2.5],
+            outputs: Output::ALL.to_vec(),
+            // Output k: magnitude 10^k (20 k dB), phase 0 (k even) or 90° (k odd).
+            values: (0..n)
+                .map(|k| {
+                    let m = 10f64.powi(k as i32);
+                    vec![if k % 2 == 0 {
+                        suspension::Complex::new(m, 0.0)
+                    } else {
+                        suspension::Complex::new(0.0, m)
+                    }]
+                })
+                .collect(),
+        };
+        let value = serde_json::to_value(ResponsePointJson::new(&response, 0)).unwrap();
+        let object = value.as_object().unwrap();
+        let mut expected: Vec<String> = vec!["freq_hz".into()];
+        for o in Output::ALL {
+            expected.push(db_column(o));
+            expected.push(phase_column(o));
+        }
+        let mut keys: Vec<String> = object.keys().cloned().collect();
+        keys.sort();
+        expected.sort();
+        assert_eq!(keys, expected);
+        assert_eq!(object["freq_hz"], 2.5);
+        for (k, o) in Output::ALL.into_iter().enumerate() {
+            // 20 log10(10^k) and the phase of 1 or j: exact to rounding (1e-12 dB).
+            let db = object[&db_column(o)].as_f64().unwrap();
+            assert!((db - 20.0 * k as f64).abs() < 1e-12, "{o:?}: {db}");
+            let phase = object[&phase_column(o)].as_f64().unwrap();
+            let want = if k % 2 == 0 { 0.0 } else { 90.0 };
+            assert!((phase - want).abs() < 1e-12, "{o:?}: {phase}");
+        }
+    }
+
+    /// A zero response (−∞ dB) is `null`, as before the typed documents.
+    #[test]
+    fn zero_response_is_null() {
+        let response = FrequencyResponse {
+            frequency_hz: vec![1.0],
+            outputs: vec![Output::ActuatorForce],
+            values: vec![vec![suspension::Complex::new(0.0, 0.0)]],
+        };
+        let value = serde_json::to_value(ResponsePointJson::new(&response, 0)).unwrap();
+        assert_eq!(value["force_db"], Value::Null);
+        assert_eq!(finite(f64::NEG_INFINITY), None);
+        assert_eq!(finite(f64::NAN), None);
+        assert_eq!(finite(-3.5), Some(-3.5));
+    }
 }

@@ -10,16 +10,13 @@ use crate::responses::csv_text;
 use crate::responses::db_cell;
 use crate::responses::grid_line;
 use crate::responses::grid_of;
-use crate::responses::hydraulic_point_json;
 use crate::responses::hydraulic_points;
 use crate::responses::ideal_db;
 use crate::responses::ideal_response;
-use crate::responses::responses_json;
+use crate::responses::point_values;
 use crate::responses::ControllerResponse;
 use crate::responses::HydraulicResponse;
-use crate::responses::{invariant_json, point_values};
 
-use serde_json::{json, Value};
 use suspension::analysis::frequency::{
     frequency_response, invariant_points, FrequencyGrid, InvariantPoint,
 };
@@ -33,7 +30,8 @@ use crate::error::analysis_error;
 use crate::error::CliError;
 use crate::files::{csv_field, csv_number, is_stdout, write_file};
 use crate::flags::{reject_integrator_args, run_settings, threads};
-use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::model::freq::{hydraulic_json, linear_json};
+use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::plots;
 use crate::stderr::warn_if_unstable_at_rest;
 use crate::tables::table;
@@ -100,7 +98,7 @@ pub fn run(args: &FreqArgs) -> Result<String, CliError> {
         return Ok(text);
     }
     if args.json {
-        return Ok(json_text(&responses_json(&responses)));
+        return Ok(json_text(&linear_json(&responses)?));
     }
     let mut out = if args.csv.is_some() {
         summary_text(&config, &responses, &grid)
@@ -117,6 +115,7 @@ pub fn run(args: &FreqArgs) -> Result<String, CliError> {
 // ----------------------------------------------------------------------------- columns
 
 // -------------------------------------------------------------------------------- JSON
+// The document: crate::model::freq.
 
 // --------------------------------------------------------------------------------- CSV
 
@@ -282,13 +281,10 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
         ));
     }
     if args.json {
-        let amplitude = config.study().road.amplitude;
-        return Ok(json_text(&match responses.as_slice() {
-            [one] => hydraulic_json(one, amplitude),
-            many => json!({
-                "responses": many.iter().map(|r| hydraulic_json(r, amplitude)).collect::<Vec<_>>(),
-            }),
-        }));
+        return Ok(json_text(&hydraulic_json(
+            &responses,
+            config.study().road.amplitude,
+        )?));
     }
     let mut out = hydraulic_text(config, &responses, &grid, threads);
     for note in notes {
@@ -296,21 +292,6 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
         out.push('\n');
     }
     Ok(out)
-}
-
-fn hydraulic_json(r: &HydraulicResponse, amplitude_m: f64) -> Value {
-    json!({
-        "controller": r.controller.name(),
-        "actuator": "hydraulic",
-        "road_amplitude_m": num(amplitude_m),
-        "points": r
-            .points
-            .iter()
-            .enumerate()
-            .map(|(i, p)| hydraulic_point_json(p, Some((&r.ideal, i))))
-            .collect::<Vec<_>>(),
-        "ideal_invariant_points": r.invariant_points.iter().map(invariant_json).collect::<Vec<_>>(),
-    })
 }
 
 /// The CSV columns of a nonlinear response.

@@ -545,3 +545,92 @@ fn hydraulic_option_errors() {
         &["from = 0 Hz"],
     );
 }
+
+#[test]
+fn freq_json_matches_its_schema() {
+    crate::support::schema::assert_valid("freq", &["freq", "--json"]);
+    // Several controllers (the `responses` form), a passive loop whose actuator force is
+    // zero (−∞ dB: null), a logarithmic grid.
+    crate::support::schema::assert_valid(
+        "freq",
+        &[
+            "freq",
+            "--json",
+            "--controller",
+            "optimal,passive,skyhook",
+            "--log",
+            "--from",
+            "0.5",
+            "--to",
+            "20",
+            "--points",
+            "12",
+        ],
+    );
+    // Through the hydraulic actuator: one controller, then two.
+    for controllers in ["sub-optimal", "sub-optimal,passive"] {
+        crate::support::schema::assert_valid(
+            "freq",
+            &[
+                "freq",
+                "--json",
+                "--actuator",
+                "hydraulic",
+                "--controller",
+                controllers,
+                "--from",
+                "1",
+                "--to",
+                "10",
+                "--points",
+                "3",
+            ],
+        );
+    }
+}
+
+#[test]
+fn csv_columns_are_the_json_keys() {
+    // The JSON keys carry their units already (freq_hz, body_db, body_phase_deg, ..): the
+    // CSV header is the same list, in the same stems.
+    for (args, points_of) in [
+        (vec!["freq"], "points"),
+        (
+            vec![
+                "freq",
+                "--actuator",
+                "hydraulic",
+                "--from",
+                "1",
+                "--to",
+                "10",
+                "--points",
+                "3",
+            ],
+            "points",
+        ),
+    ] {
+        let mut with_json = args.clone();
+        with_json.push("--json");
+        let v = json(&ok(&with_json));
+        let mut json_keys: Vec<String> = v[points_of][0]
+            .as_object()
+            .expect("a point object")
+            .keys()
+            .cloned()
+            .collect();
+        let mut with_csv = args.clone();
+        with_csv.extend(["--csv", "-"]);
+        let text = ok(&with_csv);
+        let mut header: Vec<String> = text
+            .lines()
+            .next()
+            .expect("a header")
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        json_keys.sort();
+        header.sort();
+        assert_eq!(header, json_keys, "{}", args.join(" "));
+    }
+}
