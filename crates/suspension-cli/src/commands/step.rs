@@ -7,7 +7,8 @@
 //! signals as the outputs of `Output` (differences of the simulated displacements and
 //! velocities).
 
-use serde_json::{json, Value};
+use schemars::JsonSchema;
+use serde::Serialize;
 use suspension::analysis::compare::{
     semi_active_law, semi_active_time_response, SEMI_ACTIVE_INTEGRATOR,
 };
@@ -26,26 +27,19 @@ use crate::error::analysis_error;
 use crate::error::CliError;
 use crate::files::{csv_field, csv_number, is_stdout, write_file};
 use crate::flags::require_positive;
-use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::model::step::step_json;
+use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::plots::{self, StepCurve};
 use crate::tables::{cell, table, unit_suffix};
 
-/// How a response was computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How a response was computed (in JSON: `exact` or `simulated`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Exact discretisation of the linear loop.
     Exact,
     /// RK4 simulation of the nonlinear law.
     Simulated,
-}
-
-impl Method {
-    fn name(self) -> &'static str {
-        match self {
-            Method::Exact => "exact",
-            Method::Simulated => "simulated",
-        }
-    }
 }
 
 /// One controller's step response.
@@ -102,7 +96,11 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
         notes.push(format!("CSV written to {destination} ({rows} rows)."));
     }
     if args.json {
-        return Ok(json_text(&results_json(&results, args)));
+        return Ok(json_text(&step_json(
+            &results,
+            args.amplitude,
+            args.time_step,
+        )?));
     }
     let mut out = report_text(&config, &results, args);
     for note in notes {
@@ -194,42 +192,7 @@ pub fn column(output: Output) -> String {
 
 // -------------------------------------------------------------------------------- JSON
 
-fn metrics_json(m: &StepMetrics) -> Value {
-    let opt = |v: Option<f64>| v.map_or(Value::Null, num);
-    json!({
-        "output": m.output.key(),
-        "description": m.output.description(),
-        "unit": m.output.unit(),
-        "final_value": num(m.final_value),
-        "peak_value": num(m.peak_value),
-        "peak_time_s": num(m.peak_time_s),
-        "overshoot_percent": opt(m.overshoot_percent),
-        "rise_time_s": opt(m.rise_time_s),
-        "settling_time_s": opt(m.settling_time_s),
-    })
-}
-
-fn result_json(r: &StepResult, args: &StepArgs) -> Value {
-    json!({
-        "controller": r.controller.name(),
-        "method": r.method.name(),
-        "amplitude_m": num(args.amplitude),
-        "duration_s": num(r.response.time_s.last().copied().unwrap_or(0.0)),
-        "time_step_s": num(args.time_step),
-        "samples": r.response.time_s.len(),
-        "metrics": r.metrics.iter().map(metrics_json).collect::<Vec<_>>(),
-    })
-}
-
-/// One controller's object, or `{"responses": [..]}` for several.
-fn results_json(results: &[StepResult], args: &StepArgs) -> Value {
-    match results {
-        [one] => result_json(one, args),
-        many => json!({
-            "responses": many.iter().map(|r| result_json(r, args)).collect::<Vec<_>>(),
-        }),
-    }
-}
+// The document: crate::model::step.
 
 // --------------------------------------------------------------------------------- CSV
 

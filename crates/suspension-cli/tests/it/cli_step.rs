@@ -263,3 +263,21 @@ fn bad_values_are_input_errors() {
         &["samples"],
     );
 }
+
+#[test]
+fn step_json_matches_its_schema() {
+    crate::support::schema::assert_valid("step", &["step", "--json"]);
+    // Several controllers (the `responses` form), exact and simulated, and a response
+    // too short to settle (settling times null).
+    crate::support::schema::assert_valid(
+        "step",
+        &[
+            "step",
+            "--json",
+            "--controller",
+            "optimal,passive,semi-active-skyhook",
+            "--duration",
+            "0.05",
+        ],
+    );
+}
