@@ -3,7 +3,6 @@
 //!
 //! Every number comes from `suspension::analysis::compare`; this module only formats.
 
-use serde_json::{json, Value};
 use suspension::analysis::compare::{
     compare, ComparisonRow, ComparisonSettings, MetricsSource, SimulationSettings,
 };
@@ -18,18 +17,21 @@ use crate::error::CliError;
 use crate::error::{analysis_error, road_error};
 use crate::files::{csv_field, csv_number, is_stdout, write_file};
 use crate::flags::{require_non_negative, require_positive};
-use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::model::compare::compare_json;
+use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::tables::{cell, table};
 
 /// The road of a comparison, as the output describes it.
-struct RoadInfo {
+pub struct RoadInfo {
     /// The class given, or the class the given Gd(n0) falls in.
-    class: RoadClass,
+    pub class: RoadClass,
     /// True when the class was given (not derived from --psd or --theta).
-    class_given: bool,
-    road: IsoRoad,
-    speed_m_per_s: f64,
-    velocity_intensity_m2_per_s: f64,
+    pub class_given: bool,
+    pub road: IsoRoad,
+    /// The vehicle speed (m/s).
+    pub speed_m_per_s: f64,
+    /// The white road velocity's intensity at that speed (m²/s).
+    pub velocity_intensity_m2_per_s: f64,
 }
 
 /// One metric column: name (JSON key), CSV column, header label, unit, value.
@@ -176,7 +178,7 @@ pub fn run(args: &CompareArgs) -> Result<String, CliError> {
         return Ok(out);
     }
     Ok(if args.json {
-        json_text(&report_json(&info, &settings, &rows))
+        json_text(&compare_json(&info, &settings, &rows)?)
     } else {
         report_text(&config, &info, &settings, &rows)
     })
@@ -216,49 +218,7 @@ fn method_name(source: &MetricsSource) -> &'static str {
 
 // -------------------------------------------------------------------------------- JSON
 
-fn row_json(row: &ComparisonRow) -> Value {
-    let m = &row.metrics;
-    let mut object = serde_json::Map::new();
-    object.insert("controller".into(), json!(row.controller.name()));
-    object.insert("method".into(), json!(method_name(&row.source)));
-    object.insert("comfort".into(), json!(m.comfort));
-    for c in &COLUMNS {
-        object.insert(c.key.into(), (c.value)(m).map_or(Value::Null, num));
-    }
-    object.insert(
-        "simulation".into(),
-        match row.source {
-            MetricsSource::Exact => Value::Null,
-            MetricsSource::Simulated { duration_s, seed } => {
-                json!({ "duration_s": num(duration_s), "seed": seed })
-            }
-        },
-    );
-    Value::Object(object)
-}
-
-fn report_json(info: &RoadInfo, settings: &ComparisonSettings, rows: &[ComparisonRow]) -> Value {
-    let s = &settings.simulation;
-    json!({
-        "road": {
-            "class": info.class.to_string(),
-            "class_given": info.class_given,
-            "thesis_theta_m": num(info.road.thesis_theta().unwrap_or(f64::NAN)),
-            "displacement_psd_at_reference_m3": num(info.road.displacement_psd_at_reference_m3),
-            "waviness": num(info.road.waviness),
-            "speed_m_per_s": num(info.speed_m_per_s),
-            "velocity_intensity_m2_per_s": num(info.velocity_intensity_m2_per_s),
-        },
-        "simulation": {
-            "duration_s": num(s.duration_s),
-            "time_step_s": num(s.time_step_s),
-            "seed": s.seed,
-            "warm_up_s": num(s.warm_up_s),
-            "simulate_linear": settings.simulate_linear,
-        },
-        "rows": rows.iter().map(row_json).collect::<Vec<_>>(),
-    })
-}
+// The document: crate::model::compare.
 
 // --------------------------------------------------------------------------------- CSV
 
@@ -350,4 +310,30 @@ tyre load: dynamic over static wheel load;\nforce: actuator force beyond the pas
 power: E[F (x4 − x3)] (negative: dissipated); VDV: vibration dose value (simulated rows).\n",
     );
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tables::unit_suffix;
+
+    /// CSV columns are the JSON keys with the unit suffix of `unit_suffix`, except the
+    /// vibration dose value: its unit m/s^1.75 has no suffix rule (`unit_suffix` would
+    /// give `_m_per_s^1.75`), and the CSV has always written `_m_per_s1_75`.
+    #[test]
+    fn csv_columns_are_the_json_keys_with_their_unit() {
+        for c in &COLUMNS {
+            if c.key == "vibration_dose_value" {
+                assert_eq!(c.csv, "vibration_dose_value_m_per_s1_75");
+                assert_eq!(unit_suffix(c.unit), "_m_per_s^1.75");
+                continue;
+            }
+            assert_eq!(
+                c.csv,
+                format!("{}{}", c.key, unit_suffix(c.unit)),
+                "{}",
+                c.key
+            );
+        }
+    }
 }

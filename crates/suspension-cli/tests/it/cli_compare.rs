@@ -302,3 +302,37 @@ fn the_road_can_be_given_by_gd_or_by_the_thesis_theta() {
     assert_input_error(&run(&["compare", "--theta", "-1"]), &["--theta"]);
     assert_input_error(&run(&["compare", "--psd", "0"]), &["--psd"]);
 }
+
+#[test]
+fn compare_json_matches_its_schema() {
+    // The preset: exact rows (simulation null, no vibration dose value).
+    crate::support::schema::assert_valid("compare", &["compare", "--json"]);
+    // Simulated rows beside exact ones, on a road given by its Gd(n0).
+    crate::support::schema::assert_valid(
+        "compare",
+        &[
+            "compare",
+            "--json",
+            "--psd",
+            "3e-5",
+            "--controllers",
+            "passive,semi-active-clipped",
+            "--duration",
+            "20",
+        ],
+    );
+    crate::support::schema::assert_valid(
+        "compare",
+        &[
+            "compare",
+            "--json",
+            "--theta",
+            "2.5e-6",
+            "--controllers",
+            "optimal",
+            "--simulate-linear",
+            "--duration",
+            "20",
+        ],
+    );
+}
