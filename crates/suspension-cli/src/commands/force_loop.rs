@@ -10,13 +10,9 @@ use crate::tables::mode_rows;
 use crate::tables::MODE_COLUMNS;
 use crate::tables::MODE_UNITS;
 
-use serde_json::{json, Value};
 use suspension::analysis::actuator::desired_force;
 use suspension::analysis::hydraulic_runs::rest_stability;
-use suspension::analysis::Controller;
-use suspension::hydraulic::{
-    force_loop_diagnosis, ForceLoopDiagnosis, RestStability, StabilityVerdict,
-};
+use suspension::hydraulic::{force_loop_diagnosis, RestStability};
 
 use crate::cli::ForceLoopArgs;
 use crate::config::load;
@@ -24,25 +20,12 @@ use crate::config::Config;
 use crate::controllers::{design_report, parse_controller};
 use crate::error::CliError;
 use crate::error::{analysis_error, hydraulic_error};
-use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::model::force_loop::{force_loop_json, Diagnosis};
+use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::stderr::{undamped_at_rest, unstable_at_rest};
 use crate::tables::table;
 
 use suspension::lqr::thesis::SERVO_GAIN_INCREASE_FACTOR as THESIS_GAIN_FACTOR;
-
-/// What `force-loop` computes.
-struct Diagnosis {
-    controller: Controller,
-    loop_: ForceLoopDiagnosis,
-    /// Csp·Kf of the configuration (m³/(s·V·√Pa)).
-    servo_gain: f64,
-    fraction: f64,
-    gain_factor: f64,
-    damping_at_thesis_factor: f64,
-    /// The whole closed loop linearised at rest, mode by mode; the error (one line) if
-    /// the linearisation could not be formed, which leaves the diagnosis above valid.
-    rest: Result<RestStability, String>,
-}
 
 /// Run `suspension force-loop` and return the text to print.
 pub fn run(args: &ForceLoopArgs) -> Result<String, CliError> {
@@ -69,84 +52,16 @@ pub fn run(args: &ForceLoopArgs) -> Result<String, CliError> {
         controller,
         loop_,
         servo_gain: study.actuator.flow_coefficient * study.actuator.spool_gain,
+        flow_coefficient: study.actuator.flow_coefficient,
         fraction: args.fraction,
         gain_factor,
         damping_at_thesis_factor: loop_.equivalent_damping_at_gain_factor(THESIS_GAIN_FACTOR),
         rest,
     };
     Ok(if args.json {
-        json_text(&diagnosis_json(&config, &d))
+        json_text(&force_loop_json(&d)?)
     } else {
         report_text(&config, &d)
-    })
-}
-
-fn diagnosis_json(config: &Config, d: &Diagnosis) -> Value {
-    let l = &d.loop_;
-    let csp = config.study().actuator.flow_coefficient;
-    json!({
-        "controller": d.controller.name(),
-        "loop_factor_gamma": num(l.loop_factor_gamma),
-        "piston_area_m2": num(l.piston_area_m2),
-        "total_volume_m3": num(l.total_volume_m3),
-        "valve_drop_root_sqrt_pa": num(l.valve_drop_root_sqrt_pa),
-        "flow_gain_kq_m2_per_s": num(l.flow_gain_kq),
-        "flow_pressure_coefficient_kce_m3_per_s_per_pa": num(l.flow_pressure_coefficient_kce),
-        "loop_flow_gain_m3_per_s_per_n": num(l.loop_flow_gain_m3_per_s_per_n),
-        "servo_gain_csp_kf_m3_per_s_per_v_per_sqrt_pa": num(d.servo_gain),
-        "hydraulic_stiffness_n_per_m": num(l.hydraulic_stiffness_n_per_m),
-        "hydraulic_natural_frequency_body_hz": num(l.hydraulic_natural_frequency_body_hz),
-        "hydraulic_natural_frequency_axle_hz": num(l.hydraulic_natural_frequency_axle_hz),
-        "hydraulic_natural_frequency_relative_hz": num(l.hydraulic_natural_frequency_relative_hz),
-        "equivalent_damping_n_s_per_m": num(l.equivalent_damping_n_s_per_m),
-        "body_critical_damping_n_s_per_m": num(l.body_critical_damping_n_s_per_m),
-        "damping_ratio_to_critical": num(l.damping_ratio_to_critical),
-        "force_bandwidth_hz": num(l.force_bandwidth_hz),
-        "force_time_constant_s": num(l.force_time_constant_s),
-        "fraction_of_critical": num(d.fraction),
-        "gain_factor": num(d.gain_factor),
-        "required_servo_gain_csp_kf_m3_per_s_per_v_per_sqrt_pa": num(d.gain_factor * d.servo_gain),
-        "required_flow_coefficient_m3_per_s_per_m_per_sqrt_pa": num(d.gain_factor * csp),
-        "thesis_gain_factor": num(THESIS_GAIN_FACTOR),
-        "equivalent_damping_at_thesis_gain_factor_n_s_per_m": num(d.damping_at_thesis_factor),
-        "damping_ratio_at_thesis_gain_factor": num(
-            d.damping_at_thesis_factor / l.body_critical_damping_n_s_per_m
-        ),
-        "rest_stability": d.rest.as_ref().map_or(Value::Null, rest_json),
-        "rest_stability_error": d.rest.as_ref().err(),
-    })
-}
-
-fn verdict_name(v: StabilityVerdict) -> &'static str {
-    match v {
-        StabilityVerdict::Stable => "stable",
-        StabilityVerdict::Neutral => "neutral",
-        StabilityVerdict::Unstable => "unstable",
-    }
-}
-
-fn rest_json(rest: &RestStability) -> Value {
-    let modes: Vec<Value> = rest
-        .modes
-        .iter()
-        .map(|m| {
-            json!({
-                "eigenvalue_re_per_s": num(m.eigenvalue.re),
-                "eigenvalue_im_per_s": num(m.eigenvalue.im),
-                "natural_frequency_hz": num(m.natural_frequency_hz),
-                "damped_frequency_hz": num(m.damped_frequency_hz),
-                "damping_ratio": num(m.damping_ratio),
-                "growth_rate_per_s": num(m.growth_rate_per_s),
-                "neutral": m.neutral,
-                "doubling_time_s": m.doubling_time_s().map(num),
-            })
-        })
-        .collect();
-    json!({
-        "verdict": verdict_name(rest.verdict),
-        "max_growth_rate_per_s": num(rest.linearisation.max_real_part),
-        "neutral_allowance_per_s": num(rest.rounding_per_s),
-        "modes": modes,
     })
 }
 

@@ -315,3 +315,30 @@ fn undamped_modes_are_named_and_a_run_that_keeps_changing_stops_early() {
         r.stderr
     );
 }
+
+#[test]
+fn force_loop_json_matches_its_schema() {
+    crate::support::schema::assert_valid("force-loop", &["force-loop", "--json"]);
+    // Another law and fraction, and a drive filter that makes a mode grow (a doubling
+    // time, the `unstable` verdict).
+    crate::support::schema::assert_valid(
+        "force-loop",
+        &[
+            "force-loop",
+            "--json",
+            "--controller",
+            "frequency-shaped",
+            "--fraction",
+            "0.3",
+        ],
+    );
+    crate::support::schema::assert_valid(
+        "force-loop",
+        &[
+            "force-loop",
+            "--json",
+            "--set",
+            "hydraulic.drive_filter_cutoff=100",
+        ],
+    );
+}
