@@ -9,9 +9,8 @@ use crate::error::CliError;
 use crate::flags::require_positive;
 use crate::output::fmt_shortest;
 use crate::output::fmt_sig;
-use crate::output::num;
-use serde_json::json;
-use serde_json::Value;
+use schemars::JsonSchema;
+use serde::Serialize;
 use suspension::analysis::actuator::desired_force;
 use suspension::analysis::hydraulic_runs::simulate_hydraulic;
 use suspension::analysis::hydraulic_runs::HydraulicSeries;
@@ -215,26 +214,27 @@ impl RunSpec {
         })
     }
 
-    /// The input as a JSON object.
-    pub fn input_json(&self, config: &Config) -> Value {
+    /// The input as its JSON record: the library's [`RunInput`] for a step, a sine or the
+    /// start-up (the values the run is given), the class, speed and seed for a road (the
+    /// profile itself is the `road_m` series).
+    pub fn input_json(&self, config: &Config) -> InputJson {
         match self.form {
-            InputForm::ThesisStep => json!({
-                "kind": "thesis-step",
-                "axle_offset_m": HydraulicModel::THESIS_STEP_AXLE_OFFSET_M,
-                "balanced": self.balanced,
+            InputForm::Road(class, speed_m_per_s) => InputJson::Road(RoadInputJson::Road {
+                class,
+                speed_m_per_s,
+                seed: self.seed,
             }),
-            InputForm::RoadStep(h) => json!({ "kind": "road-step", "height_m": num(h) }),
-            InputForm::StartUp(v) => json!({ "kind": "startup", "integrator_output_v": num(v) }),
-            InputForm::Sine(f) => json!({
-                "kind": "sine",
-                "frequency_hz": num(f),
-                "amplitude_m": num(config.study().road.amplitude),
+            InputForm::ThesisStep => InputJson::Run(RunInput::ThesisStep {
+                axle_offset_m: HydraulicModel::THESIS_STEP_AXLE_OFFSET_M,
+                balanced: self.balanced,
             }),
-            InputForm::Road(class, v) => json!({
-                "kind": "road",
-                "class": class.letter().to_string(),
-                "speed_m_per_s": num(v),
-                "seed": self.seed,
+            InputForm::RoadStep(h) => InputJson::Run(RunInput::RoadStep { height_m: h }),
+            InputForm::StartUp(v) => InputJson::Run(RunInput::StartUp {
+                integrator_output_v: v,
+            }),
+            InputForm::Sine(f) => InputJson::Run(RunInput::Sine {
+                frequency_hz: f,
+                amplitude_m: config.study().road.amplitude,
             }),
         }
     }
@@ -479,50 +479,154 @@ pub fn ideal_run(
     })
 }
 
-fn opt(v: Option<f64>) -> Value {
-    v.map_or(Value::Null, num)
+/// A run's input in a JSON document (`input`).
+#[derive(Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum InputJson {
+    /// A step, a sine or the start-up: the library's run input as the run was given it
+    /// (`kind` `thesis-step`, `road-step`, `sine` or `startup`; a road is never written
+    /// in this form, its samples are the `road_m` series).
+    Run(RunInput),
+    /// A seeded ISO 8608 road.
+    Road(RoadInputJson),
 }
 
-/// The integrator of a run as JSON: the plan of a hydraulic run, `exact` for an ideal one.
-pub fn plan_json(sim: &SimRun, settings: Option<&RunSettings>) -> Value {
+/// A seeded ISO 8608 road as `input` (`kind` `road`).
+#[derive(Serialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum RoadInputJson {
+    /// The road's class, speed and seed.
+    Road {
+        /// ISO 8608 class, `A` to `H`.
+        class: RoadClass,
+        /// Vehicle speed (m/s).
+        speed_m_per_s: f64,
+        /// Seed of the synthesised profile.
+        seed: u64,
+    },
+}
+
+/// `v` if finite, otherwise `None` (written `null`: JSON has no NaN or ±∞).
+pub fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+/// The integrator of a run in a JSON document (`integrator`).
+#[derive(Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum PlanJson {
+    /// A hydraulic run: the library's plan, the tolerance it ran at and its work.
+    Integrated(IntegratedPlanJson),
+    /// An ideal run: exact, no integrator.
+    Exact(ExactPlanJson),
+}
+
+/// `kind` of an ideal run's integrator: `exact`.
+#[derive(Serialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum ExactKind {
+    /// Exact discretisation by the matrix exponential.
+    Exact,
+}
+
+/// The integrator of an ideal run.
+#[derive(Serialize, JsonSchema)]
+pub struct ExactPlanJson {
+    kind: ExactKind,
+    reason: &'static str,
+}
+
+/// The integrator of a hydraulic run: the fields of the library's [`IntegratorPlan`]
+/// (`fastest_eigenvalue_per_s` is NaN there when the linearisation could not be formed,
+/// so it is optional here), the relative tolerance of the adaptive integrators and the
+/// work ([`IntegrationStatistics`]).
+#[derive(Serialize, JsonSchema)]
+pub struct IntegratedPlanJson {
+    kind: IntegratorKind,
+    /// RK4's step (s), for RK4.
+    rk4_step_s: Option<f64>,
+    /// The largest stable RK4 step of the linearisation at the start (s).
+    rk4_stability_limit_s: Option<f64>,
+    /// max |λ| of the linearisation (1/s); `null` when it could not be formed.
+    fastest_eigenvalue_per_s: Option<f64>,
+    /// Stiffness ratio of the linearisation (1).
+    stiffness_ratio: Option<f64>,
+    /// Relative tolerance of the adaptive and stiff integrators (1); `null` for RK4.
+    relative_tolerance: Option<f64>,
+    reason: String,
+    warning: Option<String>,
+    accepted_steps: Option<usize>,
+    rejected_steps: Option<usize>,
+    function_evaluations: Option<usize>,
+}
+
+/// The integrator of a run as its JSON record: the plan of a hydraulic run, `exact` for
+/// an ideal one.
+pub fn plan_json(sim: &SimRun, settings: Option<&RunSettings>) -> PlanJson {
     let Some(plan) = &sim.plan else {
-        return json!({
-            "kind": "exact",
-            "reason": "the ideal actuator's loop is linear: exact discretisation by the matrix exponential",
+        return PlanJson::Exact(ExactPlanJson {
+            kind: ExactKind::Exact,
+            reason:
+                "the ideal actuator's loop is linear: exact discretisation by the matrix exponential",
         });
     };
-    let stats = sim.summary.statistics;
-    json!({
-        "kind": plan.kind.name(),
-        "rk4_step_s": opt(plan.rk4_step_s),
-        "rk4_stability_limit_s": opt(plan.rk4_stability_limit_s),
-        "fastest_eigenvalue_per_s": num(plan.fastest_eigenvalue_per_s),
-        "stiffness_ratio": opt(plan.stiffness_ratio),
-        "relative_tolerance": match plan.kind {
-            IntegratorKind::Rk4 => Value::Null,
-            _ => settings.map_or(Value::Null, |s| num(s.relative_tolerance)),
+    let stats: Option<IntegrationStatistics> = sim.summary.statistics;
+    PlanJson::Integrated(IntegratedPlanJson {
+        kind: plan.kind,
+        rk4_step_s: plan.rk4_step_s.and_then(finite),
+        rk4_stability_limit_s: plan.rk4_stability_limit_s.and_then(finite),
+        fastest_eigenvalue_per_s: finite(plan.fastest_eigenvalue_per_s),
+        stiffness_ratio: plan.stiffness_ratio.and_then(finite),
+        relative_tolerance: match plan.kind {
+            IntegratorKind::Rk4 => None,
+            _ => settings.and_then(|s| finite(s.relative_tolerance)),
         },
-        "reason": plan.reason,
-        "warning": plan.warning,
-        "accepted_steps": stats.map(|s| s.accepted_steps),
-        "rejected_steps": stats.map(|s| s.rejected_steps),
-        "function_evaluations": stats.map(|s| s.function_evaluations),
+        reason: plan.reason.clone(),
+        warning: plan.warning.clone(),
+        accepted_steps: stats.map(|s| s.accepted_steps),
+        rejected_steps: stats.map(|s| s.rejected_steps),
+        function_evaluations: stats.map(|s| s.function_evaluations),
     })
 }
 
-/// The summary of a run as JSON.
-pub fn summary_json(s: &Summary) -> Value {
-    json!({
-        "peak_body_m": num(s.peak_body_m),
-        "peak_axle_m": num(s.peak_axle_m),
-        "peak_force_n": num(s.peak_force_n),
-        "peak_spool_m": opt(s.peak_spool_m),
-        "peak_spool_command_m": opt(s.peak_spool_command_m),
-        "time_at_spool_limit_s": opt(s.time_at_spool_limit_s),
-        "body_settling_time_s": opt(s.body_settling_time_s),
-        "max_pressure_pa": opt(s.max_pressure_pa),
-        "min_pressure_pa": opt(s.min_pressure_pa),
-    })
+/// The summary of a run in a JSON document (`summary`): [`Summary`] without the
+/// integrator's work (that is under `integrator`); `null` for what the actuator does not
+/// have, and for a peak an ideal run could not measure.
+#[derive(Serialize, JsonSchema)]
+pub struct SummaryJson {
+    /// max |x2| (m).
+    peak_body_m: Option<f64>,
+    /// max |x1| (m).
+    peak_axle_m: Option<f64>,
+    /// max |F| (N).
+    peak_force_n: Option<f64>,
+    /// max |Xsp| (m).
+    peak_spool_m: Option<f64>,
+    /// max |Kf·Vdrive|, the spool command before the clamp (m).
+    peak_spool_command_m: Option<f64>,
+    /// Time with the spool command clamped (s).
+    time_at_spool_limit_s: Option<f64>,
+    /// The body's 2 % settling time (s); `null` when it ends outside the band.
+    body_settling_time_s: Option<f64>,
+    /// Largest chamber pressure (Pa).
+    max_pressure_pa: Option<f64>,
+    /// Smallest chamber pressure (Pa).
+    min_pressure_pa: Option<f64>,
+}
+
+/// The summary of a run as its JSON record.
+pub fn summary_json(s: &Summary) -> SummaryJson {
+    SummaryJson {
+        peak_body_m: finite(s.peak_body_m),
+        peak_axle_m: finite(s.peak_axle_m),
+        peak_force_n: finite(s.peak_force_n),
+        peak_spool_m: s.peak_spool_m.and_then(finite),
+        peak_spool_command_m: s.peak_spool_command_m.and_then(finite),
+        time_at_spool_limit_s: s.time_at_spool_limit_s.and_then(finite),
+        body_settling_time_s: s.body_settling_time_s.and_then(finite),
+        max_pressure_pa: s.max_pressure_pa.and_then(finite),
+        min_pressure_pa: s.min_pressure_pa.and_then(finite),
+    }
 }
 
 /// The integrator in words: kind, reason, limit, eigenvalue, work.

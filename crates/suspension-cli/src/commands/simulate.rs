@@ -8,15 +8,12 @@
 
 use crate::runs::hydraulic_run;
 use crate::runs::ideal_run;
-use crate::runs::plan_json;
 use crate::runs::plan_text;
-use crate::runs::summary_json;
 use crate::runs::summary_rows;
 use crate::runs::InputForm;
 use crate::runs::RunSpec;
 use crate::runs::SimRun;
 
-use serde_json::{json, Map, Value};
 use suspension::analysis::hydraulic_runs::RunSettings;
 
 use crate::cli::{ActuatorArg, SimulateArgs};
@@ -26,7 +23,8 @@ use crate::controllers::{design_report, parse_controller};
 use crate::error::CliError;
 use crate::files::{csv_number, is_stdout, write_file};
 use crate::flags::{reject_integrator_args, run_settings};
-use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::model::simulate::simulate_json;
+use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::plots;
 use crate::stderr::{warn, warn_if_unstable_at_rest};
 use crate::tables::table;
@@ -94,12 +92,12 @@ pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
         ));
     }
     if args.json {
-        return Ok(json_text(&run_json(
+        return Ok(json_text(&simulate_json(
             &config,
             &sim,
             &spec,
             settings.as_ref(),
-        )));
+        )?));
     }
     let hint = args.csv.is_none() && args.plot.is_none();
     let mut out = report_text(&config, &sim, &spec, settings.as_ref(), hint);
@@ -128,38 +126,6 @@ pub fn csv_text(sim: &SimRun) -> String {
         out.push('\n');
     }
     out
-}
-
-// -------------------------------------------------------------------------------- JSON
-
-fn run_json(
-    config: &Config,
-    sim: &SimRun,
-    spec: &RunSpec,
-    settings: Option<&RunSettings>,
-) -> Value {
-    let mut series = Map::new();
-    series.insert(
-        "time_s".into(),
-        Value::Array(sim.time_s.iter().map(|t| num(*t)).collect()),
-    );
-    for (name, values) in &sim.columns {
-        series.insert(
-            (*name).into(),
-            Value::Array(values.iter().map(|v| num(*v)).collect()),
-        );
-    }
-    json!({
-        "actuator": sim.actuator.name(),
-        "controller": sim.controller.name(),
-        "input": spec.input_json(config),
-        "duration_s": num(sim.time_s.last().copied().unwrap_or(0.0)),
-        "output_step_s": num(spec.output_step_s),
-        "samples": sim.time_s.len(),
-        "integrator": plan_json(sim, settings),
-        "summary": summary_json(&sim.summary),
-        "series": Value::Object(series),
-    })
 }
 
 // -------------------------------------------------------------------------------- text

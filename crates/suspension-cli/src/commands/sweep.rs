@@ -6,7 +6,6 @@
 //! ([`Config::with_value`]); the runs are those of `freq --actuator hydraulic` and
 //! `simulate`.
 
-use serde_json::{json, Value};
 use suspension::analysis::frequency::{FrequencyGrid, FrequencyResponse};
 use suspension::analysis::hydraulic_runs::HydraulicPoint;
 use suspension::analysis::{Controller, Output};
@@ -18,12 +17,11 @@ use crate::controllers::{design_report, parse_controller};
 use crate::error::CliError;
 use crate::files::write_file;
 use crate::flags::{run_settings, threads};
-use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::model::sweep::{frequency_entry, sweep_json, time_entry, SweepEntryJson};
+use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::plots::{self, SweepCurve};
-use crate::responses::{
-    db_cell, grid_line, grid_of, hydraulic_point_json, hydraulic_points, ideal_db, ideal_response,
-};
-use crate::runs::{hydraulic_run, plan_json, summary_json, RunSpec, SimRun};
+use crate::responses::{db_cell, grid_line, grid_of, hydraulic_points, ideal_db, ideal_response};
+use crate::runs::{hydraulic_run, RunSpec, SimRun};
 use crate::stderr::{warn, warn_if_unstable_at_rest};
 use crate::tables::table;
 
@@ -68,14 +66,6 @@ fn parse_vary(base: &Config, text: &str) -> Result<(&'static Key, Vec<SweepValue
         values.push(SweepValue { value, config });
     }
     Ok((key, values))
-}
-
-/// A value as JSON: a number, or a choice's name.
-fn value_json(key: &Key, value: f64) -> Value {
-    match key.kind {
-        KeyKind::Choice(_) => json!(key.display(value)),
-        _ => num(value),
-    }
 }
 
 /// `KEY = VALUE UNIT` for legends and headings.
@@ -200,27 +190,12 @@ fn frequency_sweep(
         notes.push(format!("Plot written to {}.", path.display()));
     }
     if args.json {
-        let array: Vec<Value> = values
+        let entries: Vec<SweepEntryJson> = values
             .iter()
             .zip(&runs)
-            .map(|(v, r)| {
-                json!({
-                    "key": key.key,
-                    "value": value_json(key, v.value),
-                    "unit": key.unit,
-                    "controller": controller.name(),
-                    "actuator": "hydraulic",
-                    "road_amplitude_m": num(v.config.study().road.amplitude),
-                    "points": r
-                        .points
-                        .iter()
-                        .enumerate()
-                        .map(|(i, p)| hydraulic_point_json(p, Some((&r.ideal, i))))
-                        .collect::<Vec<_>>(),
-                })
-            })
+            .map(|(v, r)| frequency_entry(key, v.value, &v.config, controller, &r.points, &r.ideal))
             .collect();
-        return Ok(json_text(&Value::Array(array)));
+        return Ok(json_text(&sweep_json(&entries)?));
     }
     let mut out = frequency_text(base, key, values, &runs, controller, &grid);
     for note in notes {
@@ -363,25 +338,12 @@ fn time_sweep(
         notes.push(format!("Plot written to {}.", path.display()));
     }
     if args.json {
-        let array: Vec<Value> = values
+        let entries: Vec<SweepEntryJson> = values
             .iter()
             .zip(&runs)
-            .map(|(v, r)| {
-                json!({
-                    "key": key.key,
-                    "value": value_json(key, v.value),
-                    "unit": key.unit,
-                    "controller": controller.name(),
-                    "actuator": "hydraulic",
-                    "input": spec.input_json(&v.config),
-                    "duration_s": num(r.time_s.last().copied().unwrap_or(0.0)),
-                    "samples": r.time_s.len(),
-                    "integrator": plan_json(r, Some(settings)),
-                    "summary": summary_json(&r.summary),
-                })
-            })
+            .map(|(v, r)| time_entry(key, v.value, &v.config, spec, r, settings))
             .collect();
-        return Ok(json_text(&Value::Array(array)));
+        return Ok(json_text(&sweep_json(&entries)?));
     }
     let mut out = format!(
         "Runs of the {} controller through the hydraulic actuator for {} values of {} ({}; configuration: {}).\nInput: {}; {} s sampled every {} s.\n\n",

@@ -445,3 +445,44 @@ fn help_documents_the_hydraulic_commands() {
         assert!(top.contains(&format!("suspension {command}")), "{command}");
     }
 }
+
+#[test]
+fn simulate_json_matches_its_schema() {
+    // The golden run (hydraulic, sine), an ideal run with its exact plan and a road
+    // input, and the balanced thesis step at the adaptive integrator.
+    let short = ["--duration", "0.1", "--output-step", "0.005"];
+    let with = |extra: &[&'static str]| {
+        let mut args = vec!["simulate", "--json"];
+        args.extend_from_slice(&short);
+        args.extend_from_slice(extra);
+        args
+    };
+    crate::support::schema::assert_valid("simulate", &with(&["--input", "sine:3.3"]));
+    crate::support::schema::assert_valid(
+        "simulate",
+        &[
+            "simulate",
+            "--json",
+            "--actuator",
+            "ideal",
+            "--input",
+            "road:A:10",
+            "--duration",
+            "0.2",
+            "--output-step",
+            "0.002",
+        ],
+    );
+    crate::support::schema::assert_valid(
+        "simulate",
+        &with(&[
+            "--input",
+            "step:thesis",
+            "--balanced",
+            "--integrator",
+            "adaptive",
+            "--controller",
+            "five-signal",
+        ]),
+    );
+}

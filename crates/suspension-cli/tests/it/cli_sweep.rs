@@ -214,3 +214,44 @@ fn a_key_outside_the_actuator_changes_the_ideal_reference_too() {
     assert!((a - b).abs() > 1e-6);
     assert_close(number(&runs[0], "/points/0/freq_hz"), 2.0, 1e-12, "grid");
 }
+
+#[test]
+fn sweep_json_matches_its_schema() {
+    // A frequency sweep over a number, one over a choice key, and a time sweep.
+    crate::support::schema::assert_valid(
+        "sweep",
+        &[
+            "sweep",
+            "--vary",
+            "hydraulic.spool_gain=1e-4,5e-4",
+            "--from",
+            "1",
+            "--to",
+            "10",
+            "--points",
+            "4",
+            "--json",
+        ],
+    );
+    let mut choice = vec![
+        "sweep",
+        "--vary",
+        "hydraulic.leakage_form=mass-conserving,thesis-figure-5.11",
+        "--json",
+    ];
+    choice.extend_from_slice(&GRID);
+    crate::support::schema::assert_valid("sweep", &choice);
+    crate::support::schema::assert_valid(
+        "sweep",
+        &[
+            "sweep",
+            "--vary",
+            "hydraulic.spool_gain=1e-4,5e-4",
+            "--input",
+            "step:thesis",
+            "--duration",
+            "0.1",
+            "--json",
+        ],
+    );
+}
