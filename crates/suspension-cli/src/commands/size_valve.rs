@@ -8,11 +8,10 @@
 
 use crate::tables::criteria_rows;
 
-use serde_json::{json, Map, Value};
 use suspension::analysis::frequency::{FrequencyGrid, Spacing};
 use suspension::analysis::valve_sizing::{
     check_valve, size_valve, ValveCheck, ValveCheckRequest, ValveSizing, ValveSizingRequest,
-    CATALOGUE_RATED_FLOW_LPM, LPM_PER_M3_PER_S, RATED_TOTAL_VALVE_DROP_PA, TRACKING_TOLERANCE_DB,
+    CATALOGUE_RATED_FLOW_LPM, LPM_PER_M3_PER_S, TRACKING_TOLERANCE_DB,
 };
 use suspension::analysis::{AnalysisError, Controller};
 use suspension::hydraulic::HydraulicError;
@@ -24,7 +23,8 @@ use crate::controllers::{design_report, parse_controller};
 use crate::error::analysis_error;
 use crate::error::CliError;
 use crate::flags::threads;
-use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::model::size_valve::{size_valve_json, Checks};
+use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::tables::table;
 use suspension::lqr::thesis::SERVO_GAIN_INCREASE_FACTOR as THESIS_GAIN_FACTOR;
 
@@ -33,13 +33,6 @@ const CHECK_FROM_HZ: f64 = suspension::lqr::thesis::FREQUENCY_BAND_HZ.0;
 const CHECK_TO_HZ: f64 = suspension::lqr::thesis::FREQUENCY_BAND_HZ.1;
 /// The most check frequencies accepted (each is a periodic run of a few ms).
 const MAX_CHECK_POINTS: usize = 10_000;
-
-/// The simulated check of both valves.
-struct Checks {
-    recommended: ValveCheck,
-    configured: ValveCheck,
-    threads: usize,
-}
 
 /// Run `suspension size-valve` and return the text to print.
 pub fn run(args: &SizeValveArgs) -> Result<String, CliError> {
@@ -97,7 +90,7 @@ pub fn run(args: &SizeValveArgs) -> Result<String, CliError> {
         })
     };
     Ok(if args.json {
-        json_text(&sizing_json(controller, &sizing, checks.as_ref()))
+        json_text(&size_valve_json(controller, &sizing, checks.as_ref())?)
     } else {
         report_text(&config, controller, &sizing, checks.as_ref())
     })
@@ -112,147 +105,6 @@ fn sizing_error(config: &Config, e: &AnalysisError) -> CliError {
         }
         other => analysis_error(config, other),
     }
-}
-
-// -------------------------------------------------------------------------------- JSON
-
-fn check_json(c: &ValveCheck) -> Value {
-    let rows: Vec<Value> = c
-        .points
-        .iter()
-        .map(|p| {
-            json!({
-                "freq_hz": num(p.frequency_hz),
-                "body_db": num(p.body_db),
-                "axle_db": num(p.axle_db),
-                "ideal_body_db": num(p.ideal_body_db),
-                "ideal_axle_db": num(p.ideal_axle_db),
-                "body_difference_db": num(p.body_difference_db),
-                "axle_difference_db": num(p.axle_difference_db),
-                "spool_saturated_fraction": num(p.spool_saturated_fraction),
-                "peak_spool_m": num(p.peak_spool_m),
-                "periods": p.periods,
-                "integrator": p.integrator.name(),
-            })
-        })
-        .collect();
-    json!({
-        "flow_coefficient_m3_per_s_per_m_per_sqrt_pa": num(c.flow_coefficient),
-        "flow_gain": num(c.flow_gain),
-        "max_abs_difference_db": num(c.max_abs_difference_db),
-        "max_abs_body_difference_db": num(c.max_abs_body_difference_db),
-        "max_abs_axle_difference_db": num(c.max_abs_axle_difference_db),
-        "within_tolerance": c.tracks_ideal(),
-        "peak_body_db": num(c.peak_body_db),
-        "peak_body_freq_hz": num(c.peak_body_frequency_hz),
-        "max_spool_saturated_fraction": num(c.max_spool_saturated_fraction),
-        "rows": rows,
-    })
-}
-
-fn sizing_json(controller: Controller, s: &ValveSizing, checks: Option<&Checks>) -> Value {
-    let d = &s.diagnosis;
-    let f = &s.flow_capacity;
-    let csp_unit = "m3_per_s_per_m_per_sqrt_pa";
-    let mut out = Map::new();
-    let mut put = |key: &str, value: Value| {
-        out.insert(key.to_string(), value);
-    };
-    put("controller", json!(controller.name()));
-    put("loop_factor_gamma", num(d.loop_factor_gamma));
-    put(
-        "target_fraction_of_critical",
-        num(s.target_fraction_of_critical),
-    );
-    put("bandwidth_hz", num(s.bandwidth_hz));
-    put("spool_gain_m_per_v", num(s.spool_gain_m_per_v));
-    put("spool_limit_m", num(s.spool_limit_m));
-    put(
-        &format!("current_flow_coefficient_{csp_unit}"),
-        num(s.current_flow_coefficient),
-    );
-    put(
-        &format!("required_flow_coefficient_{csp_unit}"),
-        num(s.required_flow_coefficient),
-    );
-    put("current_flow_gain", num(s.current_flow_gain));
-    put("required_flow_gain", num(s.required_flow_gain));
-    put("flow_gain_unit", json!("m³/s per V per √Pa"));
-    put("gain_factor", num(s.gain_factor));
-    put("governing_criterion", json!(s.governing_criterion.key()));
-    put("damping_gain_factor", num(s.damping_gain_factor));
-    put("bandwidth_gain_factor", num(s.bandwidth_gain_factor));
-    put("bandwidth_binding", json!(s.bandwidth_binding));
-    put(
-        "flow_capacity_gain_factor",
-        num(s.flow_capacity_gain_factor),
-    );
-    put(
-        &format!("flow_capacity_flow_coefficient_{csp_unit}"),
-        num(f.required_flow_coefficient),
-    );
-    put("rated_total_valve_drop_pa", num(RATED_TOTAL_VALVE_DROP_PA));
-    put("current_rated_flow_lpm", num(s.current_rated_flow_lpm()));
-    put("required_rated_flow_lpm", num(s.required_rated_flow_lpm()));
-    put("catalogue_rated_flow_lpm", num(CATALOGUE_RATED_FLOW_LPM));
-    put(
-        "body_critical_damping_n_s_per_m",
-        num(d.body_critical_damping_n_s_per_m),
-    );
-    put(
-        "current_equivalent_damping_n_s_per_m",
-        num(d.equivalent_damping_n_s_per_m),
-    );
-    put(
-        "current_damping_ratio_to_critical",
-        num(d.damping_ratio_to_critical),
-    );
-    put("current_force_bandwidth_hz", num(d.force_bandwidth_hz));
-    put(
-        "required_equivalent_damping_n_s_per_m",
-        num(s.required_equivalent_damping_n_s_per_m),
-    );
-    put(
-        "required_damping_ratio_to_critical",
-        num(s.required_damping_ratio_to_critical),
-    );
-    put(
-        "required_force_bandwidth_hz",
-        num(s.required_force_bandwidth_hz),
-    );
-    put(
-        "hydraulic_stiffness_n_per_m",
-        num(d.hydraulic_stiffness_n_per_m),
-    );
-    put(
-        "flow_capacity",
-        json!({
-            "freq_hz": num(f.frequency_hz),
-            "road_amplitude_m": num(f.road_amplitude_m),
-            "relative_velocity_amplitude_m_per_s": num(f.relative_velocity_amplitude_m_per_s),
-            "actuator_force_amplitude_n": num(f.actuator_force_amplitude_n),
-            "load_pressure_pa": num(f.load_pressure_pa),
-            "piston_flow_m3_per_s": num(f.piston_flow_m3_per_s),
-            "load_flow_m3_per_s": num(f.load_flow_m3_per_s),
-            "load_flow_lpm": num(f.load_flow_m3_per_s * LPM_PER_M3_PER_S),
-            "edge_drop_pa": num(f.edge_drop_pa),
-            "configured_open_flow_m3_per_s": num(f.configured_open_flow_m3_per_s),
-            "max_load_pressure_pa": num(f.max_load_pressure_pa),
-            "max_load_flow_m3_per_s": num(f.max_load_flow_m3_per_s),
-        }),
-    );
-    if let Some(c) = checks {
-        put(
-            "check",
-            json!({
-                "tolerance_db": num(TRACKING_TOLERANCE_DB),
-                "threads": c.threads,
-                "recommended": check_json(&c.recommended),
-                "configured": check_json(&c.configured),
-            }),
-        );
-    }
-    Value::Object(out)
 }
 
 // -------------------------------------------------------------------------------- text

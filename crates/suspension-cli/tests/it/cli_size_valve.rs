@@ -2,6 +2,7 @@
 //! section 5.4) through the binary: the JSON keys and the rig's figures, the report with
 //! its governing criterion and the simulated check's statement, the help, and errors.
 
+use crate::support::schema::assert_valid;
 use crate::support::{assert_close, assert_input_error, json, number, ok, run};
 
 /// c_eq/c_crit of the rig (force-loop: 2451.4/2248.4 = 1.0903), the closed form of the
@@ -313,4 +314,25 @@ fn bad_values_are_input_errors() {
     // The hint names this command's flag.
     let r = run(&["size-valve", "--set", "hydraulic.leakage=1e-8"]);
     assert!(r.stderr.contains("--target-fraction"), "{}", r.stderr);
+}
+
+#[test]
+fn size_valve_json_matches_its_schema() {
+    // The preset without the check, the check (both valves' rows), and another
+    // controller with the bandwidth criterion governing.
+    assert_valid("size-valve", &["size-valve", "--json", "--no-check"]);
+    assert_valid("size-valve", &["size-valve", "--json", "--points", "3"]);
+    assert_valid(
+        "size-valve",
+        &[
+            "size-valve",
+            "--json",
+            "--points",
+            "2",
+            "--controller",
+            "optimal",
+            "--bandwidth",
+            "40",
+        ],
+    );
 }
