@@ -11,7 +11,6 @@ use crate::cli::FitArgs;
 
 use std::time::Instant;
 
-use serde_json::{json, Map, Value};
 use suspension::analysis::identification::{key_parameter, RIG_DIFFERENCE_STEP};
 use suspension::analysis::identification::{
     FrequencyData, RigData, RigResiduals, Signal, SignalWeights,
@@ -29,7 +28,8 @@ use crate::error::CliError;
 use crate::files::write_file;
 use crate::flags::threads;
 use crate::measured::{self, Measured};
-use crate::output::{fmt_shortest, fmt_sig, json_text, num};
+use crate::model::fit::{file_of, fit_json, CombinationWords, FitInputs, FittedKey};
+use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::stderr::warn;
 use crate::tables::table;
 
@@ -299,16 +299,34 @@ pub fn run(args: &FitArgs) -> Result<String, CliError> {
         write_file(path, &svg, "plot")?;
     }
     let text = if args.json {
-        json_text(&fit_json(
-            &result,
-            &params,
-            &residuals,
-            &model,
-            &files,
-            &warnings,
+        let keys: Vec<FittedKey<'_>> = params
+            .iter()
+            .map(|p| FittedKey {
+                key: p.key.key,
+                parameter: &p.parameter,
+            })
+            .collect();
+        json_text(&fit_json(&FitInputs {
+            result: &result,
+            keys: &keys,
+            labels: residuals.labels(),
+            model: &model,
+            files: &files,
+            combinations: result
+                .combinations
+                .iter()
+                .map(|c| {
+                    let d = describe_combination(c, &params);
+                    CombinationWords {
+                        name: d.name,
+                        unit: d.unit,
+                    }
+                })
+                .collect(),
+            warnings: &warnings,
             elapsed_s,
-            args.confidence,
-        ))
+            confidence_level: args.confidence,
+        })?)
     } else {
         report_text(
             &config,
@@ -359,13 +377,6 @@ fn signal_label(signal: Signal) -> &'static str {
         Signal::AxleM => "x1 (m)",
         Signal::BodyM => "x2 (m)",
         Signal::ForceN => "force (N)",
-    }
-}
-
-fn file_of(signal: Signal, files: &[String]) -> &str {
-    match signal {
-        Signal::BodyDb | Signal::AxleDb => &files[0],
-        _ => &files[1],
     }
 }
 
@@ -581,122 +592,6 @@ fn describe_combination(c: &DeterminedCombination, params: &[FitParameter]) -> C
             "the servo gain Csp·Kf in m³/(s·V·√Pa), all that the data determine while the spool stays inside its limit",
         ),
     }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn fit_json(
-    result: &Fit,
-    params: &[FitParameter],
-    residuals: &RigResiduals<'_>,
-    model: &[f64],
-    files: &[String],
-    warnings: &[String],
-    elapsed_s: f64,
-    level: f64,
-) -> Value {
-    let keyed = |f: &dyn Fn(usize) -> Value| {
-        let mut m = Map::new();
-        for (i, p) in params.iter().enumerate() {
-            m.insert(p.key.key.to_string(), f(i));
-        }
-        Value::Object(m)
-    };
-    let estimates = keyed(&|i| num(result.estimates[i]));
-    let standard_errors = keyed(&|i| result.standard_errors[i].map_or(Value::Null, num));
-    let intervals = keyed(&|i| {
-        result.confidence_intervals[i].map_or(Value::Null, |(lo, hi)| json!([num(lo), num(hi)]))
-    });
-    let bounds = keyed(&|i| {
-        json!([
-            num(params[i].parameter.lower),
-            num(params[i].parameter.upper)
-        ])
-    });
-    let initial = keyed(&|i| num(params[i].parameter.initial));
-    let correlation: Vec<Value> = result
-        .correlation
-        .iter()
-        .map(|row| {
-            Value::Array(
-                row.iter()
-                    .map(|c| if c.is_finite() { num(*c) } else { Value::Null })
-                    .collect(),
-            )
-        })
-        .collect();
-    let rows: Vec<Value> = residuals
-        .labels()
-        .iter()
-        .zip(model)
-        .zip(&result.residuals)
-        .map(|((l, m), r)| {
-            let at = match l.signal {
-                Signal::BodyDb | Signal::AxleDb => "freq_hz",
-                _ => "t",
-            };
-            json!({
-                "file": file_of(l.signal, files),
-                "row": l.row + 1,
-                at: num(l.abscissa),
-                "signal": l.signal.column(),
-                "unit": l.signal.unit(),
-                "measured": num(l.measured),
-                "model": num(*m),
-                "difference": num(m - l.measured),
-                "weighted_residual": num(*r),
-            })
-        })
-        .collect();
-    let starts: Vec<Value> = result
-        .starts
-        .iter()
-        .map(|s| {
-            json!({
-                "initial": s.initial.iter().map(|v| num(*v)).collect::<Vec<_>>(),
-                "estimates": s.estimates.iter().map(|v| num(*v)).collect::<Vec<_>>(),
-                "cost": num(s.cost),
-                "termination": s.termination.map(|t| t.describe()),
-                "converged": s.termination.is_some_and(|t| t.converged()),
-                "iterations": s.iterations,
-                "error": s.error,
-            })
-        })
-        .collect();
-    json!({
-        "parameters": params.iter().map(|p| p.key.key).collect::<Vec<_>>(),
-        "initial": initial,
-        "bounds": bounds,
-        "estimates": estimates,
-        "standard_errors": standard_errors,
-        "confidence_level": num(level),
-        "confidence_intervals": intervals,
-        "correlation": correlation,
-        "residuals": rows,
-        "cost": num(result.cost),
-        "residual_standard_deviation": num(result.residual_standard_deviation),
-        "degrees_of_freedom": result.degrees_of_freedom,
-        "converged": result.converged,
-        "termination": result.termination.describe(),
-        "iterations": result.iterations,
-        "evaluations": result.evaluations,
-        "condition_number": num(result.condition_number),
-        "at_bound": keyed(&|i| json!(result.at_bound[i])),
-        "starts": starts,
-        "combinations": result.combinations.iter().map(|c| {
-            let d = describe_combination(c, params);
-            json!({
-                "parameters": [params[c.first].key.key, params[c.second].key.key],
-                "name": d.name,
-                "exponent": num(c.exponent),
-                "value": num(c.value),
-                "unit": d.unit,
-                "relative_standard_error": num(c.relative_standard_error),
-                "confidence_interval": [num(c.confidence_interval.0), num(c.confidence_interval.1)],
-            })
-        }).collect::<Vec<_>>(),
-        "warnings": warnings,
-        "elapsed_s": num(elapsed_s),
-    })
 }
 
 /// The measured points (circles) against the fitted model (lines through the model's

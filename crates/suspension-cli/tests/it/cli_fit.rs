@@ -3,6 +3,7 @@
 //! files of the repository, bad files and arguments (exit 2, file:line: column), and a
 //! fit that does not converge (exit 3, result printed, converged false).
 
+use crate::support::schema::assert_valid;
 use crate::support::{arg, assert_input_error, json, number, ok, run, temp_file};
 use serde_json::Value;
 
@@ -341,4 +342,71 @@ fn the_example_files_are_labelled_synthetic() {
         assert!(text.starts_with("# SYNTHETIC DATA"), "{path}");
         assert!(text.contains("true parameters"), "{path}");
     }
+}
+
+#[test]
+fn fit_json_matches_its_schema() {
+    // The recorded preset fit of a frequency response, a step test with a second key
+    // under --bounds, and the product-only case (a determined combination, correlations).
+    let csp = "hydraulic.flow_coefficient";
+    assert_valid(
+        "fit",
+        &["fit", "--json", "--measured", EXAMPLE_FREQ, "--params", csp],
+    );
+    assert_valid(
+        "fit",
+        &[
+            "fit",
+            "--json",
+            "--threads",
+            "2",
+            "--measured",
+            EXAMPLE_STEP,
+            "--params",
+            "hydraulic.flow_coefficient,vehicle.body_mass",
+            "--bounds",
+            "vehicle.body_mass=200:300",
+        ],
+    );
+    assert_valid(
+        "fit",
+        &[
+            "fit",
+            "--json",
+            "--threads",
+            "2",
+            "--measured",
+            EXAMPLE_FREQ,
+            "--params",
+            "hydraulic.flow_coefficient,hydraulic.spool_gain",
+        ],
+    );
+}
+
+#[test]
+fn fit_json_nulls_match_its_schema() {
+    // A key the sub-optimal law does not use: no sensitivity, so its standard error,
+    // interval and correlations are null and the condition number (infinite) is null;
+    // the schema must allow each of them.
+    let args = [
+        "fit",
+        "--json",
+        "--threads",
+        "2",
+        "--starts",
+        "2",
+        "--measured",
+        EXAMPLE_FREQ,
+        "--params",
+        "hydraulic.flow_coefficient,baseline.sky_damping",
+    ];
+    let v = json(&ok(&args));
+    assert!(
+        v["standard_errors"]["baseline.sky_damping"].is_null(),
+        "{v}"
+    );
+    assert!(v["confidence_intervals"]["baseline.sky_damping"].is_null());
+    assert!(v["correlation"][0][1].is_null() && v["correlation"][1][1].is_null());
+    assert!(v["condition_number"].is_null());
+    assert_valid("fit", &args);
 }
