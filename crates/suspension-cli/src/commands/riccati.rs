@@ -3,7 +3,7 @@
 use std::io::Read;
 use std::time::Instant;
 
-use serde_json::{json, Map, Value};
+use serde_json::{Map, Value};
 use suspension::riccati::{
     solve_care, CareError, CareMethod, CareOptions, CareSolution, KleinmanStop,
 };
@@ -11,7 +11,8 @@ use suspension::DMatrix;
 
 use crate::cli::{Method, RiccatiArgs};
 use crate::error::CliError;
-use crate::output::{fmt_matrix, fmt_poles, fmt_sig, json_text, matrix_json, num, poles_json};
+use crate::model::riccati::{riccati_json, SolveTimes};
+use crate::output::{fmt_matrix, fmt_poles, fmt_sig, json_text};
 
 /// Read a file, or standard input for `-`. Returns the text and a label for messages.
 fn read_source(path: &str, what: &str) -> Result<(String, String), CliError> {
@@ -275,14 +276,6 @@ fn check_tolerance(flag: &str, tol: f64) -> Result<(), CliError> {
     }
 }
 
-/// The stopping test as JSON.
-fn stop_json(stop: &KleinmanStop) -> Value {
-    match stop {
-        KleinmanStop::Relative(tol) => json!({ "kind": "relative", "tolerance": num(*tol) }),
-        KleinmanStop::Absolute(tol) => json!({ "kind": "absolute", "tolerance": num(*tol) }),
-    }
-}
-
 /// Build the solver options from the arguments, rejecting options of the other method.
 fn options(
     args: &RiccatiArgs,
@@ -375,7 +368,7 @@ pub fn run(args: &RiccatiArgs) -> Result<String, CliError> {
         solve_seconds_min: solve_min,
     };
     Ok(if args.json {
-        json_text(&report.json(&options))
+        json_text(&report.json(&options)?)
     } else {
         report.text()
     })
@@ -391,49 +384,18 @@ struct Report<'a> {
 }
 
 impl Report<'_> {
-    fn json(&self, options: &CareOptions) -> Value {
-        let d = &self.solution.diagnostics;
-        let mut object = json!({
-            "method": self.method.name(),
-            "n": self.input.a.nrows(),
-            "m": self.input.b.ncols(),
-            "x": matrix_json(&self.solution.x),
-            "k": matrix_json(&self.solution.gain),
-            "relative_residual": num(d.relative_residual),
-            "symmetry_error": num(d.symmetry_error),
-            "closed_loop_poles": poles_json(&d.closed_loop_poles),
-            "iterations": d.iterations,
-            "refinement_steps": d.refinement_steps,
-            "solve_seconds": num(self.solve_seconds),
-            "solve_seconds_min": num(self.solve_seconds_min),
-            "repeat": self.repeat,
-            "options": {
-                "balance": options.balance,
-                "max_refinement_steps": options.max_refinement_steps,
-                "kleinman_stop": stop_json(&options.kleinman_stop),
-                "kleinman_max_iterations": options.kleinman_max_iterations,
-                "initial_gain_given": options.initial_gain.is_some(),
+    fn json(&self, options: &CareOptions) -> Result<Value, CliError> {
+        riccati_json(
+            self.input.a.nrows(),
+            self.input.b.ncols(),
+            self.solution,
+            options,
+            &SolveTimes {
+                repeat: self.repeat,
+                median_s: self.solve_seconds,
+                min_s: self.solve_seconds_min,
             },
-        });
-        if self.method == Method::Kleinman {
-            let iterates: Vec<Value> = d
-                .kleinman_iterates
-                .iter()
-                .enumerate()
-                .map(|(i, it)| {
-                    json!({
-                        "iteration": i,
-                        "gain": matrix_json(&it.gain),
-                        "gain_norm_squared": num(it.gain_norm_squared),
-                        "closed_loop_poles": poles_json(&it.closed_loop_poles),
-                    })
-                })
-                .collect();
-            if let Value::Object(map) = &mut object {
-                map.insert("kleinman_iterates".into(), Value::Array(iterates));
-            }
-        }
-        object
+        )
     }
 
     fn text(&self) -> String {
@@ -499,6 +461,7 @@ impl Report<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde_json::json;
 
     #[test]
     fn matrices_parse_and_reject_bad_shapes() {

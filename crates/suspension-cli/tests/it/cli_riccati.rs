@@ -1,6 +1,7 @@
 //! `suspension riccati`: exact and recomputed results through the JSON round trip, the
 //! Kleinman iterates, timing fields, and every input error path.
 
+use crate::support::schema::assert_valid;
 use crate::support::{arg, assert_input_error, json, number, run, run_with_stdin, temp_file};
 use serde_json::{json as j, Value};
 
@@ -472,4 +473,65 @@ fn argument_errors_exit_two() {
         "kleinman",
     ]);
     assert_input_error(&r, &["standard input"]);
+}
+
+#[test]
+fn iterates_only_for_kleinman_each_with_its_index() {
+    // The document keeps the shape it had when it was written by hand: no
+    // `kleinman_iterates` key for the direct method, and each Kleinman iterate carries
+    // its index, 0 being the initial gain.
+    let input = three_by_two();
+    let direct = solve(&input, &[]);
+    assert_eq!(direct["method"], "direct");
+    assert!(direct.get("kleinman_iterates").is_none(), "{direct}");
+    assert_eq!(
+        direct["options"]["kleinman_stop"],
+        j!({ "kind": "relative", "tolerance": 1e-10 })
+    );
+    let kleinman = solve(
+        &input,
+        &["--method", "kleinman", "--absolute-tolerance", "1e-3"],
+    );
+    assert_eq!(
+        kleinman["options"]["kleinman_stop"],
+        j!({ "kind": "absolute", "tolerance": 1e-3 })
+    );
+    let iterates = kleinman["kleinman_iterates"].as_array().expect("iterates");
+    assert!(!iterates.is_empty());
+    for (i, it) in iterates.iter().enumerate() {
+        assert_eq!(it["iteration"], i, "{it}");
+        assert_eq!(
+            it["gain"].as_array().map(Vec::len),
+            Some(2),
+            "K is m × n = 2 × 3"
+        );
+        assert_eq!(it["closed_loop_poles"].as_array().map(Vec::len), Some(3));
+    }
+}
+
+#[test]
+fn riccati_json_matches_its_schema() {
+    let input = temp_file("schema-3x2.json", &three_by_two().to_string());
+    let gain = temp_file("schema-k0.json", r#"{"k": [[5, 0, 0], [0, 5, 0]]}"#);
+    let golden = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/golden/care.json");
+    assert_valid("riccati", &["riccati", "--input", golden, "--json"]);
+    assert_valid(
+        "riccati",
+        &["riccati", "--input", arg(&input), "--json", "--no-balance"],
+    );
+    assert_valid(
+        "riccati",
+        &[
+            "riccati",
+            "--input",
+            arg(&input),
+            "--json",
+            "--method",
+            "kleinman",
+            "--initial-gain",
+            arg(&gain),
+            "--tolerance",
+            "1e-14",
+        ],
+    );
 }
