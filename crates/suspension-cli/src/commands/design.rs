@@ -5,219 +5,24 @@
 
 use crate::error::design_error;
 
-use serde_json::{json, Value};
-use suspension::lqr::{
-    design, ActuatorForceLaw, ClosedLoopPole, DesignError, DesignReport, FiveSignalLaw,
-    PhysicalSignalLaw,
-};
+use suspension::lqr::{design, ClosedLoopPole, DesignReport};
 use suspension::params::Study;
-use suspension::riccati::CareSolution;
 
 use crate::cli::DesignArgs;
 use crate::config::load;
 use crate::config::Config;
 use crate::error::CliError;
-use crate::output::{fmt_shortest, fmt_sig, json_text, matrix_json, num, vector_json};
+use crate::model::design::design_json;
+use crate::output::{fmt_shortest, fmt_sig, json_text};
 
 /// Run `suspension design` and return the text to print.
 pub fn run(args: &DesignArgs) -> Result<String, CliError> {
     let config = load(&args.config)?;
     let report = design(config.study()).map_err(|e| design_error(&config, &e))?;
     Ok(if args.json {
-        json_text(&report_json(&config, &report))
+        json_text(&design_json(&config, &report)?)
     } else {
         report_text(&config, &report)
-    })
-}
-
-// ----------------------------------------------------------------------------------- JSON
-
-fn pole_json(p: &ClosedLoopPole) -> Value {
-    json!({
-        "re": num(p.re),
-        "im": num(p.im),
-        "natural_frequency_rad_per_s": num(p.natural_frequency_rad_per_s),
-        "natural_frequency_hz": num(p.natural_frequency_hz()),
-        "damping_ratio": num(p.damping_ratio),
-    })
-}
-
-fn poles_json(poles: &[ClosedLoopPole]) -> Value {
-    Value::Array(poles.iter().map(pole_json).collect())
-}
-
-fn riccati_json(s: &CareSolution) -> Value {
-    let d = &s.diagnostics;
-    json!({
-        "relative_residual": num(d.relative_residual),
-        "symmetry_error": num(d.symmetry_error),
-        "iterations": d.iterations,
-        "refinement_steps": d.refinement_steps,
-        "p": matrix_json(&s.x),
-    })
-}
-
-fn actuator_json(a: &ActuatorForceLaw) -> Value {
-    json!({
-        "axle_velocity_gain": num(a.axle_velocity_gain),
-        "body_velocity_gain": num(a.body_velocity_gain),
-        "body_acceleration_gain": num(a.body_acceleration_gain),
-        "axle_acceleration_gain": num(a.axle_acceleration_gain),
-    })
-}
-
-fn five_signal_json(law: &FiveSignalLaw) -> Value {
-    let c = &law.coefficients;
-    json!({
-        "ks": num(c.spring_stiffness),
-        "ka": num(c.body_acceleration_gain),
-        "kb": num(c.axle_acceleration_gain),
-        "kd": num(c.relative_velocity_gain),
-        "kv": num(c.axle_velocity_gain),
-        "loop_factor": num(law.loop_factor),
-        "actuator": actuator_json(&law.actuator),
-        "equivalent_gain": vector_json(&law.equivalent_gain),
-        "poles": poles_json(&law.closed_loop_poles),
-        "performance_index": num(law.performance_index),
-        "optimal_performance_index": num(law.optimal_performance_index),
-        "increase_percent": num(law.increase_percent),
-    })
-}
-
-fn physical_law_json(law: &PhysicalSignalLaw) -> Value {
-    json!({
-        "c": vector_json(&law.coefficients),
-        "loop_factor": num(law.loop_factor),
-        "equivalent_gain": vector_json(&law.equivalent_gain),
-        "actuator_relative_displacement_coefficient":
-            num(law.actuator_relative_displacement_coefficient),
-        "poles": poles_json(&law.closed_loop_poles),
-        "performance_index": num(law.performance_index),
-        "optimal_performance_index": num(law.optimal_performance_index),
-        "increase_percent": num(law.increase_percent),
-    })
-}
-
-fn error_json(e: &DesignError) -> Value {
-    json!({ "error": e.to_string() })
-}
-
-/// The whole report as one JSON object (SI units, see the README for each field).
-pub fn report_json(config: &Config, r: &DesignReport) -> Value {
-    let v = &r.vehicle;
-    let s = &r.standard;
-    let t = &r.thesis;
-    let sub = &r.sub_optimal;
-    let sc = &sub.coefficients;
-    let five = &r.five_signal.optimal;
-    let fs = &r.frequency_shaped.optimal;
-    let settings = &fs.settings;
-    let mut five_json = five_signal_json(five);
-    if let Value::Object(map) = &mut five_json {
-        map.insert(
-            "with_thesis_kb".into(),
-            match &r.five_signal.with_thesis_axle_acceleration_gain {
-                Ok(law) => five_signal_json(law),
-                Err(e) => error_json(e),
-            },
-        );
-        map.insert(
-            "thesis".into(),
-            json!({
-                "ka_printed": t.five_signal_body_acceleration_gain_printed,
-                "kb": num(t.five_signal_axle_acceleration_gain),
-                "kd": num(t.five_signal_relative_velocity_gain),
-                "kv": num(t.five_signal_axle_velocity_gain),
-            }),
-        );
-    }
-    json!({
-        "configuration": {
-            "sources": config.describe_sources(),
-            "preset": config.preset,
-            "file": config.file,
-            "set": config.sets,
-            "is_thesis_rig": *config.study() == Study::THESIS_RIG,
-        },
-        "vehicle": {
-            "axle_mass": num(v.axle_mass),
-            "body_mass": num(v.body_mass),
-            "tyre_stiffness": num(v.tyre_stiffness),
-            "spring_stiffness": num(v.spring_stiffness),
-            "wheel_hop_angular_frequency": num(v.wheel_hop_angular_frequency()),
-            "wheel_hop_frequency_hz":
-                num(v.wheel_hop_angular_frequency() / (2.0 * std::f64::consts::PI)),
-        },
-        "lqr": {
-            "weights": {
-                "q1": num(s.weights.road_holding),
-                "q2": num(s.weights.suspension_travel),
-                "r": num(s.weights.control),
-            },
-            "k": vector_json(&s.gain),
-            "poles": poles_json(&s.closed_loop_poles),
-            "performance_index": num(s.performance_index),
-            "initial_state": vector_json(&s.initial_state),
-            "riccati": riccati_json(&s.riccati),
-            "thesis": { "k": vector_json(&t.standard_gain) },
-        },
-        "sub_optimal": {
-            "ks": num(sc.spring_stiffness),
-            "ka": num(sc.body_acceleration_gain),
-            "kd": num(sc.relative_velocity_gain),
-            "kv": num(sc.body_velocity_gain),
-            "loop_factor": num(sub.loop_factor),
-            "actuator": actuator_json(&sub.actuator),
-            "equivalent_gain": vector_json(&sub.equivalent_gain),
-            "poles": poles_json(&sub.closed_loop_poles),
-            "performance_index": num(sub.performance_index),
-            "optimal_performance_index": num(sub.optimal_performance_index),
-            "increase_percent": num(sub.increase_percent),
-            "thesis": {
-                "ks": num(t.spring_stiffness),
-                "ka": num(t.sub_optimal_body_acceleration_gain),
-                "kd": num(t.sub_optimal_relative_velocity_gain),
-                "kv": num(t.sub_optimal_body_velocity_gain),
-                "actuator_body_velocity_gain": num(t.sub_optimal_actuator_body_velocity_gain),
-            },
-        },
-        "five_signal": five_json,
-        "frequency_shaped": {
-            "settings": {
-                "kp": num(settings.filter.proportional),
-                "ki": num(settings.filter.integral),
-                "kd": num(settings.filter.derivative),
-                "q1": num(settings.road_holding),
-                "q2": num(settings.suspension_travel),
-                "q3": num(settings.filtered_travel),
-                "r": num(settings.control),
-            },
-            "k": vector_json(&fs.gain),
-            "c": vector_json(&fs.coefficients),
-            "phi": num(fs.phi),
-            "actuator_relative_displacement_coefficient":
-                num(fs.actuator_relative_displacement_coefficient),
-            "filter_output_vector": vector_json(&fs.filter_output_vector),
-            "poles": poles_json(&fs.closed_loop_poles),
-            "performance_index": num(fs.performance_index),
-            "initial_state": vector_json(&fs.initial_state),
-            "riccati": riccati_json(&fs.riccati),
-            "thesis_printed": match &r.frequency_shaped.thesis_printed {
-                Ok(law) => physical_law_json(law),
-                Err(e) => error_json(e),
-            },
-            "thesis": {
-                "k": vector_json(&t.frequency_shaped_gain),
-                "c": vector_json(&t.frequency_shaped_coefficients),
-                "r": num(t.frequency_shaped_control_weight),
-            },
-        },
-        "errata": t.errata.iter().map(|e| json!({
-            "id": e.id,
-            "equations": e.equations,
-            "summary": e.summary,
-            "explanation": e.explanation,
-        })).collect::<Vec<_>>(),
     })
 }
 

@@ -3,6 +3,7 @@
 
 use std::process::{Command, Stdio};
 
+use crate::support::schema::assert_valid;
 use crate::support::{arg, assert_close, assert_input_error, json, number, ok, run, temp_file};
 use serde_json::Value;
 
@@ -204,4 +205,33 @@ fn design_validates_before_computing() {
     assert_input_error(&r, &["vehicle.body_mass = 0 kg", "> 0"]);
     let r = run(&["design", "--set", "sub_optimal.spring_stiffness=-5"]);
     assert_input_error(&r, &["sub_optimal.spring_stiffness = -5 N/m"]);
+}
+
+#[test]
+fn design_json_matches_its_schema() {
+    assert_valid("design", &["design", "--json"]);
+    // Both laws evaluated beside the optimum fail here (an unstable closed loop), so
+    // `with_thesis_kb` and `thesis_printed` are `{ "error": .. }` objects.
+    let out = design_json(&[
+        "--set",
+        "vehicle.tyre_stiffness=3000",
+        "--set",
+        "sub_optimal.spring_stiffness=500",
+    ]);
+    assert!(out["five_signal"]["with_thesis_kb"]["error"].is_string());
+    assert!(out["frequency_shaped"]["thesis_printed"]["error"].is_string());
+    assert_valid(
+        "design",
+        &[
+            "design",
+            "--json",
+            "--set",
+            "vehicle.tyre_stiffness=3000",
+            "--set",
+            "sub_optimal.spring_stiffness=500",
+        ],
+    );
+    // A configuration file: `configuration.file` is a string instead of null.
+    let file = temp_file("schema-design.toml", "[weights]\nq2 = 3\n");
+    assert_valid("design", &["design", "--json", "--config", arg(&file)]);
 }
