@@ -10,7 +10,6 @@ use crate::output::fmt_shortest;
 use crate::stderr::progress_bar;
 use schemars::JsonSchema;
 use serde::Serialize;
-use serde_json::Value;
 use suspension::analysis::actuator::desired_force;
 use suspension::analysis::frequency::frequency_response;
 use suspension::analysis::frequency::invariant_points;
@@ -116,12 +115,6 @@ impl<'a> InvariantPointJson<'a> {
 /// The invariant points of a response.
 pub fn invariant_points_json(points: &[InvariantPoint]) -> Vec<InvariantPointJson<'_>> {
     points.iter().map(InvariantPointJson::new).collect()
-}
-
-/// A record as a JSON value. The records hold strings, numbers and options of them
-/// only (no map with non-string keys), for which serialising to a `Value` cannot fail.
-fn to_value<T: Serialize>(record: &T) -> Value {
-    serde_json::to_value(record).unwrap_or(Value::Null)
 }
 
 /// One frequency of a linear response: magnitude (dB, of |Y/X0| in the output's
@@ -408,21 +401,10 @@ impl HydraulicPointVsIdealJson {
     }
 }
 
-/// One point of a nonlinear response as a JSON object (with the ideal dB at the same
-/// frequency when `ideal` is given).
-pub fn hydraulic_point_json(
-    p: &HydraulicPoint,
-    ideal: Option<(&FrequencyResponse, usize)>,
-) -> Value {
-    match ideal {
-        Some((r, i)) => to_value(&HydraulicPointVsIdealJson::new(p, r, i)),
-        None => to_value(&HydraulicPointJson::new(p)),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde_json::Value;
 
     /// The fields of a response point are listed by hand: they must be the CSV's columns
     /// ([`db_column`], [`phase_column`] of every output of [`Output::ALL`]), each set from

@@ -55,6 +55,8 @@ pub fn unit_suffix(unit: &str) -> String {
         "" | "1" => String::new(),
         "m/s²" => "_m_per_s2".into(),
         "m/s" => "_m_per_s".into(),
+        // The vibration dose value's unit: `^` and `.` are not name characters.
+        "m/s^1.75" => "_m_per_s1_75".into(),
         other => format!("_{}", other.to_ascii_lowercase().replace('/', "_per_")),
     }
 }

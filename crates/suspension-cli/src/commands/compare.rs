@@ -317,17 +317,11 @@ mod tests {
     use super::*;
     use crate::tables::unit_suffix;
 
-    /// CSV columns are the JSON keys with the unit suffix of `unit_suffix`, except the
-    /// vibration dose value: its unit m/s^1.75 has no suffix rule (`unit_suffix` would
-    /// give `_m_per_s^1.75`), and the CSV has always written `_m_per_s1_75`.
+    /// CSV columns are the JSON keys with the unit suffix of `unit_suffix` (the vibration
+    /// dose value's m/s^1.75 included: `_m_per_s1_75`, as the CSV has always written it).
     #[test]
     fn csv_columns_are_the_json_keys_with_their_unit() {
         for c in &COLUMNS {
-            if c.key == "vibration_dose_value" {
-                assert_eq!(c.csv, "vibration_dose_value_m_per_s1_75");
-                assert_eq!(unit_suffix(c.unit), "_m_per_s^1.75");
-                continue;
-            }
             assert_eq!(
                 c.csv,
                 format!("{}{}", c.key, unit_suffix(c.unit)),

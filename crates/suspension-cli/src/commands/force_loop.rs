@@ -1,5 +1,5 @@
 //! `suspension force-loop`: the force loop of the hydraulic actuator linearised at null
-//! (spec 03 section 3.6): flow gain, hydraulic stiffness, the equivalent series damper
+//! (docs/model.md section 3.6): flow gain, hydraulic stiffness, the equivalent series damper
 //! c_eq against the body's critical damping (the lock-up diagnosis), the force bandwidth,
 //! and the gain increase that brings c_eq to a chosen fraction of critical damping.
 //!
@@ -122,7 +122,7 @@ fn report_text(config: &Config, d: &Diagnosis) -> String {
     let l = &d.loop_;
     let study = config.study();
     let mut out = format!(
-        "Force loop of the hydraulic actuator linearised at null (spec 03 section 3.6, thesis section 5.4; configuration: {}).\n",
+        "Force loop of the hydraulic actuator linearised at null (docs/model.md section 3.6, thesis section 5.4; configuration: {}).\n",
         config.describe_sources()
     );
     out.push_str(&format!(

@@ -1,5 +1,5 @@
 //! `suspension size-valve`: the servo valve the hydraulic actuator needs, from the force
-//! loop linearised at null (spec 03 section 3.6; thesis section 5.4): the flow gain that
+//! loop linearised at null (docs/model.md section 3.6; thesis section 5.4): the flow gain that
 //! keeps c_eq below a fraction of the body's critical damping (no lock-up), meets a force
 //! bandwidth and passes the ideal law's flow on the design road; how far the configured
 //! valve falls short; and a simulated check of the recommended valve on 1–15 Hz.
@@ -167,7 +167,7 @@ fn report_text(
     let f = &s.flow_capacity;
     let study = config.study();
     let mut out = format!(
-        "Servo-valve sizing of the hydraulic actuator from the force loop linearised at null (spec 03 section 3.6, thesis section 5.4; configuration: {}).\n",
+        "Servo-valve sizing of the hydraulic actuator from the force loop linearised at null (docs/model.md section 3.6, thesis section 5.4; configuration: {}).\n",
         config.describe_sources()
     );
     out.push_str(&format!(
