@@ -226,6 +226,13 @@ impl HydraulicActuator {
         position_filter_a2: 10.0,
     };
 
+    /// The servo gain Csp·Kf (m³/s per V per √Pa): the flow per volt of force error per
+    /// √Pa of drop, the product the valve's response depends on while the spool is inside
+    /// its limit (the thesis's 3e−9, and 150e−9 after its 50-fold increase).
+    pub fn servo_gain(&self) -> f64 {
+        self.flow_coefficient * self.spool_gain
+    }
+
     /// Check every value; `prefix` is the configuration section (`hydraulic`).
     pub fn validate(&self, prefix: &str) -> Result<(), ParameterError> {
         let k = |name: &str| format!("{prefix}.{name}");

@@ -62,6 +62,12 @@ impl QuarterCar {
         (self.tyre_stiffness / self.axle_mass).sqrt()
     }
 
+    /// The wheel-hop frequency sqrt(λ/M1)/2π (Hz), where every law's body response passes
+    /// through its invariant point.
+    pub fn wheel_hop_frequency_hz(&self) -> f64 {
+        self.wheel_hop_angular_frequency() / (2.0 * std::f64::consts::PI)
+    }
+
     /// State matrix A of the LQR coordinates x̂ (thesis eq 2.10), 4 × 4.
     pub fn state_matrix(&self) -> DMatrix<f64> {
         let mut a = DMatrix::zeros(4, 4);

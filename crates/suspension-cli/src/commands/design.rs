@@ -153,7 +153,7 @@ pub fn report_text(config: &Config, r: &DesignReport) -> String {
         fmt_shortest(v.tyre_stiffness),
         fmt_shortest(v.spring_stiffness),
         fmt_sig(v.wheel_hop_angular_frequency(), 5),
-        fmt_sig(v.wheel_hop_angular_frequency() / (2.0 * std::f64::consts::PI), 4),
+        fmt_sig(v.wheel_hop_frequency_hz(), 4),
     ));
 
     // Standard LQR.

@@ -51,7 +51,7 @@ pub fn run(args: &ForceLoopArgs) -> Result<String, CliError> {
     let d = Diagnosis {
         controller,
         loop_,
-        servo_gain: study.actuator.flow_coefficient * study.actuator.spool_gain,
+        servo_gain: study.actuator.servo_gain(),
         flow_coefficient: study.actuator.flow_coefficient,
         fraction: args.fraction,
         gain_factor,
@@ -253,7 +253,7 @@ fn report_text(config: &Config, d: &Diagnosis) -> String {
         "The thesis's {}-fold increase (Csp·Kf from 3e-9 to 150e-9 on the rig) gives c_eq = {} N·s/m, {} of critical.\n",
         fmt_shortest(THESIS_GAIN_FACTOR),
         fmt_sig(d.damping_at_thesis_factor, 4),
-        fmt_sig(d.damping_at_thesis_factor / l.body_critical_damping_n_s_per_m, 3)
+        fmt_sig(l.damping_ratio_at_gain_factor(THESIS_GAIN_FACTOR), 3)
     ));
     match &d.rest {
         Ok(rest) => out.push_str(&rest_text(rest)),

@@ -13,15 +13,8 @@ pub fn run(args: &SchemaArgs) -> Result<String, CliError> {
         let mut out = format!(
             "JSON documents of schema version {SCHEMA_VERSION} (print one with `suspension schema COMMAND`):\n"
         );
-        for (name, schema) in &documents {
-            out.push_str(&format!(
-                "  {name:<12}{}\n",
-                if schema.is_some() {
-                    ""
-                } else {
-                    "(no schema yet: its JSON is written by hand)"
-                }
-            ));
+        for (name, _) in &documents {
+            out.push_str(&format!("  {name}\n"));
         }
         return Ok(out);
     };
@@ -31,12 +24,6 @@ pub fn run(args: &SchemaArgs) -> Result<String, CliError> {
             "schema: '{command}' is not a command with a JSON document"
         ))
         .with_hint(format!("give one of {}", names.join(", "))));
-    };
-    let Some(schema) = schema else {
-        return Err(CliError::input(format!(
-            "schema: `{command} --json` has no schema yet (its JSON is still written by hand)"
-        ))
-        .with_hint("`suspension schema` lists the commands that have one"));
     };
     let mut text = serde_json::to_string_pretty(schema.as_value())
         .map_err(|e| CliError::internal(format!("cannot write the schema: {e}")))?;

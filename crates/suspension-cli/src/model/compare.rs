@@ -17,8 +17,8 @@ use crate::error::CliError;
 use crate::output::SCHEMA_VERSION;
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<CompareJson>())
+pub fn schema() -> Schema {
+    super::schema_for::<CompareJson>()
 }
 
 /// The road of the comparison.

@@ -11,8 +11,8 @@ use crate::error::CliError;
 use crate::output::SCHEMA_VERSION;
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<ConfigJson>())
+pub fn schema() -> Schema {
+    super::schema_for::<ConfigJson>()
 }
 
 /// One choice of a choice key.

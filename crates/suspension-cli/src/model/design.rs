@@ -26,8 +26,8 @@ use crate::error::CliError;
 use crate::output::{vector_json, SCHEMA_VERSION};
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<DesignJson>())
+pub fn schema() -> Schema {
+    super::schema_for::<DesignJson>()
 }
 
 /// A list of numbers, written by the CLI's [`vector_json`] (finite or `null`; the
@@ -302,7 +302,7 @@ pub fn design_json(config: &Config, r: &DesignReport) -> Result<Value, CliError>
             vehicle: v,
             wheel_hop_angular_frequency: v.wheel_hop_angular_frequency(),
             // rad/s to Hz, as the text output shows it.
-            wheel_hop_frequency_hz: v.wheel_hop_angular_frequency() / (2.0 * std::f64::consts::PI),
+            wheel_hop_frequency_hz: v.wheel_hop_frequency_hz(),
         },
         lqr: standard_json(&r.standard, r),
         sub_optimal: SubOptimalJson {

@@ -22,8 +22,8 @@ use crate::error::CliError;
 use crate::output::SCHEMA_VERSION;
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<FitJson>())
+pub fn schema() -> Schema {
+    super::schema_for::<FitJson>()
 }
 
 /// A number, `None` (JSON `null`) where it is NaN or ±∞ (JSON has no such numbers).

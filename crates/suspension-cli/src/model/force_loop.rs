@@ -14,8 +14,8 @@ use crate::output::SCHEMA_VERSION;
 use crate::runs::finite;
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<ForceLoopJson>())
+pub fn schema() -> Schema {
+    super::schema_for::<ForceLoopJson>()
 }
 
 /// What `force-loop` computes (every number from the library, or a product of the
@@ -139,8 +139,7 @@ pub fn force_loop_json(d: &Diagnosis) -> Result<Value, CliError> {
         required_flow_coefficient_m3_per_s_per_m_per_sqrt_pa: d.gain_factor * d.flow_coefficient,
         thesis_gain_factor: THESIS_GAIN_FACTOR,
         equivalent_damping_at_thesis_gain_factor_n_s_per_m: d.damping_at_thesis_factor,
-        damping_ratio_at_thesis_gain_factor: d.damping_at_thesis_factor
-            / l.body_critical_damping_n_s_per_m,
+        damping_ratio_at_thesis_gain_factor: l.damping_ratio_at_gain_factor(THESIS_GAIN_FACTOR),
         rest_stability: d.rest.as_ref().ok().map(rest_json),
         rest_stability_error: d.rest.as_ref().err().cloned(),
     })

@@ -16,8 +16,8 @@ use crate::responses::{
 };
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<FreqJson>())
+pub fn schema() -> Schema {
+    super::schema_for::<FreqJson>()
 }
 
 /// One controller through the hydraulic actuator.

@@ -35,9 +35,8 @@ pub fn schema_for<T: JsonSchema>() -> Schema {
         .into_root_schema_for::<T>()
 }
 
-/// Every command that prints a JSON document, and the schema of that document (`None`
-/// while a command's JSON is still written by hand: it has no schema yet).
-pub fn documents() -> Vec<(&'static str, Option<Schema>)> {
+/// Every command that prints a JSON document, and the schema of that document.
+pub fn documents() -> Vec<(&'static str, Schema)> {
     vec![
         ("design", design::schema()),
         ("riccati", riccati::schema()),

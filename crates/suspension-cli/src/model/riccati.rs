@@ -17,8 +17,8 @@ use crate::error::CliError;
 use crate::output::{matrix_json, poles_json, SCHEMA_VERSION};
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<RiccatiJson>())
+pub fn schema() -> Schema {
+    super::schema_for::<RiccatiJson>()
 }
 
 /// A matrix row-major as nested arrays, `[[a11, a12], [a21, a22]]`, written by the

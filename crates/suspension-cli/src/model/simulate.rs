@@ -14,8 +14,8 @@ use crate::output::SCHEMA_VERSION;
 use crate::runs::{plan_json, summary_json, InputJson, PlanJson, RunSpec, SimRun, SummaryJson};
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<SimulateJson>())
+pub fn schema() -> Schema {
+    super::schema_for::<SimulateJson>()
 }
 
 /// The document of `simulate --json`.

@@ -19,8 +19,8 @@ use crate::error::CliError;
 use crate::output::SCHEMA_VERSION;
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<SizeValveJson>())
+pub fn schema() -> Schema {
+    super::schema_for::<SizeValveJson>()
 }
 
 /// The simulated check of both valves.

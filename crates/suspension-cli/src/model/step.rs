@@ -15,8 +15,8 @@ use crate::output::SCHEMA_VERSION;
 use crate::responses::OneOrMany;
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<StepJson>())
+pub fn schema() -> Schema {
+    super::schema_for::<StepJson>()
 }
 
 /// The step characteristics of one output.

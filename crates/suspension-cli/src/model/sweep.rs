@@ -19,8 +19,8 @@ use crate::runs::{
 };
 
 /// The schema of the document.
-pub fn schema() -> Option<Schema> {
-    Some(super::schema_for::<Vec<SweepEntryJson>>())
+pub fn schema() -> Schema {
+    super::schema_for::<Vec<SweepEntryJson>>()
 }
 
 /// The swept key's value: a number in the key's unit, or a choice's name.

@@ -142,6 +142,12 @@ impl ForceLoopDiagnosis {
                 + self.loop_factor_gamma * area * self.loop_flow_gain_m3_per_s_per_n * factor)
     }
 
+    /// c_eq at the loop gain multiplied by `factor`, as a fraction of the body's critical
+    /// damping 2 sqrt(ks M2) (dimensionless).
+    pub fn damping_ratio_at_gain_factor(&self, factor: f64) -> f64 {
+        self.equivalent_damping_at_gain_factor(factor) / self.body_critical_damping_n_s_per_m
+    }
+
     /// The factor m by which the loop gain Kq·Kf·Klc must be multiplied for c_eq to equal
     /// `fraction_of_critical` × 2 sqrt(ks M2) (dimensionless, finite, > 0):
     /// m = (A²/(fraction·c_crit) − Kce)/(γ A Kq Kf Klc). The thesis's "≈ 50-fold"

@@ -133,7 +133,7 @@ pub fn force_loop_section(ctx: &Context<'_>) -> Result<Section, CliError> {
             return Ok(force_loop(body, 0));
         }
     };
-    let servo_gain = a.flow_coefficient * a.spool_gain;
+    let servo_gain = a.servo_gain();
     body.push_str(&heading("4.1 The force loop linearised at null"));
     body.push_str(&diagnosis_table(&d, servo_gain));
     body.push_str(&modes_text(ctx, law, d.damping_ratio_to_critical >= 0.5));

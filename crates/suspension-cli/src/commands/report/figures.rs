@@ -492,7 +492,7 @@ impl HydraulicFigure {
     /// Csp·Kf (m³/(s·V·√Pa)).
     fn product(&self) -> f64 {
         let a = &self.config.study().actuator;
-        a.flow_coefficient * a.spool_gain
+        a.servo_gain()
     }
 
     fn svg(&self, title: &str) -> Result<String, CliError> {
@@ -690,7 +690,7 @@ fn gains_text(config: &Config) -> String {
         "Csp = {} m³/s/(m·√Pa), Kf = {} m/V, Csp·Kf = {} m³/(s·V·√Pa)",
         sig(a.flow_coefficient),
         sig(a.spool_gain),
-        sig(a.flow_coefficient * a.spool_gain)
+        sig(a.servo_gain())
     )
 }
 
