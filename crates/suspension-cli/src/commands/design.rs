@@ -164,12 +164,7 @@ pub fn report_text(config: &Config, r: &DesignReport) -> String {
         fmt_shortest(s.weights.control),
     ));
     let mut table = Table::new();
-    let labels = [
-        ("k1 (on x1 − x0)", "N/m"),
-        ("k2 (on x2 − x0)", "N/m"),
-        ("k3 (on x3)", "N·s/m"),
-        ("k4 (on x4)", "N·s/m"),
-    ];
+    let labels = suspension::lqr::labels::STANDARD_GAIN.map(|l| (l.label(), l.unit));
     for (i, (label, unit)) in labels.iter().enumerate() {
         let computed = s.gain.get(i).map_or_else(none, |g| c(*g));
         let thesis = t.standard_gain.get(i).map_or_else(none, |g| printed(*g));
@@ -356,13 +351,7 @@ pub fn report_text(config: &Config, r: &DesignReport) -> String {
         fmt_shortest(st.control),
     ));
     let mut table = Table::new();
-    let k_labels = [
-        ("K1 (on x1 − x0)", "N/m"),
-        ("K2 (on x2 − x0)", "N/m"),
-        ("K3 (on x3)", "N·s/m"),
-        ("K4 (on x4)", "N·s/m"),
-        ("K5 (on ∫(x2 − x1) dt)", "N/(m·s)"),
-    ];
+    let k_labels = suspension::lqr::labels::FREQUENCY_SHAPED_GAIN.map(|l| (l.label(), l.unit));
     for (i, (label, unit)) in k_labels.iter().enumerate() {
         table.row(
             label,
@@ -378,13 +367,8 @@ pub fn report_text(config: &Config, r: &DesignReport) -> String {
             },
         );
     }
-    let c_labels = [
-        ("C1 (on x1'')", "kg"),
-        ("C2 (on x2 − x1)", "N/m"),
-        ("C3 (on x3)", "N·s/m"),
-        ("C4 (on x4 − x3)", "N·s/m"),
-        ("C5 (on ∫(x2 − x1) dt)", "N/(m·s)"),
-    ];
+    let c_labels =
+        suspension::lqr::labels::FREQUENCY_SHAPED_COEFFICIENTS.map(|l| (l.label(), l.unit));
     for (i, (label, unit)) in c_labels.iter().enumerate() {
         table.row(
             label,

@@ -554,12 +554,7 @@ fn standard_html(ctx: &Context<'_>) -> String {
             note("eq 4.1"),
         ),
     ];
-    let labels = [
-        ("k1 (on x1 − x0)", "N/m"),
-        ("k2 (on x2 − x0)", "N/m"),
-        ("k3 (on x3)", "N·s/m"),
-        ("k4 (on x4)", "N·s/m"),
-    ];
+    let labels = suspension::lqr::labels::STANDARD_GAIN.map(|l| (l.label(), l.unit));
     for (i, (label, unit)) in labels.iter().enumerate() {
         rows.push(compare_row(
             label,
@@ -609,31 +604,32 @@ fn sub_optimal_html(ctx: &Context<'_>) -> String {
          actuator produces kd x3 + (kv − kd) x4 + ka x2''. Its equivalent state feedback is \
          [−k2, k2, k3, k4] whatever ks is.",
     ));
+    let labels = &suspension::lqr::labels::SUB_OPTIMAL_COEFFICIENTS;
     let rows = vec![
         input_row(
-            "ks, spring stiffness",
-            "N/m",
+            &labels[0].named(),
+            labels[0].unit,
             sc.spring_stiffness,
             t.spring_stiffness,
             note("chosen (sub_optimal.spring_stiffness)"),
         ),
         compare_row(
-            "ka, body-acceleration gain",
-            "kg",
+            &labels[1].named(),
+            labels[1].unit,
             Some(sc.body_acceleration_gain),
             Some(t.sub_optimal_body_acceleration_gain),
             note("eq 4.4"),
         ),
         compare_row(
-            "kd, relative-velocity gain",
-            "N·s/m",
+            &labels[2].named(),
+            labels[2].unit,
             Some(sc.relative_velocity_gain),
             Some(t.sub_optimal_relative_velocity_gain),
             note("eq 4.4"),
         ),
         compare_row(
-            "kv, body-velocity gain",
-            "N·s/m",
+            &labels[3].named(),
+            labels[3].unit,
             Some(sc.body_velocity_gain),
             Some(t.sub_optimal_body_velocity_gain),
             note("eq 4.4"),
@@ -716,39 +712,40 @@ fn five_signal_html(ctx: &Context<'_>) -> String {
          ks/(λ k2), kd = k4 ks/k2, kv = −(k3 + k4) ks/k2. With the derived coefficients its \
          closed-loop poles are the LQR poles.",
     ));
+    let labels = &suspension::lqr::labels::FIVE_SIGNAL_COEFFICIENTS;
     let mut rows = vec![
         input_row(
-            "ks, spring stiffness",
-            "N/m",
+            &labels[0].named(),
+            labels[0].unit,
             fc.spring_stiffness,
             t.spring_stiffness,
             note("chosen (sub_optimal.spring_stiffness)"),
         ),
         row(
-            "ka, body-acceleration gain",
-            "kg",
+            &labels[1].named(),
+            labels[1].unit,
             computed(fc.body_acceleration_gain),
             escape(t.five_signal_body_acceleration_gain_printed),
             dash(),
             note("eq 4.7; the last digit is lost in the OCR"),
         ),
         compare_row(
-            "kb, axle-acceleration gain",
-            "kg",
+            &labels[2].named(),
+            labels[2].unit,
             Some(fc.axle_acceleration_gain),
             Some(t.five_signal_axle_acceleration_gain),
             erratum_note(t.errata, "five-signal-kb"),
         ),
         compare_row(
-            "kd, relative-velocity gain",
-            "N·s/m",
+            &labels[3].named(),
+            labels[3].unit,
             Some(fc.relative_velocity_gain),
             Some(t.five_signal_relative_velocity_gain),
             note("eq 4.7"),
         ),
         compare_row(
-            "kv, axle-velocity gain",
-            "N·s/m",
+            &labels[4].named(),
+            labels[4].unit,
             Some(fc.axle_velocity_gain),
             Some(t.five_signal_axle_velocity_gain),
             note("eq 4.7"),
@@ -882,13 +879,7 @@ fn frequency_shaped_html(ctx: &Context<'_>) -> String {
             note("exponent lost in the OCR; the printed gains imply 1e-7"),
         ),
     ];
-    let k_labels = [
-        ("K1 (on x1 − x0)", "N/m"),
-        ("K2 (on x2 − x0)", "N/m"),
-        ("K3 (on x3)", "N·s/m"),
-        ("K4 (on x4)", "N·s/m"),
-        ("K5 (on ∫(x2 − x1) dt)", "N/(m·s)"),
-    ];
+    let k_labels = suspension::lqr::labels::FREQUENCY_SHAPED_GAIN.map(|l| (l.label(), l.unit));
     for (i, (label, unit)) in k_labels.iter().enumerate() {
         rows.push(compare_row(
             label,
@@ -902,13 +893,8 @@ fn frequency_shaped_html(ctx: &Context<'_>) -> String {
             },
         ));
     }
-    let c_labels = [
-        ("C1 (on x1'')", "kg"),
-        ("C2 (on x2 − x1)", "N/m"),
-        ("C3 (on x3)", "N·s/m"),
-        ("C4 (on x4 − x3)", "N·s/m"),
-        ("C5 (on ∫(x2 − x1) dt)", "N/(m·s)"),
-    ];
+    let c_labels =
+        suspension::lqr::labels::FREQUENCY_SHAPED_COEFFICIENTS.map(|l| (l.label(), l.unit));
     for (i, (label, unit)) in c_labels.iter().enumerate() {
         rows.push(compare_row(
             label,
