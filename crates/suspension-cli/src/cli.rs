@@ -1342,9 +1342,11 @@ pub struct FitArgs {
     #[arg(long, value_name = "NAME", default_value = "sub-optimal")]
     pub controller: String,
 
-    /// Starting points: the configured values, then seeded quasi-random points in the box.
-    #[arg(long, value_name = "N", default_value_t = 4)]
-    pub starts: usize,
+    /// Starting points: the configured values, then seeded quasi-random points in the box
+    /// (1 to 10 000).
+    #[arg(long, value_name = "N", default_value_t = 4,
+          value_parser = clap::value_parser!(u64).range(1..=suspension::identify::MAX_STARTS as u64))]
+    pub starts: u64,
 
     /// Iterations per start.
     #[arg(long, value_name = "N", default_value_t = 100)]
@@ -1364,7 +1366,7 @@ pub struct FitArgs {
     pub confidence: f64,
 
     /// Threads of each frequency sweep [default: all cores].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub threads: Option<u32>,
 
     /// Write an SVG of the measured data against the fitted model.
@@ -1491,7 +1493,7 @@ pub struct SynthesizeArgs {
     pub seed: u64,
 
     /// Threads of the frequency sweep [default: all cores].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub threads: Option<u32>,
 
     /// Write the CSV to FILE (`-` or no flag: standard output).
@@ -1544,7 +1546,7 @@ pub struct ReportArgs {
     pub out: PathBuf,
 
     /// Threads of the nonlinear sweeps [default: all cores].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub threads: Option<u32>,
 }
 

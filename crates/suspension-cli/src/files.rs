@@ -28,13 +28,35 @@ pub fn is_stdout(destination: &str) -> bool {
 
 /// Write `contents` to `path`; `what` names the file in the message (e.g. `CSV`).
 pub fn write_file(path: &Path, contents: &str, what: &str) -> Result<(), CliError> {
-    std::fs::write(path, contents).map_err(|e| {
+    write_atomically(path, contents.as_bytes()).map_err(|e| {
         CliError::input(format!(
             "cannot write the {what} file '{}': {e}",
             path.display()
         ))
         .with_hint("give a path in an existing, writable directory")
     })
+}
+
+/// Write `contents` to `path` whole or not at all: into a temporary file beside it
+/// (`.NAME.PID.tmp`, the same directory, so the rename cannot cross file systems), then
+/// renamed over `path`. On any failure (a full disk, a closed directory) the temporary file
+/// is removed and an existing `path` is left as it was.
+pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let name = path
+        .file_name()
+        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+    let temporary = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let written = (|| {
+        let mut file = std::fs::File::create(&temporary)?;
+        file.write_all(contents)?;
+        file.sync_all()?;
+        std::fs::rename(&temporary, path)
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    written
 }
 
 #[cfg(test)]
@@ -48,5 +70,30 @@ mod tests {
         assert_eq!(csv_number(None), "");
         assert_eq!(csv_number(Some(f64::NAN)), "");
         assert_eq!(csv_number(Some(0.25)), "0.25");
+    }
+
+    #[test]
+    fn atomic_writes_replace_whole_or_leave_untouched() {
+        let dir = std::env::temp_dir().join(format!("suspension-files-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("out.csv");
+        write_atomically(&path, b"a,b\n1,2\n").unwrap();
+        write_atomically(&path, b"a,b\n3,4\n").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "a,b\n3,4\n");
+        // A target that cannot be replaced (a directory): the old content stays and no
+        // temporary file is left behind.
+        let blocked = dir.join("blocked");
+        std::fs::create_dir_all(blocked.join("inner")).unwrap();
+        assert!(write_atomically(&blocked, b"x").is_err());
+        assert!(blocked.join("inner").is_dir());
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(Result::ok)
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty(), "{leftovers:?}");
+        // A directory that does not exist: an error, nothing created.
+        assert!(write_atomically(&dir.join("missing/out.csv"), b"x").is_err());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -27,9 +27,9 @@ pub fn progress_bar(label: String) -> impl FnMut(usize, usize) + Send {
             " ".repeat(WIDTH - filled)
         );
         if done >= total {
-            eprint!("\r{}\r", " ".repeat(line.chars().count()));
+            write_stderr(&format!("\r{}\r", " ".repeat(line.chars().count())));
         } else {
-            eprint!("\r{line}");
+            write_stderr(&format!("\r{line}"));
         }
     }
 }
@@ -100,5 +100,14 @@ pub fn warn_if_unstable_at_rest(
 
 /// Print a warning line on standard error (`warning: ...`).
 pub fn warn(message: &str) {
-    eprintln!("warning: {message}");
+    write_stderr(&format!("warning: {message}\n"));
+}
+
+/// Write `text` to standard error, ignoring a failure: a closed or full stderr (`2>&1 |
+/// true`) must not stop a run that can still write its results (`eprint!` would panic).
+pub fn write_stderr(text: &str) {
+    use std::io::Write;
+    let mut stderr = std::io::stderr().lock();
+    let _ = stderr.write_all(text.as_bytes());
+    let _ = stderr.flush();
 }

@@ -274,7 +274,7 @@ pub fn run(args: &FitArgs) -> Result<String, CliError> {
         RigResiduals::new(&apply, law, &data, weights).map_err(|e| analysis_error(&config, &e))?;
     residuals.threads = threads(args.threads);
     let options = FitOptions {
-        starts: args.starts,
+        starts: args.starts as usize,
         max_iterations: args.max_iterations,
         seed: args.seed,
         confidence_level: args.confidence,

@@ -722,10 +722,21 @@ fn validate_parameter(p: &Parameter) -> Result<(), FitError> {
     Ok(())
 }
 
+/// The most starts a fit accepts: each start keeps its own trajectory report, so the
+/// count bounds the fit's memory and time before any start runs (10 000 starts of a rig fit
+/// take hours; more are never useful with a Halton sequence in a box).
+pub const MAX_STARTS: usize = 10_000;
+
 fn validate_options(o: &FitOptions) -> Result<(), FitError> {
     let fail = |detail: String| Err(FitError::InvalidOptions { detail });
     if o.starts == 0 {
         return fail("starts is 0; at least 1 start is needed".into());
+    }
+    if o.starts > MAX_STARTS {
+        return fail(format!(
+            "starts is {}; at most {MAX_STARTS} starts are accepted",
+            o.starts
+        ));
     }
     if o.max_iterations == 0 {
         return fail("max_iterations is 0; at least 1 is needed".into());

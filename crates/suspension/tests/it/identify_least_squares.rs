@@ -1006,6 +1006,16 @@ fn invalid_input_gives_the_matching_error() {
         Err(e @ FitError::InvalidOptions { .. }) => assert!(e.to_string().contains("starts")),
         other => panic!("{other:?}"),
     }
+    // A count beyond the limit is refused before any start is built (usize::MAX would
+    // otherwise overflow the start list's capacity).
+    for starts in [suspension::identify::MAX_STARTS + 1, usize::MAX] {
+        match fit(&model, &good, &FitOptions { starts, ..options }) {
+            Err(e @ FitError::InvalidOptions { .. }) => {
+                assert!(e.to_string().contains("at most 10000 starts"), "{e}")
+            }
+            other => panic!("{other:?}"),
+        }
+    }
     assert_eq!(
         fit(&model, &[], &options).unwrap_err(),
         FitError::NoParameters

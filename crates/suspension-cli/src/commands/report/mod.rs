@@ -27,8 +27,10 @@ use crate::config::load;
 use crate::config::Config;
 use crate::controllers::design_report;
 use crate::error::CliError;
+use crate::files::write_atomically;
 use crate::flags::threads;
 use crate::output::fmt_sig;
+use crate::stderr::write_stderr;
 
 /// What every section is computed from.
 pub struct Context<'a> {
@@ -193,12 +195,7 @@ fn write_page(dir: &Path, text: &str) -> Result<PathBuf, CliError> {
     };
     std::fs::create_dir_all(dir).map_err(|e| fail("create the directory", dir, e))?;
     let target = dir.join("index.html");
-    let temporary = dir.join(format!(".index.html.{}.tmp", std::process::id()));
-    std::fs::write(&temporary, text).map_err(|e| fail("write", &temporary, e))?;
-    std::fs::rename(&temporary, &target).map_err(|e| {
-        let _ = std::fs::remove_file(&temporary);
-        fail("move the page into place at", &target, e)
-    })?;
+    write_atomically(&target, text.as_bytes()).map_err(|e| fail("write", &target, e))?;
     Ok(target)
 }
 
@@ -237,7 +234,9 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
                 if let Ok(mut k) = done.lock() {
                     *k += 1;
                     if terminal {
-                        eprint!("\r\x1b[2Kreport: {k}/{total} sections ({name} done)");
+                        write_stderr(&format!(
+                            "\r\x1b[2Kreport: {k}/{total} sections ({name} done)"
+                        ));
                     }
                 }
                 r
@@ -246,7 +245,7 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
         )
     });
     if terminal {
-        eprintln!();
+        write_stderr("\n");
     }
     let mut sections = Vec::with_capacity(total);
     for r in results {
