@@ -37,6 +37,38 @@ pub fn write_file(path: &Path, contents: &str, what: &str) -> Result<(), CliErro
     })
 }
 
+/// Check, before any work or any write, that each output can be written: its directory
+/// exists and the path is not a directory. So a bad `--csv` cannot fail after `--plot`
+/// has already replaced its file. `plot` is a path; `csv` may be `-` (standard output).
+pub fn check_outputs(plot: Option<&Path>, csv: Option<&str>) -> Result<(), CliError> {
+    let csv = csv.filter(|d| !is_stdout(d)).map(Path::new);
+    for (path, what) in [(plot, "plot"), (csv, "CSV")] {
+        let Some(path) = path else { continue };
+        let directory = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        let problem = if !directory.is_dir() {
+            Some(format!(
+                "its directory '{}' does not exist",
+                directory.display()
+            ))
+        } else if path.is_dir() {
+            Some("it is a directory".to_string())
+        } else {
+            None
+        };
+        if let Some(problem) = problem {
+            return Err(CliError::input(format!(
+                "cannot write the {what} file '{}': {problem}",
+                path.display()
+            ))
+            .with_hint("give a path in an existing, writable directory; nothing was written"));
+        }
+    }
+    Ok(())
+}
+
 /// Write `contents` to `path` whole or not at all: into a temporary file beside it
 /// (`.NAME.PID.tmp`, the same directory, so the rename cannot cross file systems), then
 /// renamed over `path`. On any failure (a full disk, a closed directory) the temporary file

@@ -28,6 +28,7 @@ use crate::config::Config;
 use crate::controllers::{design_report, parse_controllers};
 use crate::error::analysis_error;
 use crate::error::CliError;
+use crate::files::check_outputs;
 use crate::files::{csv_field, csv_number, is_stdout, write_file};
 use crate::flags::{reject_integrator_args, run_settings, threads};
 use crate::model::freq::{hydraulic_json, linear_json};
@@ -38,6 +39,7 @@ use crate::tables::table;
 
 /// Run `suspension freq` and return the text to print.
 pub fn run(args: &FreqArgs) -> Result<String, CliError> {
+    check_outputs(args.plot.as_deref(), args.csv.as_deref())?;
     let config = load(&args.config)?;
     if args.actuator == ActuatorArg::Hydraulic {
         return run_hydraulic(&config, args);

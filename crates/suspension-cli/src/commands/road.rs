@@ -13,6 +13,7 @@ use suspension::road::{
 use crate::cli::{RoadArgs, RoadMethod};
 use crate::error::road_error;
 use crate::error::CliError;
+use crate::files::check_outputs;
 use crate::files::{is_stdout, write_file};
 use crate::flags::require_positive;
 use crate::output::{fmt_shortest, fmt_sig};
@@ -82,6 +83,7 @@ const PSD_BANDS_PER_OCTAVE: usize = 12;
 
 /// Run `suspension road` and return the text to print.
 pub fn run(args: &RoadArgs) -> Result<String, CliError> {
+    check_outputs(args.plot.as_deref(), args.csv.as_deref())?;
     let (road, class, from_class) = road_of(args)?;
     require_positive("--speed", args.speed, "m/s")?;
     require_positive("--duration", args.duration, "s")?;

@@ -21,6 +21,7 @@ use crate::config::load;
 use crate::config::Config;
 use crate::controllers::{design_report, parse_controller};
 use crate::error::CliError;
+use crate::files::check_outputs;
 use crate::files::{csv_number, is_stdout, write_file};
 use crate::flags::{reject_integrator_args, run_settings};
 use crate::model::simulate::simulate_json;
@@ -31,6 +32,7 @@ use crate::tables::table;
 
 /// Run `suspension simulate` and return the text to print.
 pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
+    check_outputs(args.plot.as_deref(), args.csv.as_deref())?;
     let config = load(&args.config)?;
     let hydraulic = args.actuator == ActuatorArg::Hydraulic;
     let controller = parse_controller(&args.controller, "--controller", hydraulic)?;

@@ -25,6 +25,7 @@ use crate::config::Config;
 use crate::controllers::{design_report, parse_controllers};
 use crate::error::analysis_error;
 use crate::error::CliError;
+use crate::files::check_outputs;
 use crate::files::{csv_field, csv_number, is_stdout, write_file};
 use crate::flags::require_positive;
 use crate::model::step::step_json;
@@ -56,6 +57,7 @@ pub struct StepResult {
 
 /// Run `suspension step` and return the text to print.
 pub fn run(args: &StepArgs) -> Result<String, CliError> {
+    check_outputs(args.plot.as_deref(), args.csv.as_deref())?;
     let config = load(&args.config)?;
     let controllers = parse_controllers(&args.controller, "--controller", false)?;
     if !(args.amplitude.is_finite() && args.amplitude != 0.0) {

@@ -115,3 +115,36 @@ fn a_failed_write_leaves_the_old_file_and_no_temporary() {
         .collect();
     assert!(stray.is_empty(), "{stray:?}");
 }
+
+#[test]
+fn a_bad_output_path_is_refused_before_any_file_is_written() {
+    // `freq --csv /nonexistent/x.csv --plot keep.svg` used to overwrite keep.svg and then
+    // fail on the CSV. Every output is now checked first: keep.svg is untouched.
+    let keep = temp_path("keep.svg");
+    std::fs::write(&keep, "old").unwrap();
+    let missing = temp_path("no-such-directory").join("x.csv");
+    for command in ["freq", "step", "simulate", "road"] {
+        let r = run(&[
+            command,
+            "--csv",
+            missing.to_str().unwrap(),
+            "--plot",
+            keep.to_str().unwrap(),
+        ]);
+        assert_input_error(&r, &["cannot write the CSV file", "does not exist"]);
+        assert_eq!(std::fs::read_to_string(&keep).unwrap(), "old", "{command}");
+    }
+    // The same for a plot path that is a directory, with a good CSV path: no CSV.
+    let csv = temp_path("not-written.csv");
+    let dir = temp_path("plot-is-a-directory");
+    std::fs::create_dir_all(&dir).unwrap();
+    let r = run(&[
+        "step",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--plot",
+        dir.to_str().unwrap(),
+    ]);
+    assert_input_error(&r, &["cannot write the plot file", "is a directory"]);
+    assert!(!csv.exists());
+}
