@@ -7,13 +7,60 @@
 use crate::controllers::controller_names;
 
 use crate::config::Config;
-use crate::output::fmt_shortest;
+use crate::output::{fmt_shortest, readable_numbers};
 use std::fmt;
 use suspension::analysis::AnalysisError;
 use suspension::baseline::semi_active::SimulationError;
 use suspension::hydraulic::HydraulicError;
 use suspension::lqr::DesignError;
 use suspension::road::RoadError;
+
+/// The subcommand this process runs (set once by `main`), so that the hints of errors
+/// shared by several commands name only the flags that this one has.
+static INVOKED: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+
+/// Record the subcommand being run (`design`, `simulate`, …).
+pub fn set_invoked_command(name: &str) {
+    let _ = INVOKED.set(name.to_string());
+}
+
+/// True when the command being run has the long flag `flag` (`--time-step`), read from the
+/// command-line definition itself; true for every flag when no command was recorded (unit
+/// tests), so that a hint is then written in full.
+pub fn has_flag(flag: &str) -> bool {
+    use clap::CommandFactory;
+    let Some(name) = INVOKED.get() else {
+        return true;
+    };
+    let long = flag.trim_start_matches('-');
+    crate::cli::Cli::command()
+        .find_subcommand(name)
+        .is_some_and(|c| c.get_arguments().any(|a| a.get_long() == Some(long)))
+}
+
+/// The first of `choices` (a flag, and the hint text that names it) whose flag the command
+/// has, or `fallback`.
+pub fn hint_for(choices: &[(&str, &str)], fallback: &str) -> String {
+    choices
+        .iter()
+        .find(|(flag, _)| has_flag(flag))
+        .map_or(fallback, |(_, text)| text)
+        .to_string()
+}
+
+/// "shorten --duration or lengthen --time-step", with this command's time-step flag.
+fn shorter_run_hint() -> String {
+    hint_for(
+        &[
+            ("--time-step", "shorten --duration or lengthen --time-step"),
+            (
+                "--output-step",
+                "shorten --duration or lengthen --output-step",
+            ),
+        ],
+        "shorten the run or lengthen its time step",
+    )
+}
 
 /// Exit code for bad input: an unknown key, an unparsable or unacceptable value, a missing
 /// or malformed file, a Riccati equation without a stabilising solution.
@@ -48,9 +95,11 @@ pub struct CliError {
     pub output: Option<String>,
 }
 
-/// Collapse any line breaks so that the message stays on one line.
+/// Collapse any line breaks so that the message stays on one line, and write long numbers
+/// in exponent notation ([`readable_numbers`]).
 fn one_line(s: &str) -> String {
-    s.split(['\n', '\r'])
+    readable_numbers(s)
+        .split(['\n', '\r'])
         .map(str::trim)
         .filter(|part| !part.is_empty())
         .collect::<Vec<_>>()
@@ -147,7 +196,13 @@ pub fn analysis_error(config: &Config, e: &AnalysisError) -> CliError {
         }
         AnalysisError::Design(d) => design_error(config, d),
         AnalysisError::Grid(message) => CliError::input(format!("invalid frequency grid: {message}"))
-            .with_hint("give 0 < --from < --to (Hz) and --points from 2 up"),
+            .with_hint(hint_for(
+                &[
+                    ("--from", "give 0 < --from < --to (Hz) and --points from 2 up"),
+                    ("--max-hz", "give 0 < --min-hz < --max-hz (Hz) and --points from 2 up"),
+                ],
+                "the frequency grid comes from fixed settings of this command",
+            )),
         AnalysisError::Unstable { .. } | AnalysisError::SingularAt { .. } => {
             CliError::input(e.to_string()).with_hint(
                 "the loop comes from the configuration: check the [weights], [frequency_shaped] and [baseline] values (`suspension config`)",
@@ -157,8 +212,9 @@ pub fn analysis_error(config: &Config, e: &AnalysisError) -> CliError {
             "the linear controllers are: {}",
             controller_names(true)
         )),
-        AnalysisError::TooManySamples { .. } => CliError::input(e.to_string())
-            .with_hint("shorten --duration or lengthen --time-step"),
+        AnalysisError::TooManySamples { .. } => {
+            CliError::input(e.to_string()).with_hint(shorter_run_hint())
+        }
         AnalysisError::NonFinite { .. } => CliError::input(e.to_string()).with_hint(
             "the response overflows: check the configuration (`suspension config`) and the command-line values",
         ),
@@ -169,12 +225,19 @@ pub fn analysis_error(config: &Config, e: &AnalysisError) -> CliError {
             fmt_shortest(*step_s),
             crate::output::fmt_sig(*limit_s, 4)
         ))
-        .with_hint(format!(
-            "give --step {} or less (or leave --step out: half the limit), choose --integrator auto, stiff or adaptive, or add --force to run it anyway (beyond the limit the spool clamp keeps the run finite but it is wrong)",
-            crate::output::fmt_sig(*limit_s, 3)
-        )),
+        .with_hint(if has_flag("--step") {
+            format!(
+                "give --step {} or less (or leave --step out: half the limit), choose --integrator auto, stiff or adaptive, or add --force to run it anyway (beyond the limit the spool clamp keeps the run finite but it is wrong)",
+                crate::output::fmt_sig(*limit_s, 3)
+            )
+        } else {
+            "the RK4 step comes from the configuration: give the hydraulic integrator a smaller step, or choose the automatic one".to_string()
+        }),
         AnalysisError::NotThroughActuator { .. } => CliError::input(e.to_string()).with_hint(
-            "the hydraulic actuator runs the active laws: --controller optimal, sub-optimal, five-signal, frequency-shaped, passive, skyhook, groundhook or hybrid",
+            hint_for(
+                &[("--controller", "the hydraulic actuator runs the active laws: --controller optimal, sub-optimal, five-signal, frequency-shaped, passive, skyhook, groundhook or hybrid")],
+                "the hydraulic actuator runs the active laws: optimal, sub-optimal, five-signal, frequency-shaped, passive, skyhook, groundhook or hybrid",
+            ),
         ),
         AnalysisError::NotPeriodic { .. } => CliError::input(e.to_string()).with_hint(
             "the response does not settle to a periodic one at that frequency: check the configuration (`suspension config`), or leave that frequency out of the grid",
@@ -192,9 +255,10 @@ pub fn analysis_error(config: &Config, e: &AnalysisError) -> CliError {
         AnalysisError::Integration(_) => CliError::input(format!(
             "the hydraulic run could not be integrated: {e}"
         ))
-        .with_hint(
-            "try --integrator stiff (or auto), a looser --tolerance, or check the [hydraulic] values (`suspension config`)",
-        ),
+        .with_hint(hint_for(
+            &[("--integrator", "try --integrator stiff (or auto), a looser --tolerance, or check the [hydraulic] values (`suspension config`)")],
+            "check the [hydraulic] values (`suspension config`)",
+        )),
         AnalysisError::Hydraulic(h) => hydraulic_error(config, h),
         other => CliError::internal(other.to_string()),
     }
@@ -217,18 +281,30 @@ pub fn hydraulic_error(config: &Config, e: &HydraulicError) -> CliError {
                 "the motion is too large for the actuator: give a smaller road input, or check the [hydraulic] chamber volumes, pressures and gains (`suspension config`)",
             )
         }
-        HydraulicError::InvalidRoad { .. } => CliError::input(e.to_string())
-            .with_hint("check the --input values; `suspension simulate --help` lists the forms"),
+        HydraulicError::InvalidRoad { .. } => CliError::input(e.to_string()).with_hint(hint_for(
+            &[("--input", "check the --input values; `suspension simulate --help` lists the forms")],
+            "check the road values of the configuration (`suspension config`)",
+        )),
         HydraulicError::LoopFactor { .. } => CliError::input(e.to_string()).with_hint(
-            "choose a controller whose acceleration feedback leaves γ > 0 (--controller), or change the design (`suspension design`)",
+            hint_for(
+                &[("--controller", "choose a controller whose acceleration feedback leaves γ > 0 (--controller), or change the design (`suspension design`)")],
+                "choose a controller whose acceleration feedback leaves γ > 0, or change the design (`suspension design`)",
+            ),
         ),
-        HydraulicError::UnreachableDamping { .. } => CliError::input(e.to_string())
-            .with_hint("give a larger --fraction of the critical damping"),
+        HydraulicError::UnreachableDamping { .. } => CliError::input(e.to_string()).with_hint(hint_for(
+            &[
+                ("--fraction", "give a larger --fraction of the critical damping"),
+                ("--target-fraction", "give a larger --target-fraction of the critical damping"),
+            ],
+            "the damping target is out of reach of this actuator: check the [hydraulic] values (`suspension config`)",
+        )),
         HydraulicError::CannotBalance { .. } => CliError::input(e.to_string()).with_hint(
-            "--balanced needs a law with the thesis's position feedback (sub-optimal, five-signal) and hydraulic.position_filter_gain ≠ 0",
+            "balancing needs a law with the thesis's position feedback (sub-optimal, five-signal) and hydraulic.position_filter_gain ≠ 0",
         ),
-        HydraulicError::NoIntegralState => CliError::input(e.to_string())
-            .with_hint("give --controller frequency-shaped with --input startup:V"),
+        HydraulicError::NoIntegralState => CliError::input(e.to_string()).with_hint(hint_for(
+            &[("--input", "give --controller frequency-shaped with --input startup:V")],
+            "only the frequency-shaped law has an integral state",
+        )),
         HydraulicError::UnboundedFlowSlope { .. } => CliError::input(e.to_string())
             .with_hint("set --set hydraulic.flow_smoothing_pressure=1000 (Pa) or more"),
         HydraulicError::UnstableLinearisation { .. }
@@ -260,21 +336,40 @@ pub fn simulation_error(config: &Config, e: &SimulationError) -> CliError {
 /// result that overflows.
 pub fn road_error(e: &RoadError) -> CliError {
     match e {
-        RoadError::UnknownClass { .. } => CliError::input(e.to_string()).with_hint(
-            "give an ISO 8608 class A to H, e.g. --class C (or --psd M3 for Gd(n0) directly)",
-        ),
+        RoadError::UnknownClass { .. } => CliError::input(e.to_string()).with_hint(hint_for(
+            &[
+                ("--class", "give an ISO 8608 class A to H, e.g. --class C (or --psd M3 for Gd(n0) directly)"),
+                ("--road", "give an ISO 8608 class A to H, e.g. --road C (or --psd M3 for Gd(n0) directly)"),
+                ("--input", "give an ISO 8608 class A to H, e.g. --input road:C:20 (class C at 20 m/s)"),
+            ],
+            "give an ISO 8608 class A to H",
+        )),
         RoadError::NonFiniteResult { .. } => CliError::internal(e.to_string()),
         RoadError::BandAboveNyquist {
             max_time_step_s, ..
-        } => CliError::input(e.to_string()).with_hint(format!(
-            "give --time-step {} or less, a lower --speed, or --method filter (no band limit)",
-            fmt_shortest(*max_time_step_s)
-        )),
-        RoadError::DurationShorterThanStep { .. } => {
-            CliError::input(e.to_string()).with_hint("lengthen --duration or shorten --time-step")
+        } => {
+            let step = fmt_shortest(*max_time_step_s);
+            CliError::input(e.to_string()).with_hint(if has_flag("--method") {
+                format!("give --time-step {step} or less, a lower --speed, or --method filter (no band limit)")
+            } else if has_flag("--time-step") {
+                format!("give --time-step {step} or less, or a lower --speed")
+            } else if has_flag("--output-step") {
+                format!("give --output-step {step} or less, or a lower speed in --input road:CLASS:SPEED")
+            } else {
+                format!("the road needs a time step of {step} s or less")
+            })
         }
+        RoadError::DurationShorterThanStep { .. } => CliError::input(e.to_string()).with_hint(
+            hint_for(
+                &[
+                    ("--time-step", "lengthen --duration or shorten --time-step"),
+                    ("--output-step", "lengthen --duration or shorten --output-step"),
+                ],
+                "lengthen the run or shorten its time step",
+            ),
+        ),
         RoadError::TooManySamples { .. } => {
-            CliError::input(e.to_string()).with_hint("shorten --duration or lengthen --time-step")
+            CliError::input(e.to_string()).with_hint(shorter_run_hint())
         }
         _ => CliError::input(e.to_string()).with_hint(
             "check the road values given on the command line; `--help` lists each with its unit",

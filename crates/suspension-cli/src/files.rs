@@ -2,7 +2,7 @@
 
 use crate::error::CliError;
 use crate::output::fmt_shortest;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A CSV field: as it is, or quoted when it holds a comma, a quote or a line break.
 pub fn csv_field(text: &str) -> String {
@@ -26,6 +26,22 @@ pub fn is_stdout(destination: &str) -> bool {
     destination == "-"
 }
 
+/// The hint for a failed write: a full disk (or a file-size limit) is told apart from a
+/// path that cannot be written, and either way the user learns that nothing was replaced.
+pub fn write_hint(e: &std::io::Error) -> &'static str {
+    use std::io::ErrorKind;
+    match e.kind() {
+        ErrorKind::StorageFull | ErrorKind::FileTooLarge | ErrorKind::QuotaExceeded => {
+            "the disk is full or a file-size limit applies: free some space or write to \
+             another file system; an existing file of that name was left as it was"
+        }
+        _ => {
+            "give a path in an existing, writable directory; an existing file of that name \
+              was left as it was"
+        }
+    }
+}
+
 /// Write `contents` to `path`; `what` names the file in the message (e.g. `CSV`).
 pub fn write_file(path: &Path, contents: &str, what: &str) -> Result<(), CliError> {
     write_atomically(path, contents.as_bytes()).map_err(|e| {
@@ -33,7 +49,7 @@ pub fn write_file(path: &Path, contents: &str, what: &str) -> Result<(), CliErro
             "cannot write the {what} file '{}': {e}",
             path.display()
         ))
-        .with_hint("give a path in an existing, writable directory")
+        .with_hint(write_hint(&e))
     })
 }
 
@@ -69,26 +85,77 @@ pub fn check_outputs(plot: Option<&Path>, csv: Option<&str>) -> Result<(), CliEr
     Ok(())
 }
 
-/// Write `contents` to `path` whole or not at all: into a temporary file beside it
-/// (`.NAME.PID.tmp`, the same directory, so the rename cannot cross file systems), then
-/// renamed over `path`. On any failure (a full disk, a closed directory) the temporary file
-/// is removed and an existing `path` is left as it was.
-pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
+/// The temporary files being written now: [`remove_temporaries`] deletes them when the
+/// process is interrupted, so Ctrl-C never leaves one behind.
+static TEMPORARIES: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn temporaries() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    // A panic while the lock was held cannot leave the list inconsistent (it is only
+    // pushed to and retained), so a poisoned lock is still usable.
+    TEMPORARIES
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Remove every temporary output file being written, and keep the lock so that no new one
+/// is made: for the interrupt handler, which then ends the process. The files renamed
+/// already are whole; those not yet renamed were never visible under their names.
+pub fn remove_temporaries() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    let mut list = temporaries();
+    for path in list.drain(..) {
+        let _ = std::fs::remove_file(path);
+    }
+    list
+}
+
+/// A temporary file beside `path` (`.NAME.PID.tmp`, the same directory, so that the rename
+/// cannot cross file systems), created and registered for removal on an interrupt.
+pub fn create_temporary(path: &Path) -> std::io::Result<(PathBuf, std::fs::File)> {
     let name = path
         .file_name()
         .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
     let temporary = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let written = (|| {
-        let mut file = std::fs::File::create(&temporary)?;
-        file.write_all(contents)?;
-        file.sync_all()?;
-        std::fs::rename(&temporary, path)
-    })();
-    if written.is_err() {
-        let _ = std::fs::remove_file(&temporary);
+    let mut list = temporaries();
+    list.push(temporary.clone());
+    match std::fs::File::create(&temporary) {
+        Ok(file) => Ok((temporary, file)),
+        Err(e) => {
+            list.retain(|p| p != &temporary);
+            Err(e)
+        }
     }
-    written
+}
+
+/// Finish a temporary file from [`create_temporary`]: flush it to disk and rename it over
+/// `path` when `written` is `Ok`; otherwise (or if that fails) remove it, leaving an existing
+/// `path` as it was.
+pub fn finish_temporary(
+    temporary: &Path,
+    file: std::fs::File,
+    path: &Path,
+    written: std::io::Result<()>,
+) -> std::io::Result<()> {
+    let result = written
+        .and_then(|()| file.sync_all())
+        .and_then(|()| std::fs::rename(temporary, path));
+    drop(file);
+    let mut list = temporaries();
+    if result.is_err() {
+        let _ = std::fs::remove_file(temporary);
+    }
+    list.retain(|p| p != temporary);
+    result
+}
+
+/// Write `contents` to `path` whole or not at all: into a temporary file beside it
+/// ([`create_temporary`]), then renamed over `path`. On any failure (a full disk, a closed
+/// directory, an interrupt) the temporary file is removed and an existing `path` is left as
+/// it was.
+pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let (temporary, mut file) = create_temporary(path)?;
+    let written = file.write_all(contents);
+    finish_temporary(&temporary, file, path, written)
 }
 
 #[cfg(test)]

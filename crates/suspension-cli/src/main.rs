@@ -1,8 +1,8 @@
 //! `suspension`: command-line front end of the suspension toolkit.
 //!
 //! Thin by design: argument parsing here, configuration in [`config`], the commands in
-//! their own modules, formatting in [`output`]. Exit codes: 0 success, 2 bad input, 1
-//! internal failure.
+//! their own modules, formatting in [`output`]. Exit codes: 0 success, 2 bad input
+//! or an unwritable output, 1 internal failure, 130 interrupted.
 
 mod cli;
 mod commands;
@@ -23,7 +23,7 @@ mod tables;
 use std::io::Write;
 use std::process::ExitCode;
 
-use clap::Parser;
+use clap::{CommandFactory, FromArgMatches};
 
 use crate::cli::{Cli, Command};
 use crate::error::CliError;
@@ -48,8 +48,24 @@ fn run(cli: &Cli) -> Result<String, CliError> {
     }
 }
 
+/// Exit status after an interrupt (Ctrl-C, SIGTERM, SIGHUP): 128 + SIGINT, as shells do.
+const EXIT_INTERRUPTED: i32 = 130;
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // An interrupt removes the temporary output files first, so that every output is whole
+    // or untouched. If the handler cannot be installed the default (ending at once) remains.
+    let _ = ctrlc::set_handler(|| {
+        let _held = files::remove_temporaries();
+        std::process::exit(EXIT_INTERRUPTED);
+    });
+    let matches = Cli::command().get_matches();
+    if let Some(name) = matches.subcommand_name() {
+        error::set_invoked_command(name);
+    }
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
     match run(&cli) {
         Ok(text) => {
             let mut stdout = std::io::stdout().lock();
@@ -60,9 +76,14 @@ fn main() -> ExitCode {
                 Ok(()) => ExitCode::SUCCESS,
                 // A closed pipe (`suspension design | head`) is not a failure.
                 Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                // A full disk or a closed device is the environment's, as for --csv FILE.
                 Err(e) => {
-                    let _ = writeln!(std::io::stderr(), "error: cannot write the output: {e}");
-                    ExitCode::from(error::EXIT_INTERNAL as u8)
+                    let _ = writeln!(
+                        std::io::stderr(),
+                        "error: cannot write to standard output: {e}\nhint: redirect the \
+                         output to a file or pipe that can take it"
+                    );
+                    ExitCode::from(error::EXIT_INPUT as u8)
                 }
             }
         }

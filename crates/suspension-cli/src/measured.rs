@@ -643,7 +643,7 @@ pub fn parse(file: &str, text: &str) -> Result<Measured, CliError> {
                         "the road is at {road} m: fit models the thesis's step test, the axle released on a flat road (0 m)"
                     ),
                 )
-                .with_hint("simulate the step test with --input step:thesis, or drop the road column if the rig's road was flat"));
+                .with_hint("simulate the step test with `suspension simulate --input step:thesis`, or drop the road column if the rig's road was flat"));
             }
         }
         data.time_s.push(t);

@@ -16,6 +16,58 @@ pub use suspension::config::format_number as fmt_shortest;
 /// exponent, so that it is a float and not an integer): the library's.
 pub use suspension::config::toml_float;
 
+/// Longest plain-notation number a message keeps as it is (characters, sign excluded).
+/// Rust writes an `f64` without an exponent, so 1e300 would be 301 digits and 1e−300 a
+/// `0.` and 300 more; a `u64` is at most 20 digits, so counts are never rewritten.
+const LONGEST_PLAIN_NUMBER: usize = 21;
+
+/// `text` with every plain-notation number longer than [`LONGEST_PLAIN_NUMBER`]
+/// characters rewritten by [`fmt_shortest`] (`1e300`, `3.5714285714285714e297`,
+/// `1e-300`): the same value, read back exactly, in a length a person can read. Numbers
+/// inside words (`x2`, `v1.2.3`) and shorter numbers are left alone.
+pub fn readable_numbers(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let mut copied = 0;
+    let mut i = 0;
+    while i < bytes.len() {
+        let starts_number = bytes[i].is_ascii_digit()
+            && (i == 0
+                || !(bytes[i - 1].is_ascii_alphanumeric() || matches!(bytes[i - 1], b'_' | b'.')));
+        if !starts_number {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < bytes.len() && bytes[i].is_ascii_digit() {
+            i += 1;
+        }
+        if i + 1 < bytes.len() && bytes[i] == b'.' && bytes[i + 1].is_ascii_digit() {
+            i += 1;
+            while i < bytes.len() && bytes[i].is_ascii_digit() {
+                i += 1;
+            }
+        }
+        let inside_word = i < bytes.len()
+            && (bytes[i].is_ascii_alphanumeric()
+                || bytes[i] == b'_'
+                || (bytes[i] == b'.' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit)));
+        let token = &text[start..i];
+        if inside_word || token.len() <= LONGEST_PLAIN_NUMBER {
+            continue;
+        }
+        if let Ok(value) = token.parse::<f64>() {
+            if value.is_finite() {
+                out.push_str(&text[copied..start]);
+                out.push_str(&fmt_shortest(value));
+                copied = i;
+            }
+        }
+    }
+    out.push_str(&text[copied..]);
+    out
+}
+
 /// `v` with `digits` significant digits, plain notation between 1e−3 and 1e7, exponent
 /// notation outside.
 pub fn fmt_sig(v: f64, digits: usize) -> String {
@@ -188,5 +240,28 @@ mod tests {
             poles_json(&[Complex::new(-1.0, 2.0)]),
             json!([{ "re": -1.0, "im": 2.0 }])
         );
+    }
+
+    #[test]
+    fn long_plain_numbers_are_rewritten_exactly() {
+        let huge = format!("{}", 1e300_f64);
+        let tiny = format!("{}", -1e-300_f64);
+        let pole = format!("{}", 3.5714285714285714e297_f64);
+        let text = format!(
+            "at {huge} Hz, {tiny} m and {pole}; counts 18446744073709551615 and 50000000 stay"
+        );
+        assert_eq!(
+            readable_numbers(&text),
+            "at 1e300 Hz, -1e-300 m and 3.5714285714285714e297; counts 18446744073709551615 and 50000000 stay"
+        );
+        // Each rewritten number reads back as the value it replaced.
+        assert_eq!(
+            "3.5714285714285714e297".parse::<f64>().unwrap(),
+            pole.parse::<f64>().unwrap()
+        );
+        // Numbers inside words or versions are left alone, as is text without numbers.
+        let word = format!("x{huge} v1.2.3 {huge}b");
+        assert_eq!(readable_numbers(&word), word);
+        assert_eq!(readable_numbers("no numbers: é ü"), "no numbers: é ü");
     }
 }

@@ -108,6 +108,6 @@ pub fn warn(message: &str) {
 pub fn write_stderr(text: &str) {
     use std::io::Write;
     let mut stderr = std::io::stderr().lock();
-    let _ = stderr.write_all(text.as_bytes());
+    let _ = stderr.write_all(crate::output::readable_numbers(text).as_bytes());
     let _ = stderr.flush();
 }

@@ -8,6 +8,7 @@ mod support;
 mod cli_compare;
 mod cli_config;
 mod cli_design;
+mod cli_environment;
 mod cli_fit;
 mod cli_force_loop;
 mod cli_freq;

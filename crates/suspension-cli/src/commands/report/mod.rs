@@ -190,8 +190,13 @@ const SECTIONS: [(&str, SectionFn); 6] = [
 /// Write `text` to `dir/index.html` through a temporary file in the same directory.
 fn write_page(dir: &Path, text: &str) -> Result<PathBuf, CliError> {
     let fail = |what: &str, path: &Path, e: std::io::Error| {
-        CliError::input(format!("cannot {what} '{}': {e}", path.display()))
-            .with_hint("give --out a directory you can write to")
+        let hint = match e.kind() {
+            std::io::ErrorKind::StorageFull
+            | std::io::ErrorKind::FileTooLarge
+            | std::io::ErrorKind::QuotaExceeded => crate::files::write_hint(&e),
+            _ => "give --out a directory you can write to",
+        };
+        CliError::input(format!("cannot {what} '{}': {e}", path.display())).with_hint(hint)
     };
     std::fs::create_dir_all(dir).map_err(|e| fail("create the directory", dir, e))?;
     let target = dir.join("index.html");
@@ -199,9 +204,42 @@ fn write_page(dir: &Path, text: &str) -> Result<PathBuf, CliError> {
     Ok(target)
 }
 
+/// Check `--out` before any work: it is a directory or can be made one (its nearest
+/// existing ancestor is a directory), and its `index.html` is not a directory.
+fn check_out_dir(dir: &Path) -> Result<(), CliError> {
+    let refuse = |problem: String| {
+        Err(CliError::input(format!(
+            "cannot write the report to '{}': {problem}",
+            dir.display()
+        ))
+        .with_hint("give --out a directory you can write to; nothing was written"))
+    };
+    if dir.exists() {
+        if !dir.is_dir() {
+            return refuse("it is a file, not a directory".to_string());
+        }
+        if dir.join("index.html").is_dir() {
+            return refuse("its index.html is a directory".to_string());
+        }
+        return Ok(());
+    }
+    let mut ancestor = dir.parent();
+    while let Some(a) = ancestor.filter(|a| !a.as_os_str().is_empty()) {
+        if a.exists() {
+            if !a.is_dir() {
+                return refuse(format!("'{}' is a file, not a directory", a.display()));
+            }
+            break;
+        }
+        ancestor = a.parent();
+    }
+    Ok(())
+}
+
 /// Run `suspension report` and return the text to print.
 pub fn run(args: &ReportArgs) -> Result<String, CliError> {
     let started = Instant::now();
+    check_out_dir(&args.out)?;
     let config = load(&args.config)?;
     let design = design_report(&config)?;
     let command = std::iter::once("suspension".to_string())

@@ -44,10 +44,109 @@ pub fn run_with_stdin(args: &[&str], stdin: &str) -> Run {
         let _ = input.write_all(stdin.as_bytes());
     }
     let output = child.wait_with_output().expect("the binary runs");
-    Run {
+    let run = Run {
         code: output.status.code().unwrap_or(-1),
         stdout: String::from_utf8(output.stdout).expect("stdout is UTF-8"),
         stderr: String::from_utf8(output.stderr).expect("stderr is UTF-8"),
+    };
+    assert_hints_name_real_flags(args, &run.stderr);
+    run
+}
+
+/// The subcommands of the binary.
+pub const COMMANDS: [&str; 15] = [
+    "report",
+    "design",
+    "freq",
+    "step",
+    "compare",
+    "road",
+    "riccati",
+    "simulate",
+    "sweep",
+    "force-loop",
+    "size-valve",
+    "fit",
+    "synthesize",
+    "config",
+    "schema",
+];
+
+/// The long flags `suspension COMMAND --help` lists (every option line's `--name`).
+pub fn flags_of(command: &str) -> std::collections::BTreeSet<String> {
+    use std::collections::{BTreeMap, BTreeSet};
+    use std::sync::{Mutex, OnceLock};
+    static CACHE: OnceLock<Mutex<BTreeMap<String, BTreeSet<String>>>> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| Mutex::new(BTreeMap::new()));
+    if let Some(flags) = cache.lock().unwrap().get(command) {
+        return flags.clone();
+    }
+    let output = Command::new(env!("CARGO_BIN_EXE_suspension"))
+        .args([command, "--help"])
+        .output()
+        .expect("the binary runs");
+    assert!(
+        output.status.success(),
+        "suspension {command} --help failed"
+    );
+    let help = String::from_utf8(output.stdout).expect("help is UTF-8");
+    let flags: BTreeSet<String> = help
+        .lines()
+        .map(str::trim_start)
+        .filter(|line| line.starts_with('-'))
+        .flat_map(long_flags)
+        .collect();
+    cache
+        .lock()
+        .unwrap()
+        .insert(command.to_string(), flags.clone());
+    flags
+}
+
+/// Every `--name` in `text`.
+pub fn long_flags(text: &str) -> Vec<String> {
+    let mut flags = Vec::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("--") {
+        let before = rest[..at].chars().next_back();
+        let name: String = rest[at + 2..]
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '-')
+            .collect();
+        let starts_word = before.is_none_or(|c| !(c.is_alphanumeric() || c == '-'));
+        if starts_word && name.starts_with(|c: char| c.is_ascii_lowercase()) {
+            flags.push(format!("--{name}"));
+        }
+        rest = &rest[at + 2 + name.len()..];
+    }
+    flags
+}
+
+/// Assert that every flag a `hint:` line names exists on the command it is for: the command
+/// run (`args[0]`), or the one named just before it as `suspension COMMAND`. Checked on every
+/// run of the test suite, so a hint cannot name a flag that a command lacks.
+pub fn assert_hints_name_real_flags(args: &[&str], stderr: &str) {
+    let Some(invoked) = args.first().filter(|a| COMMANDS.contains(a)) else {
+        return;
+    };
+    for hint in stderr.lines().filter_map(|l| l.strip_prefix("hint: ")) {
+        let mut command = *invoked;
+        let words: Vec<&str> = hint
+            .split(|c: char| c.is_whitespace() || matches!(c, '`' | '(' | ')' | ',' | ';'))
+            .filter(|w| !w.is_empty())
+            .collect();
+        for (i, word) in words.iter().enumerate() {
+            if i > 0 && words[i - 1] == "suspension" && COMMANDS.contains(word) {
+                command = word;
+            }
+            for flag in long_flags(word) {
+                let flag = flag.trim_end_matches('-').to_string();
+                assert!(
+                    flags_of(command).contains(&flag),
+                    "suspension {args:?}: the hint names {flag}, which `suspension {command}` does not have:\n{hint}"
+                );
+            }
+        }
     }
 }
 

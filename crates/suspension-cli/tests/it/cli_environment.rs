@@ -1,0 +1,173 @@
+//! Reliability against the environment (issue 12): a full disk, a full standard output, two
+//! runs writing the same page at once, and messages that stay readable (long numbers in
+//! exponent notation). Every output file is whole or untouched, and no temporary is left.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+use crate::support::{assert_input_error, run, temp_path};
+
+/// The names of the files in `dir` that start with `.` and end with `.tmp`: temporaries.
+fn temporaries_in(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.') && n.ends_with(".tmp"))
+        .collect()
+}
+
+/// Run `suspension ARGS` with files limited to `kib` KiB (RLIMIT_FSIZE through the shell's
+/// `ulimit -f`, in 512-byte blocks as POSIX says) and SIGXFSZ ignored, so that a write
+/// past the limit fails with EFBIG as on a full disk, instead of killing the process.
+fn run_with_file_size_limit(kib: u64, args: &[&str]) -> crate::support::Run {
+    let output = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "trap '' XFSZ; ulimit -f {}; exec \"$0\" \"$@\"",
+            kib * 2
+        ))
+        .arg(env!("CARGO_BIN_EXE_suspension"))
+        .args(args)
+        .stdin(Stdio::null())
+        .output()
+        .expect("sh runs");
+    crate::support::Run {
+        code: output.status.code().unwrap_or(-1),
+        stdout: String::from_utf8(output.stdout).expect("UTF-8"),
+        stderr: String::from_utf8(output.stderr).expect("UTF-8"),
+    }
+}
+
+#[test]
+fn a_full_disk_leaves_the_old_csv_whole_and_no_temporary() {
+    // The issue's row: with the disk full while `--csv` was written, an existing complete
+    // CSV was replaced by a truncated one ending mid-row. A 16 KiB file-size limit stands
+    // for the full disk: the frequency responses at 2000 points are far larger.
+    let dir = temp_path("full-disk");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("responses.csv");
+    let old = "frequency_hz,controller\n1,optimal\n";
+    std::fs::write(&csv, old).unwrap();
+    let r = run_with_file_size_limit(
+        16,
+        &["freq", "--points", "2000", "--csv", csv.to_str().unwrap()],
+    );
+    assert_input_error(&r, &["cannot write the CSV file", "responses.csv"]);
+    assert!(r.stderr.contains("hint: the disk is full"), "{}", r.stderr);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), old);
+    assert!(
+        temporaries_in(&dir).is_empty(),
+        "{:?}",
+        temporaries_in(&dir)
+    );
+
+    // The report page (about 500 kB) the same way: no page, no `.index.html.PID.tmp`.
+    let out = dir.join("report");
+    let r = run_with_file_size_limit(64, &["report", "--out", out.to_str().unwrap()]);
+    assert_input_error(&r, &["index.html"]);
+    assert!(!out.join("index.html").exists());
+    assert!(
+        temporaries_in(&out).is_empty(),
+        "{:?}",
+        temporaries_in(&out)
+    );
+}
+
+#[test]
+fn a_report_directory_that_cannot_be_made_is_refused_before_any_work() {
+    let file = temp_path("report-out-is-a-file");
+    std::fs::write(&file, "keep").unwrap();
+    for out in [file.clone(), file.join("below")] {
+        let r = run(&["report", "--out", out.to_str().unwrap()]);
+        assert_input_error(
+            &r,
+            &["cannot write the report", "is a file, not a directory"],
+        );
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep");
+}
+
+#[test]
+fn a_full_standard_output_is_an_input_error_as_a_full_csv_is() {
+    // `suspension design > /dev/full` exited 1 (internal), where the same failure through
+    // `--csv` gives 2. Both are the environment's, so both are exit 2 with one clear line.
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full");
+    let Ok(full) = full else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "/dev/full is needed for this test"
+        );
+        return;
+    };
+    let output = Command::new(env!("CARGO_BIN_EXE_suspension"))
+        .arg("design")
+        .stdout(full)
+        .stderr(Stdio::piped())
+        .output()
+        .expect("the binary runs");
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.starts_with("error: cannot write to standard output: "),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn two_reports_writing_the_same_page_at_once_leave_one_whole_page() {
+    let out = temp_path("concurrent-report");
+    let _ = std::fs::remove_dir_all(&out);
+    let start = || {
+        Command::new(env!("CARGO_BIN_EXE_suspension"))
+            .args(["report", "--threads", "1", "--out", out.to_str().unwrap()])
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the binary starts")
+    };
+    let (first, second) = (start(), start());
+    for child in [first, second] {
+        let output = child.wait_with_output().unwrap();
+        assert_eq!(
+            output.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["index.html"], "one page and nothing else");
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(page.starts_with("<!DOCTYPE html>"), "{}", &page[..40]);
+    assert!(page.trim_end().ends_with("</html>"), "the page is whole");
+    assert_eq!(
+        page.matches("<html").count(),
+        1,
+        "one page, not two interleaved"
+    );
+}
+
+#[test]
+fn long_numbers_in_messages_are_written_in_exponent_notation() {
+    // 1e300 used to be printed as its 301 digits, in the error and in the hint.
+    for (args, needle) in [
+        (&["step", "--duration", "1e300"][..], "1e303 samples"),
+        (&["simulate", "--duration", "1e300"][..], "samples"),
+    ] {
+        let r = run(args);
+        let error = assert_input_error(&r, &[needle]);
+        let longest = r
+            .stderr
+            .split(|c: char| !c.is_ascii_digit())
+            .map(str::len)
+            .max();
+        assert!(longest <= Some(21), "{error}");
+    }
+}
