@@ -549,7 +549,7 @@ pub struct FreqArgs {
     #[arg(long, value_name = "FILE")]
     pub csv: Option<String>,
 
-    /// Write an SVG plot of the magnitudes (dB) against frequency (Hz) to FILE.
+    /// Write an SVG plot of the magnitudes (dB) against frequency (Hz) to FILE (`-`: standard output).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
 }
@@ -638,7 +638,7 @@ pub struct StepArgs {
     #[arg(long, value_name = "FILE")]
     pub csv: Option<String>,
 
-    /// Write an SVG plot of the responses against time (s) to FILE.
+    /// Write an SVG plot of the responses against time (s) to FILE (`-`: standard output).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
 }
@@ -849,7 +849,7 @@ pub struct RoadArgs {
     #[arg(long, value_name = "FILE")]
     pub csv: Option<String>,
 
-    /// Write an SVG plot of the profile's PSD against the ISO class to FILE.
+    /// Write an SVG plot of the profile's PSD against the ISO class to FILE (`-`: standard output).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
 }
@@ -975,7 +975,7 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE")]
     pub csv: Option<String>,
 
-    /// Write an SVG plot of the run against time (s) to FILE.
+    /// Write an SVG plot of the run against time (s) to FILE (`-`: standard output).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
 }
@@ -1097,7 +1097,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub json: bool,
 
-    /// Write an SVG plot overlaying the values to FILE.
+    /// Write an SVG plot overlaying the values to FILE (`-`: standard output).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
 }
@@ -1369,7 +1369,8 @@ pub struct FitArgs {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub threads: Option<u32>,
 
-    /// Write an SVG of the measured data against the fitted model.
+    /// Write an SVG of the measured data against the fitted model to FILE (`-`: standard
+    /// output).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
 
@@ -1541,7 +1542,8 @@ pub struct ReportArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
 
-    /// Directory of the page (created if missing); the page is DIR/index.html.
+    /// Directory of the page (created if missing); the page is DIR/index.html (`-`: the
+    /// page on standard output).
     #[arg(long, value_name = "DIR", default_value = "report")]
     pub out: PathBuf,
 

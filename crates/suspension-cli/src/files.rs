@@ -26,6 +26,44 @@ pub fn is_stdout(destination: &str) -> bool {
     destination == "-"
 }
 
+/// Refuse more than one output to standard output: `claims` are each output flag with
+/// whether it goes there (`--json`, `--csv -`, `--plot -`). Called before any work.
+pub fn check_stdout(claims: &[(&str, bool)]) -> Result<(), CliError> {
+    let to_stdout: Vec<&str> = claims
+        .iter()
+        .filter(|(_, yes)| *yes)
+        .map(|(flag, _)| *flag)
+        .collect();
+    if to_stdout.len() > 1 {
+        return Err(CliError::input(format!(
+            "{} would {} write to standard output",
+            to_stdout.join(" and "),
+            if to_stdout.len() == 2 { "both" } else { "all" }
+        ))
+        .with_hint("give a file to all of them but one (`-` means standard output)"));
+    }
+    Ok(())
+}
+
+/// True when an output path flag was given `-`: standard output.
+pub fn path_is_stdout(path: Option<&Path>) -> bool {
+    path.is_some_and(|p| p.as_os_str() == "-")
+}
+
+/// Write `contents` to `path`, or return it for standard output when `path` is `-` (the
+/// command prints it instead of its table).
+pub fn write_or_stdout(
+    path: &Path,
+    contents: String,
+    what: &str,
+) -> Result<Option<String>, CliError> {
+    if path.as_os_str() == "-" {
+        return Ok(Some(contents));
+    }
+    write_file(path, &contents, what)?;
+    Ok(None)
+}
+
 /// The hint for a failed write: a full disk (or a file-size limit) is told apart from a
 /// path that cannot be written, and either way the user learns that nothing was replaced.
 pub fn write_hint(e: &std::io::Error) -> &'static str {
@@ -54,9 +92,15 @@ pub fn write_file(path: &Path, contents: &str, what: &str) -> Result<(), CliErro
 }
 
 /// Check, before any work or any write, that each output can be written: its directory
-/// exists and the path is not a directory. So a bad `--csv` cannot fail after `--plot`
-/// has already replaced its file. `plot` is a path; `csv` may be `-` (standard output).
-pub fn check_outputs(plot: Option<&Path>, csv: Option<&str>) -> Result<(), CliError> {
+/// exists and the path is not a directory, and at most one of them is `-` (standard
+/// output, as is `--json`). So a bad `--csv` cannot fail after `--plot` has already replaced its file.
+pub fn check_outputs(plot: Option<&Path>, csv: Option<&str>, json: bool) -> Result<(), CliError> {
+    check_stdout(&[
+        ("--json", json),
+        ("--plot -", path_is_stdout(plot)),
+        ("--csv -", csv.is_some_and(is_stdout)),
+    ])?;
+    let plot = plot.filter(|p| !path_is_stdout(Some(p)));
     let csv = csv.filter(|d| !is_stdout(d)).map(Path::new);
     for (path, what) in [(plot, "plot"), (csv, "CSV")] {
         let Some(path) = path else { continue };

@@ -25,7 +25,7 @@ use crate::config::{find_key, parse_number, unknown_key_error, Config, Key, KeyK
 use crate::controllers::{design_report, parse_controller};
 use crate::error::analysis_error;
 use crate::error::CliError;
-use crate::files::write_file;
+use crate::files::{check_stdout, path_is_stdout, write_or_stdout};
 use crate::flags::threads;
 use crate::measured::{self, Measured};
 use crate::model::fit::{file_of, fit_json, CombinationWords, FitInputs, FittedKey};
@@ -245,6 +245,10 @@ fn warnings(result: &Fit, params: &[FitParameter]) -> Vec<String> {
 
 /// Run `suspension fit` and return the text to print.
 pub fn run(args: &FitArgs) -> Result<String, CliError> {
+    check_stdout(&[
+        ("--json", args.json),
+        ("--plot -", path_is_stdout(args.plot.as_deref())),
+    ])?;
     let config = load(&args.config)?;
     let controller = parse_controller(&args.controller, "--controller", true)?;
     let params = parameters(&config, args)?;
@@ -294,11 +298,14 @@ pub fn run(args: &FitArgs) -> Result<String, CliError> {
         .predictions(&estimated)
         .map_err(|e| analysis_error(&config, &e))?;
     let warnings = warnings(&result, &params);
+    let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let svg = fit_svg(&data, &residuals, &model, controller)?;
-        write_file(path, &svg, "plot")?;
+        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
     }
-    let text = if args.json {
+    let text = if let Some(svg) = plot_to_stdout {
+        svg
+    } else if args.json {
         let keys: Vec<FittedKey<'_>> = params
             .iter()
             .map(|p| FittedKey {

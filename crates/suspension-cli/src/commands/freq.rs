@@ -29,7 +29,7 @@ use crate::controllers::{design_report, parse_controllers};
 use crate::error::analysis_error;
 use crate::error::CliError;
 use crate::files::check_outputs;
-use crate::files::{csv_field, csv_number, is_stdout, write_file};
+use crate::files::{csv_field, csv_number, is_stdout, write_file, write_or_stdout};
 use crate::flags::{reject_integrator_args, run_settings, threads};
 use crate::model::freq::{hydraulic_json, linear_json};
 use crate::output::{fmt_shortest, fmt_sig, json_text};
@@ -39,7 +39,7 @@ use crate::tables::table;
 
 /// Run `suspension freq` and return the text to print.
 pub fn run(args: &FreqArgs) -> Result<String, CliError> {
-    check_outputs(args.plot.as_deref(), args.csv.as_deref())?;
+    check_outputs(args.plot.as_deref(), args.csv.as_deref(), args.json)?;
     let config = load(&args.config)?;
     if args.actuator == ActuatorArg::Hydraulic {
         return run_hydraulic(&config, args);
@@ -78,10 +78,13 @@ pub fn run(args: &FreqArgs) -> Result<String, CliError> {
     }
 
     let mut notes = Vec::new();
+    let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let svg = plots::frequency_svg(&responses, &grid)?;
-        write_file(path, &svg, "plot")?;
-        notes.push(format!("Plot written to {}.", path.display()));
+        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
+        if plot_to_stdout.is_none() {
+            notes.push(format!("Plot written to {}.", path.display()));
+        }
     }
     let mut csv_to_stdout = None;
     if let Some(destination) = &args.csv {
@@ -95,6 +98,9 @@ pub fn run(args: &FreqArgs) -> Result<String, CliError> {
                 responses.len() * grid.points
             ));
         }
+    }
+    if let Some(svg) = plot_to_stdout {
+        return Ok(svg);
     }
     if let Some(text) = csv_to_stdout {
         return Ok(text);
@@ -266,10 +272,13 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
     }
 
     let mut notes = Vec::new();
+    let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let svg = plots::hydraulic_frequency_svg(&responses, &grid, config.study().road.amplitude)?;
-        write_file(path, &svg, "plot")?;
-        notes.push(format!("Plot written to {}.", path.display()));
+        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
+        if plot_to_stdout.is_none() {
+            notes.push(format!("Plot written to {}.", path.display()));
+        }
     }
     if let Some(destination) = &args.csv {
         let text = hydraulic_csv_text(&responses);
@@ -281,6 +290,9 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
             "CSV written to {destination} ({} rows).",
             responses.len() * grid.points
         ));
+    }
+    if let Some(svg) = plot_to_stdout {
+        return Ok(svg);
     }
     if args.json {
         return Ok(json_text(&hydraulic_json(

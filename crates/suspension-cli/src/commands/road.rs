@@ -14,7 +14,7 @@ use crate::cli::{RoadArgs, RoadMethod};
 use crate::error::road_error;
 use crate::error::CliError;
 use crate::files::check_outputs;
-use crate::files::{is_stdout, write_file};
+use crate::files::{is_stdout, write_file, write_or_stdout};
 use crate::flags::require_positive;
 use crate::output::{fmt_shortest, fmt_sig};
 use crate::plots::{self, RoadPsdPlot};
@@ -83,7 +83,7 @@ const PSD_BANDS_PER_OCTAVE: usize = 12;
 
 /// Run `suspension road` and return the text to print.
 pub fn run(args: &RoadArgs) -> Result<String, CliError> {
-    check_outputs(args.plot.as_deref(), args.csv.as_deref())?;
+    check_outputs(args.plot.as_deref(), args.csv.as_deref(), false)?;
     let (road, class, from_class) = road_of(args)?;
     require_positive("--speed", args.speed, "m/s")?;
     require_positive("--duration", args.duration, "s")?;
@@ -103,10 +103,13 @@ pub fn run(args: &RoadArgs) -> Result<String, CliError> {
     .map_err(|e| road_error(&e))?;
 
     let mut notes = Vec::new();
+    let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let svg = psd_svg(args, &road, class, from_class, &series)?;
-        write_file(path, &svg, "plot")?;
-        notes.push(format!("Plot written to {}.", path.display()));
+        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
+        if plot_to_stdout.is_none() {
+            notes.push(format!("Plot written to {}.", path.display()));
+        }
     }
     if let Some(destination) = &args.csv {
         let text = csv_text(&series);
@@ -118,6 +121,9 @@ pub fn run(args: &RoadArgs) -> Result<String, CliError> {
             "CSV written to {destination} ({} rows).",
             series.len()
         ));
+    }
+    if let Some(svg) = plot_to_stdout {
+        return Ok(svg);
     }
     let mut out = summary_text(args, &road, class, from_class, &series)?;
     if args.csv.is_none() && args.plot.is_none() {

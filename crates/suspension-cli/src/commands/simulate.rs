@@ -22,7 +22,7 @@ use crate::config::Config;
 use crate::controllers::{design_report, parse_controller};
 use crate::error::CliError;
 use crate::files::check_outputs;
-use crate::files::{csv_number, is_stdout, write_file};
+use crate::files::{csv_number, is_stdout, write_file, write_or_stdout};
 use crate::flags::{reject_integrator_args, run_settings};
 use crate::model::simulate::simulate_json;
 use crate::output::{fmt_shortest, fmt_sig, json_text};
@@ -32,7 +32,7 @@ use crate::tables::table;
 
 /// Run `suspension simulate` and return the text to print.
 pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
-    check_outputs(args.plot.as_deref(), args.csv.as_deref())?;
+    check_outputs(args.plot.as_deref(), args.csv.as_deref(), args.json)?;
     let config = load(&args.config)?;
     let hydraulic = args.actuator == ActuatorArg::Hydraulic;
     let controller = parse_controller(&args.controller, "--controller", hydraulic)?;
@@ -71,6 +71,7 @@ pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
     }
 
     let mut notes = Vec::new();
+    let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let title = format!(
             "{}, {} actuator: {}",
@@ -79,8 +80,10 @@ pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
             spec.form.short()
         );
         let svg = plots::simulate_svg(&sim, &title, config.study().actuator.spool_limit)?;
-        write_file(path, &svg, "plot")?;
-        notes.push(format!("Plot written to {}.", path.display()));
+        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
+        if plot_to_stdout.is_none() {
+            notes.push(format!("Plot written to {}.", path.display()));
+        }
     }
     if let Some(destination) = &args.csv {
         let text = csv_text(&sim);
@@ -92,6 +95,9 @@ pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
             "CSV written to {destination} ({} rows).",
             sim.time_s.len()
         ));
+    }
+    if let Some(svg) = plot_to_stdout {
+        return Ok(svg);
     }
     if args.json {
         return Ok(json_text(&simulate_json(

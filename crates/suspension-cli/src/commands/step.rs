@@ -26,7 +26,7 @@ use crate::controllers::{design_report, parse_controllers};
 use crate::error::analysis_error;
 use crate::error::CliError;
 use crate::files::check_outputs;
-use crate::files::{csv_field, csv_number, is_stdout, write_file};
+use crate::files::{csv_field, csv_number, is_stdout, write_file, write_or_stdout};
 use crate::flags::require_positive;
 use crate::model::step::step_json;
 use crate::output::{fmt_shortest, fmt_sig, json_text};
@@ -57,7 +57,7 @@ pub struct StepResult {
 
 /// Run `suspension step` and return the text to print.
 pub fn run(args: &StepArgs) -> Result<String, CliError> {
-    check_outputs(args.plot.as_deref(), args.csv.as_deref())?;
+    check_outputs(args.plot.as_deref(), args.csv.as_deref(), args.json)?;
     let config = load(&args.config)?;
     let controllers = parse_controllers(&args.controller, "--controller", false)?;
     if !(args.amplitude.is_finite() && args.amplitude != 0.0) {
@@ -76,6 +76,7 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
     }
 
     let mut notes = Vec::new();
+    let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let curves: Vec<StepCurve<'_>> = results
             .iter()
@@ -85,8 +86,10 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
             })
             .collect();
         let svg = plots::step_svg(&curves, args.amplitude)?;
-        write_file(path, &svg, "plot")?;
-        notes.push(format!("Plot written to {}.", path.display()));
+        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
+        if plot_to_stdout.is_none() {
+            notes.push(format!("Plot written to {}.", path.display()));
+        }
     }
     if let Some(destination) = &args.csv {
         let text = csv_text(&results);
@@ -96,6 +99,9 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
         write_file(std::path::Path::new(destination), &text, "CSV")?;
         let rows: usize = results.iter().map(|r| r.response.time_s.len()).sum();
         notes.push(format!("CSV written to {destination} ({rows} rows)."));
+    }
+    if let Some(svg) = plot_to_stdout {
+        return Ok(svg);
     }
     if args.json {
         return Ok(json_text(&step_json(

@@ -15,7 +15,7 @@ use crate::config::load;
 use crate::config::{find_key, parse_key_value, unknown_key_error, Config, Key, KeyKind};
 use crate::controllers::{design_report, parse_controller};
 use crate::error::CliError;
-use crate::files::write_file;
+use crate::files::{check_stdout, path_is_stdout, write_or_stdout};
 use crate::flags::{run_settings, threads};
 use crate::model::sweep::{frequency_entry, sweep_json, time_entry, SweepEntryJson};
 use crate::output::{fmt_shortest, fmt_sig, json_text};
@@ -85,6 +85,10 @@ fn value_label(key: &Key, value: f64) -> String {
 
 /// Run `suspension sweep` and return the text to print.
 pub fn run(args: &SweepArgs) -> Result<String, CliError> {
+    check_stdout(&[
+        ("--json", args.json),
+        ("--plot -", path_is_stdout(args.plot.as_deref())),
+    ])?;
     let base = load(&args.config)?;
     let (key, values) = parse_vary(&base, &args.vary)?;
     let controller = parse_controller(&args.controller, "--controller", true)?;
@@ -156,6 +160,7 @@ fn frequency_sweep(
     }
 
     let mut notes = Vec::new();
+    let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let curves: Vec<SweepCurve<'_>> = values
             .iter()
@@ -186,8 +191,13 @@ fn frequency_sweep(
             controller.name()
         );
         let svg = plots::sweep_frequency_svg(&title, &curves, &ideals, &grid)?;
-        write_file(path, &svg, "plot")?;
-        notes.push(format!("Plot written to {}.", path.display()));
+        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
+        if plot_to_stdout.is_none() {
+            notes.push(format!("Plot written to {}.", path.display()));
+        }
+    }
+    if let Some(svg) = plot_to_stdout {
+        return Ok(svg);
     }
     if args.json {
         let entries: Vec<SweepEntryJson> = values
@@ -321,6 +331,7 @@ fn time_sweep(
         runs.push(run);
     }
     let mut notes = Vec::new();
+    let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let labelled: Vec<(String, &SimRun)> = values
             .iter()
@@ -334,8 +345,13 @@ fn time_sweep(
             spec.form.short()
         );
         let svg = plots::sweep_time_svg(&title, &labelled, base.study().actuator.spool_limit)?;
-        write_file(path, &svg, "plot")?;
-        notes.push(format!("Plot written to {}.", path.display()));
+        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
+        if plot_to_stdout.is_none() {
+            notes.push(format!("Plot written to {}.", path.display()));
+        }
+    }
+    if let Some(svg) = plot_to_stdout {
+        return Ok(svg);
     }
     if args.json {
         let entries: Vec<SweepEntryJson> = values

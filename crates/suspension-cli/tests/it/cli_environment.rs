@@ -171,3 +171,107 @@ fn long_numbers_in_messages_are_written_in_exponent_notation() {
         assert!(longest <= Some(21), "{error}");
     }
 }
+
+#[test]
+fn a_long_measured_file_with_a_repeated_time_is_rejected_at_once() {
+    // 200 000 rows took 21 s to reject with the old quadratic duplicate check; the check is
+    // now one pass comparing each time with the one before (no timing is asserted: a
+    // quadratic check would show as this test taking minutes).
+    let mut text = String::from("t,x1,x2\n");
+    for i in 0..200_000 {
+        text.push_str(&format!("{},0.001,0.002\n", f64::from(i) * 1e-4));
+    }
+    text.push_str("0,0.001,0.002\n");
+    let path = crate::support::temp_file("long-repeated-time.csv", &text);
+    let r = run(&[
+        "fit",
+        "--measured",
+        path.to_str().unwrap(),
+        "--params",
+        "hydraulic.flow_coefficient",
+    ]);
+    assert_input_error(&r, &[":200002:", "is not after the previous sample"]);
+}
+
+/// Run `suspension ARGS` in the directory `dir`.
+fn run_in(dir: &Path, args: &[&str]) -> crate::support::Run {
+    let output = Command::new(env!("CARGO_BIN_EXE_suspension"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .output()
+        .expect("the binary runs");
+    let run = crate::support::Run {
+        code: output.status.code().unwrap_or(-1),
+        stdout: String::from_utf8(output.stdout).expect("UTF-8"),
+        stderr: String::from_utf8(output.stderr).expect("UTF-8"),
+    };
+    crate::support::assert_hints_name_real_flags(args, &run.stderr);
+    run
+}
+
+#[test]
+fn a_dash_sends_any_output_file_to_standard_output() {
+    // `--plot -` used to write a file named `-`. Now `-` is standard output for every
+    // flag that takes an output path, and no file named `-` appears.
+    let dir = temp_path("dash-is-stdout");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for args in [
+        &["freq", "--points", "20", "--plot", "-"][..],
+        &["step", "--duration", "0.5", "--plot", "-"],
+        &["road", "--duration", "20", "--plot", "-"],
+        &["simulate", "--duration", "0.05", "--plot", "-"],
+        &[
+            "sweep",
+            "--vary",
+            "hydraulic.flow_coefficient=1e-4,2e-4",
+            "--input",
+            "step:thesis",
+            "--duration",
+            "0.05",
+            "--plot",
+            "-",
+        ],
+    ] {
+        let r = run_in(&dir, args);
+        assert_eq!(r.code, 0, "{args:?}: {}", r.stderr);
+        crate::support::assert_well_formed_svg(&r.stdout);
+    }
+    let r = run_in(&dir, &["report", "--threads", "1", "--out", "-"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.starts_with("<!DOCTYPE html>"));
+    assert!(r.stdout.trim_end().ends_with("</html>"));
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+    assert!(left.is_empty(), "nothing is written to files: {left:?}");
+
+    // Two outputs cannot both be standard output: refused before any work.
+    for (args, needle) in [
+        (
+            &["step", "--plot", "-", "--csv", "-"][..],
+            "--plot - and --csv - would both",
+        ),
+        (
+            &["step", "--plot", "-", "--json"],
+            "--json and --plot - would both",
+        ),
+        (
+            &["freq", "--plot", "-", "--json"],
+            "--json and --plot - would both",
+        ),
+        (
+            &[
+                "sweep",
+                "--vary",
+                "hydraulic.flow_coefficient=1e-4",
+                "--plot",
+                "-",
+                "--json",
+            ],
+            "--json and --plot - would both",
+        ),
+    ] {
+        let r = run_in(&dir, args);
+        assert_input_error(&r, &[needle]);
+    }
+}

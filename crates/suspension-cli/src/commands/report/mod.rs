@@ -207,6 +207,9 @@ fn write_page(dir: &Path, text: &str) -> Result<PathBuf, CliError> {
 /// Check `--out` before any work: it is a directory or can be made one (its nearest
 /// existing ancestor is a directory), and its `index.html` is not a directory.
 fn check_out_dir(dir: &Path) -> Result<(), CliError> {
+    if dir.as_os_str() == "-" {
+        return Ok(());
+    }
     let refuse = |problem: String| {
         Err(CliError::input(format!(
             "cannot write the report to '{}': {problem}",
@@ -292,6 +295,10 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
     let figures: usize = sections.iter().map(|s| s.figures).sum();
     let elapsed = started.elapsed().as_secs_f64();
     let html = page(&config, &sections, elapsed);
+    if args.out.as_os_str() == "-" {
+        // The page is self-contained: `--out -` writes it to standard output.
+        return Ok(html);
+    }
     let path = write_page(&args.out, &html)?;
     Ok(format!(
         "Wrote {} ({} sections, {} figures, {} kB) in {} s.\n",
