@@ -57,6 +57,10 @@ fn shorter_run_hint() -> String {
                 "--output-step",
                 "shorten --duration or lengthen --output-step",
             ),
+            (
+                "--sample-interval",
+                "shorten --duration or lengthen --sample-interval",
+            ),
         ],
         "shorten the run or lengthen its time step",
     )
