@@ -38,6 +38,8 @@
 //! * [`hydraulic`]: the nonlinear electro-hydraulic rig model, its linearisation and
 //!   stability at rest.
 //! * [`baseline`]: passive, skyhook, groundhook, hybrid and semi-active reference laws.
+//! * [`budget`]: the one budget of a run's work (samples, steps, matrix order, runs,
+//!   memory), estimated and checked before the run starts.
 //! * [`road`]: ISO 8608 road classes and spectra, seeded road synthesis, Welch PSD.
 //! * [`comfort`]: ISO 2631-1 frequency weightings, r.m.s., VDV, MTVV, comfort reactions.
 //! * [`identify`]: bounded nonlinear least squares with the statistics of the estimates.
@@ -120,6 +122,7 @@
 
 pub mod analysis;
 pub mod baseline;
+pub mod budget;
 pub mod comfort;
 pub mod config;
 pub mod hydraulic;

@@ -15,6 +15,7 @@
 use super::parallel::parallel_map;
 use super::periodic::{run_propagator_to_periodic, PeriodicOptions, PeriodicSignal, Propagator};
 use super::AnalysisError;
+use crate::budget::Estimate;
 use crate::hydraulic::{
     rk4_stability_limit_s, DesiredForce, HydraulicModel, RestStability, RoadInput, StateLayout,
 };
@@ -495,7 +496,9 @@ pub const COLUMNS: [&str; 17] = [
     "tyre_m",
 ];
 
-/// Largest number of output samples of one run.
+/// Largest number of output samples of one run held in memory: the hard cap of its
+/// allocation (20 million samples of 18 values, 2.9 GB). A command checks its run against
+/// its [`crate::budget::Budget`] first ([`estimate_run`]), which normally refuses earlier.
 pub const MAX_RUN_SAMPLES: usize = 20_000_000;
 
 /// The closed loop of `law` through the study's actuator (with its configured options),
@@ -506,6 +509,157 @@ pub const MAX_RUN_SAMPLES: usize = 20_000_000;
 pub fn rest_stability(study: &Study, law: DesiredForce) -> Result<RestStability, AnalysisError> {
     let model = HydraulicModel::from_study(study, law, RoadInput::flat())?;
     Ok(model.rest_stability()?)
+}
+
+/// The estimated cost of [`simulate_hydraulic`] with the same arguments ([`crate::budget`]),
+/// computed before any integration: the output samples it holds (one time and
+/// [`COLUMNS`] values each), and its integration steps from the integrator
+/// [`plan_integrator`] chooses: for RK4 the output intervals times the RK4 steps per
+/// interval (exact); for Dormand–Prince the duration over the linearised stability limit
+/// (a lower bound: an explicit method cannot step beyond it on this model); for RODAS4,
+/// whose steps are set by accuracy alone, one step per output interval (nominal, neither
+/// bound). Where the estimate is not an upper bound, set
+/// [`RunSettings::max_steps_per_run`] to bound the run itself.
+pub fn estimate_run(
+    study: &Study,
+    law: DesiredForce,
+    input: &RunInput,
+    duration_s: f64,
+    output_step_s: f64,
+    settings: &RunSettings,
+) -> Result<Estimate, AnalysisError> {
+    let (model, x0, intervals) = run_model(study, law, input, duration_s, output_step_s, false)?;
+    let plan = plan_integrator(&model, &x0, settings)?;
+    let per_interval = |h: f64| (output_step_s / h).ceil().max(1.0);
+    let steps = match plan.kind {
+        IntegratorKind::Rk4 => intervals * plan.rk4_step_s.map_or(1.0, per_interval),
+        IntegratorKind::Adaptive => plan
+            .rk4_stability_limit_s
+            .map_or(intervals, |l| (intervals * output_step_s / l).floor()),
+        IntegratorKind::Stiff => intervals,
+    };
+    let mut estimate = Estimate::in_memory_series(
+        format!("the {duration_s} s run at an output step of {output_step_s} s"),
+        intervals + 1.0,
+        COLUMNS.len() + 1,
+    );
+    estimate.steps = steps;
+    Ok(estimate)
+}
+
+/// The estimated cost of [`hydraulic_frequency_response`] on `frequencies_hz`
+/// ([`crate::budget`]): one run per frequency, and per run at least
+/// `periodic.min_periods` periods of the samples per period [`sine_point`] takes (with
+/// RK4 one per step, so 1/(f·h) at frequency f and step h). That is the work every run
+/// does at least; a run that becomes periodic late does up to `max_periods` periods,
+/// so the worst case is `max_periods / min_periods` times the estimate.
+pub fn estimate_frequency_response(
+    study: &Study,
+    law: DesiredForce,
+    frequencies_hz: &[f64],
+    settings: &RunSettings,
+    periodic: &PeriodicOptions,
+) -> Result<Estimate, AnalysisError> {
+    let mut estimate = Estimate::new(format!(
+        "the nonlinear frequency response at {} frequencies",
+        frequencies_hz.len()
+    ));
+    let Some(&first) = frequencies_hz.first() else {
+        return Ok(estimate);
+    };
+    study.road.validate("road")?;
+    let road = RoadInput::sine(study.road.amplitude, first)?;
+    let model = HydraulicModel::from_study(study, law, road)?;
+    let plan = plan_integrator(&model, &model.initial_state_sine(), settings)?;
+    let samples = periodic.samples_per_period as f64;
+    for &f in frequencies_hz {
+        let per_period = match (plan.kind, plan.rk4_step_s, plan.rk4_stability_limit_s) {
+            (IntegratorKind::Rk4, Some(h), _) | (IntegratorKind::Adaptive, _, Some(h)) => {
+                (1.0 / (f * h)).ceil().max(samples)
+            }
+            _ => samples,
+        };
+        // A frequency that is not finite and > 0 is refused by the run itself.
+        let per_period = if per_period.is_finite() {
+            per_period
+        } else {
+            0.0
+        };
+        estimate.steps += periodic.min_periods as f64 * per_period;
+    }
+    estimate.runs = frequencies_hz.len() as f64;
+    Ok(estimate)
+}
+
+/// The model, initial state and number of output intervals of a run (as
+/// [`simulate_hydraulic`] builds them); `checked_cap` refuses more than
+/// [`MAX_RUN_SAMPLES`] samples.
+fn run_model(
+    study: &Study,
+    law: DesiredForce,
+    input: &RunInput,
+    duration_s: f64,
+    output_step_s: f64,
+    checked_cap: bool,
+) -> Result<(HydraulicModel, Vec<f64>, f64), AnalysisError> {
+    let positive = |key: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(ParameterError::new(key, v, "s", "a finite number > 0 s"))
+        }
+    };
+    positive("duration", duration_s)?;
+    positive("output step", output_step_s)?;
+    let road = match input {
+        RunInput::ThesisStep { .. } | RunInput::StartUp { .. } => RoadInput::flat(),
+        RunInput::RoadStep { height_m } => RoadInput::step(*height_m, 0.0)?,
+        RunInput::Sine {
+            frequency_hz,
+            amplitude_m,
+        } => RoadInput::sine(*amplitude_m, *frequency_hz)?,
+        RunInput::Road {
+            time_step_s,
+            displacement_m,
+        } => {
+            if (time_step_s - output_step_s).abs() > 1e-12 * output_step_s {
+                return Err(ParameterError::new(
+                    "output step",
+                    output_step_s,
+                    "s",
+                    format!("the road's sample interval {time_step_s} s"),
+                )
+                .into());
+            }
+            RoadInput::sampled(0.0, *time_step_s, displacement_m.clone())?
+        }
+    };
+    let steps = match input {
+        RunInput::Road { displacement_m, .. } => displacement_m.len().saturating_sub(1) as f64,
+        _ => (duration_s / output_step_s).round(),
+    };
+    if checked_cap && !(steps < MAX_RUN_SAMPLES as f64) {
+        return Err(AnalysisError::TooManySamples {
+            samples: steps + 1.0,
+            limit: MAX_RUN_SAMPLES,
+        });
+    }
+    let model = HydraulicModel::from_study(study, law, road)?;
+    let x0 = match input {
+        RunInput::ThesisStep {
+            axle_offset_m,
+            balanced: false,
+        } => model.initial_state_step(*axle_offset_m)?,
+        RunInput::ThesisStep {
+            axle_offset_m,
+            balanced: true,
+        } => model.initial_state_step_balanced(*axle_offset_m)?,
+        RunInput::StartUp {
+            integrator_output_v,
+        } => model.initial_state_startup(*integrator_output_v)?,
+        _ => model.initial_state_sine(),
+    };
+    Ok((model, x0, steps))
 }
 
 /// Simulate the hydraulic actuator with the desired force `law` on `input` for
@@ -557,67 +711,10 @@ pub fn simulate_hydraulic(
     output_step_s: f64,
     settings: &RunSettings,
 ) -> Result<HydraulicSeries, AnalysisError> {
-    let positive = |key: &str, v: f64| {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(ParameterError::new(key, v, "s", "a finite number > 0 s"))
-        }
-    };
-    positive("duration", duration_s)?;
-    positive("output step", output_step_s)?;
-    let (road, sampled) = match input {
-        RunInput::ThesisStep { .. } | RunInput::StartUp { .. } => (RoadInput::flat(), false),
-        RunInput::RoadStep { height_m } => (RoadInput::step(*height_m, 0.0)?, false),
-        RunInput::Sine {
-            frequency_hz,
-            amplitude_m,
-        } => (RoadInput::sine(*amplitude_m, *frequency_hz)?, false),
-        RunInput::Road {
-            time_step_s,
-            displacement_m,
-        } => {
-            if (time_step_s - output_step_s).abs() > 1e-12 * output_step_s {
-                return Err(ParameterError::new(
-                    "output step",
-                    output_step_s,
-                    "s",
-                    format!("the road's sample interval {time_step_s} s"),
-                )
-                .into());
-            }
-            (
-                RoadInput::sampled(0.0, *time_step_s, displacement_m.clone())?,
-                true,
-            )
-        }
-    };
-    let steps = match input {
-        RunInput::Road { displacement_m, .. } => displacement_m.len().saturating_sub(1) as f64,
-        _ => (duration_s / output_step_s).round(),
-    };
-    if !(steps < MAX_RUN_SAMPLES as f64) {
-        return Err(AnalysisError::TooManySamples {
-            samples: steps + 1.0,
-            limit: MAX_RUN_SAMPLES,
-        });
-    }
+    let (mut model, x0, steps) = run_model(study, law, input, duration_s, output_step_s, true)?;
+    let sampled = matches!(input, RunInput::Road { .. });
+    // 0 ≤ steps < MAX_RUN_SAMPLES is a whole number: the conversion is exact.
     let steps = steps as usize;
-    let mut model = HydraulicModel::from_study(study, law, road)?;
-    let x0 = match input {
-        RunInput::ThesisStep {
-            axle_offset_m,
-            balanced: false,
-        } => model.initial_state_step(*axle_offset_m)?,
-        RunInput::ThesisStep {
-            axle_offset_m,
-            balanced: true,
-        } => model.initial_state_step_balanced(*axle_offset_m)?,
-        RunInput::StartUp {
-            integrator_output_v,
-        } => model.initial_state_startup(*integrator_output_v)?,
-        _ => model.initial_state_sine(),
-    };
     let plan = plan_integrator(&model, &x0, settings)?;
     let probe = model.clone();
     let mut prop = ModelPropagator::new(&mut model, &plan, settings)?;

@@ -11,14 +11,19 @@
 //! Φ = e^{Ah}, Γ0 = ∫0^h e^{As} ds g. The only approximation is the interpolation of a
 //! sampled road itself (for a sine sampled at h the FOH error is O((ωh)²)).
 
+use std::ops::ControlFlow;
+
 use nalgebra::DVector;
 
 use super::closed_loop::{LinearClosedLoop, Output};
 use super::AnalysisError;
 use crate::linalg::expm::Discretisation;
 
-/// Largest number of samples a time response may have, so that a mistyped duration
-/// cannot exhaust memory.
+/// Largest number of samples a time response held in memory ([`time_response`]) may have:
+/// the hard cap of one allocation, so that a mistyped duration cannot exhaust memory
+/// before the caller's [`crate::budget`] check (which normally refuses far earlier). A
+/// streamed response ([`time_response_into`]) holds nothing per sample; its hard cap is the
+/// large budget's streamed samples.
 pub const MAX_SAMPLES: usize = 50_000_000;
 
 /// How a sampled road varies between samples.
@@ -128,6 +133,50 @@ pub fn time_response(
     initial_state: Option<&[f64]>,
     outputs: &[Output],
 ) -> Result<TimeResponse, AnalysisError> {
+    let samples = sample_count(road, time_step_s, duration_s)?;
+    if samples > MAX_SAMPLES {
+        return Err(AnalysisError::TooManySamples {
+            samples: samples as f64,
+            limit: MAX_SAMPLES,
+        });
+    }
+    let mut values = vec![Vec::with_capacity(samples); outputs.len()];
+    let mut time_s = Vec::with_capacity(samples);
+    let mut road_m = Vec::with_capacity(samples);
+    time_response_into(
+        closed_loop,
+        road,
+        time_step_s,
+        duration_s,
+        initial_state,
+        outputs,
+        |t, x0, y| {
+            time_s.push(t);
+            road_m.push(x0);
+            for (column, v) in values.iter_mut().zip(y) {
+                column.push(*v);
+            }
+            ControlFlow::Continue(())
+        },
+    )?;
+    Ok(TimeResponse {
+        time_s,
+        road_m,
+        outputs: outputs.to_vec(),
+        values,
+    })
+}
+
+/// The number of samples [`time_response`] and [`time_response_into`] deliver for this
+/// road, time step and duration: `round(duration / time step) + 1`, or the length of a
+/// sampled road. An error for a time step or duration that is not a finite number > 0,
+/// a sampled road that is empty or not finite, or more than the large budget's streamed
+/// samples ([`crate::budget::Budget::LARGE`], the hard cap of a streamed run).
+pub fn sample_count(
+    road: &RoadInput<'_>,
+    time_step_s: f64,
+    duration_s: f64,
+) -> Result<usize, AnalysisError> {
     if !(time_step_s.is_finite() && time_step_s > 0.0) {
         return Err(AnalysisError::Parameter(
             crate::params::ParameterError::new(
@@ -138,7 +187,8 @@ pub fn time_response(
             ),
         ));
     }
-    let samples = match road {
+    let hard_cap = crate::budget::Budget::LARGE.streamed_samples as f64;
+    match road {
         RoadInput::Sampled { displacement_m, .. } => {
             if displacement_m.is_empty() {
                 return Err(AnalysisError::NonFinite {
@@ -150,7 +200,7 @@ pub fn time_response(
                     what: format!("road sample {k} ({} m)", displacement_m[k]),
                 });
             }
-            displacement_m.len()
+            Ok(displacement_m.len())
         }
         _ => {
             if !(duration_s.is_finite() && duration_s > 0.0) {
@@ -164,21 +214,95 @@ pub fn time_response(
                 ));
             }
             let n = (duration_s / time_step_s).round();
-            if !(n < MAX_SAMPLES as f64) {
+            if !(n < hard_cap) {
                 return Err(AnalysisError::TooManySamples {
-                    samples: n,
-                    limit: MAX_SAMPLES,
+                    samples: n + 1.0,
+                    limit: hard_cap as usize,
                 });
             }
-            n as usize + 1
+            // 0 ≤ n < 1e10 is a whole number: the conversion is exact.
+            Ok(n as usize + 1)
         }
-    };
-    if samples > MAX_SAMPLES {
-        return Err(AnalysisError::TooManySamples {
-            samples: samples as f64,
-            limit: MAX_SAMPLES,
-        });
     }
+}
+
+/// Fewest time steps over a step test's duration ([`check_step_sampling`]): fewer cannot
+/// resolve a peak, a rise or a settling time.
+pub const MIN_STEP_INTERVALS: f64 = 10.0;
+
+/// Check that a step test of `duration_s` sampled every `time_step_s` has at least
+/// [`MIN_STEP_INTERVALS`] steps (so the time step is at most the duration / 10): a time
+/// step as long as the duration gives one or two samples, a peak of 0 and an overshoot of
+/// −100 %, which describe the sampling, not the response.
+pub fn check_step_sampling(duration_s: f64, time_step_s: f64) -> Result<(), AnalysisError> {
+    let largest_s = duration_s / MIN_STEP_INTERVALS;
+    if time_step_s.is_finite() && duration_s.is_finite() && !(time_step_s <= largest_s) {
+        return Err(AnalysisError::Parameter(
+            crate::params::ParameterError::new(
+                "time_step",
+                time_step_s,
+                "s",
+                format!(
+                    "at most {largest_s} s: the {duration_s} s duration needs at least \
+                     {MIN_STEP_INTERVALS} steps (this time step gives {} samples)",
+                    (duration_s / time_step_s).round() + 1.0
+                ),
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// As [`time_response`], but each sample goes to `sink` as it is computed, so that nothing
+/// is held per sample (a long run is limited by the sink, e.g. a file, not by memory):
+/// `sink(t_s, road_m, values)` with `values[o]` the output `outputs[o]` (unit
+/// [`Output::unit`]); it returns [`ControlFlow::Break`] to stop early. Returns the number
+/// of samples delivered. The samples are bit for bit those of [`time_response`], which
+/// collects them through this function; the sample count is [`sample_count`].
+///
+/// ```
+/// use std::ops::ControlFlow;
+/// use suspension::analysis::time::{
+///     step_metrics, time_response, time_response_into, RoadInput, StepMetricsAccumulator,
+/// };
+/// use suspension::analysis::{linear_closed_loop, Controller, Output};
+/// use suspension::lqr::design;
+/// use suspension::params::Study;
+///
+/// let study = Study::THESIS_RIG;
+/// let report = design(&study).unwrap();
+/// let closed_loop = linear_closed_loop(Controller::Optimal, &study, &report).unwrap();
+/// let step = RoadInput::Step { amplitude_m: 0.01 };
+/// let outputs = [Output::BodyDisplacement, Output::BodyAcceleration];
+/// // Streamed: the step characteristics computed online, nothing stored.
+/// let mut online: Vec<_> =
+///     outputs.iter().map(|&o| StepMetricsAccumulator::new(o, 0.01)).collect();
+/// let n = time_response_into(&closed_loop, &step, 1e-3, 2.0, None, &outputs, |t, _, y| {
+///     online.iter_mut().zip(y).for_each(|(m, v)| m.push(t, *v));
+///     ControlFlow::Continue(())
+/// })
+/// .unwrap();
+/// assert_eq!(n, 2001);
+/// // In memory: the same figures, bit for bit.
+/// let stored = time_response(&closed_loop, &step, 1e-3, 2.0, None, &outputs).unwrap();
+/// let metrics = step_metrics(&stored, 0.01);
+/// for (m, a) in metrics.iter().zip(online) {
+///     assert_eq!(*m, a.finish());
+/// }
+/// ```
+pub fn time_response_into<F>(
+    closed_loop: &LinearClosedLoop,
+    road: &RoadInput<'_>,
+    time_step_s: f64,
+    duration_s: f64,
+    initial_state: Option<&[f64]>,
+    outputs: &[Output],
+    mut sink: F,
+) -> Result<usize, AnalysisError>
+where
+    F: FnMut(f64, f64, &[f64]) -> ControlFlow<()>,
+{
+    let samples = sample_count(road, time_step_s, duration_s)?;
     let check_finite = |name: &str, v: f64, unit: &'static str| {
         if v.is_finite() {
             Ok(())
@@ -257,22 +381,21 @@ pub fn time_response(
             }
     );
     let maps: Vec<_> = outputs.iter().map(|&o| closed_loop.output_map(o)).collect();
-    let mut values = vec![Vec::with_capacity(samples); outputs.len()];
-    let mut time_s = Vec::with_capacity(samples);
-    let mut road_m = Vec::with_capacity(samples);
+    let mut y = vec![0.0; outputs.len()];
     let mut x0 = road_at(0);
     let mut next = DVector::zeros(n);
     for k in 0..samples {
-        time_s.push(k as f64 * time_step_s);
-        road_m.push(x0);
-        for (o, (c, d)) in maps.iter().enumerate() {
-            let y = c.iter().zip(z.iter()).map(|(ci, zi)| ci * zi).sum::<f64>() + d * x0;
-            values[o].push(y);
+        let t = k as f64 * time_step_s;
+        for (yo, (c, d)) in y.iter_mut().zip(&maps) {
+            *yo = c.iter().zip(z.iter()).map(|(ci, zi)| ci * zi).sum::<f64>() + d * x0;
         }
         if z.iter().any(|v| !v.is_finite()) {
             return Err(AnalysisError::NonFinite {
-                what: format!("the state at t = {} s (the loop diverges)", time_s[k]),
+                what: format!("the state at t = {t} s (the loop diverges)"),
             });
+        }
+        if sink(t, x0, &y).is_break() {
+            return Ok(k + 1);
         }
         if k + 1 == samples {
             break;
@@ -290,12 +413,7 @@ pub fn time_response(
         }
         x0 = x0_next;
     }
-    Ok(TimeResponse {
-        time_s,
-        road_m,
-        outputs: outputs.to_vec(),
-        values,
-    })
+    Ok(samples)
 }
 
 /// Step-response characteristics of one output.
@@ -428,4 +546,151 @@ fn interpolate_crossing(t: &[f64], y: &[f64], k: usize, level: f64) -> f64 {
         return t[k];
     }
     t[k - 1] + (level - y0) / (y1 - y0) * (t[k] - t[k - 1])
+}
+
+/// The step characteristics of one output computed online, sample by sample, for a
+/// streamed response ([`time_response_into`]): [`StepMetricsAccumulator::finish`] gives
+/// bit for bit what [`step_metrics`] gives on the stored samples, with the same
+/// comparisons and the same arithmetic in the same order.
+///
+/// It holds a few numbers, plus, for an output whose final value is 0 (its settling band
+/// is 2 % of the peak, known only at the end), the samples that may still be the last one
+/// outside that band: the ones larger in magnitude than every later sample and than 2 %
+/// of the peak so far (a decreasing stack). These are at most the samples of the final
+/// decay from the peak into the band; a run that stays near its peak grows it by one
+/// entry per new record only.
+#[derive(Debug, Clone)]
+pub struct StepMetricsAccumulator {
+    output: Output,
+    final_value: f64,
+    peak_value: f64,
+    peak_time_s: f64,
+    samples: usize,
+    previous: Option<(f64, f64)>,
+    t10: Option<f64>,
+    t90: Option<f64>,
+    /// Final value ≠ 0: the fixed band; the time after the last sample outside it
+    /// (`Some(None)`: the last sample was outside, no later sample yet).
+    last_outside: Option<Option<f64>>,
+    /// Final value 0: (|v|, time of the next sample) of the candidates, |v| decreasing.
+    candidates: Vec<(f64, Option<f64>)>,
+}
+
+impl StepMetricsAccumulator {
+    /// An empty accumulator for `output` in a step response of height `amplitude_m` (m).
+    pub fn new(output: Output, amplitude_m: f64) -> Self {
+        let final_value = if output.is_absolute_displacement() {
+            amplitude_m
+        } else {
+            0.0
+        };
+        Self {
+            output,
+            final_value,
+            peak_value: 0.0,
+            peak_time_s: 0.0,
+            samples: 0,
+            previous: None,
+            t10: None,
+            t90: None,
+            last_outside: None,
+            candidates: Vec::new(),
+        }
+    }
+
+    /// Add the sample `value` at `t_s` (s); samples come in time order.
+    pub fn push(&mut self, t_s: f64, value: f64) {
+        let v = value;
+        if v.abs() > self.peak_value.abs() {
+            self.peak_value = v;
+            self.peak_time_s = t_s;
+        }
+        let final_value = self.final_value;
+        if final_value != 0.0 {
+            for (level, slot) in [(0.1, &mut self.t10), (0.9, &mut self.t90)] {
+                if slot.is_none() && v / final_value >= level {
+                    let target = level * final_value;
+                    *slot = Some(match self.previous {
+                        None => t_s,
+                        Some((t0, y0)) => {
+                            if v == y0 {
+                                t_s
+                            } else {
+                                t0 + (target - y0) / (v - y0) * (t_s - t0)
+                            }
+                        }
+                    });
+                }
+            }
+            if let Some(None) = self.last_outside {
+                self.last_outside = Some(Some(t_s));
+            }
+            let band = SETTLING_FRACTION * final_value.abs();
+            if (v - final_value).abs() > band {
+                self.last_outside = Some(None);
+            }
+        } else {
+            if let Some(last) = self.candidates.last_mut() {
+                if last.1.is_none() {
+                    last.1 = Some(t_s);
+                }
+            }
+            // Candidates no larger than this sample can no longer be the last outside
+            // any band this sample is outside of; those within 2 % of the peak so far
+            // never will be (the peak only grows).
+            let magnitude = (v - final_value).abs();
+            while self.candidates.last().is_some_and(|c| c.0 <= magnitude) {
+                self.candidates.pop();
+            }
+            let floor = SETTLING_FRACTION * self.peak_value.abs();
+            if magnitude > floor {
+                self.candidates.push((magnitude, None));
+            }
+            let keep = self.candidates.partition_point(|c| c.0 > floor);
+            self.candidates.truncate(keep);
+        }
+        self.previous = Some((t_s, v));
+        self.samples += 1;
+    }
+
+    /// The characteristics of the samples pushed (as [`step_metrics`]).
+    pub fn finish(&self) -> StepMetrics {
+        let final_value = self.final_value;
+        let nonzero_final = final_value != 0.0;
+        let overshoot_percent =
+            nonzero_final.then(|| 100.0 * (self.peak_value - final_value) / final_value);
+        let rise_time_s = match (self.t10, self.t90) {
+            (Some(t10), Some(t90)) if nonzero_final => Some(t90 - t10),
+            _ => None,
+        };
+        let settling_time_s = if nonzero_final {
+            match self.last_outside {
+                None => Some(0.0),
+                Some(next) => next,
+            }
+        } else {
+            let band = SETTLING_FRACTION * self.peak_value.abs();
+            // The last candidate outside the final band is the last sample outside it.
+            let k = self.candidates.partition_point(|c| c.0 > band);
+            if k == 0 {
+                Some(0.0)
+            } else {
+                self.candidates[k - 1].1
+            }
+        };
+        StepMetrics {
+            output: self.output,
+            final_value,
+            peak_value: self.peak_value,
+            peak_time_s: self.peak_time_s,
+            overshoot_percent,
+            rise_time_s,
+            settling_time_s,
+        }
+    }
+
+    /// The number of samples pushed.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
 }

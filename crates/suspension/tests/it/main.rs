@@ -18,6 +18,7 @@ mod analysis_stochastic;
 mod analysis_time;
 mod analysis_valve_sizing;
 mod baseline_semi_active;
+mod budget;
 mod comfort;
 mod hydraulic_force_loop;
 mod hydraulic_linearise;
