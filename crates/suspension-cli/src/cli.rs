@@ -391,6 +391,12 @@ pub struct RiccatiArgs {
     /// Kleinman only: at most N iterations.
     #[arg(long, value_name = "N", default_value_t = CareOptions::default().kleinman_max_iterations)]
     pub max_iterations: usize,
+
+    /// Raise the work limits (samples held in memory, streamed samples, integration
+    /// steps, matrix order, estimated memory) from the default budget to the large one;
+    /// the large budget's limits still apply.
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 const CONFIG_LONG_ABOUT: &str = "\
@@ -552,6 +558,12 @@ pub struct FreqArgs {
     /// Write an SVG plot of the magnitudes (dB) against frequency (Hz) to FILE.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+
+    /// Raise the work limits (samples held in memory, streamed samples, integration
+    /// steps, matrix order, estimated memory) from the default budget to the large one;
+    /// the large budget's limits still apply.
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 // ------------------------------------------------------------------------------ step
@@ -641,6 +653,12 @@ pub struct StepArgs {
     /// Write an SVG plot of the responses against time (s) to FILE.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+
+    /// Raise the work limits (samples held in memory, streamed samples, integration
+    /// steps, matrix order, estimated memory) from the default budget to the large one;
+    /// the large budget's limits still apply.
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 // --------------------------------------------------------------------------- compare
@@ -852,6 +870,12 @@ pub struct RoadArgs {
     /// Write an SVG plot of the profile's PSD against the ISO class to FILE.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+
+    /// Raise the work limits (samples held in memory, streamed samples, integration
+    /// steps, matrix order, estimated memory) from the default budget to the large one;
+    /// the large budget's limits still apply.
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 // -------------------------------------------------------------------------- simulate
@@ -978,6 +1002,12 @@ pub struct SimulateArgs {
     /// Write an SVG plot of the run against time (s) to FILE.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+
+    /// Raise the work limits (samples held in memory, streamed samples, integration
+    /// steps, matrix order, estimated memory) from the default budget to the large one;
+    /// the large budget's limits still apply.
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 // ----------------------------------------------------------------------------- sweep

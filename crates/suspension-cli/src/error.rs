@@ -282,6 +282,35 @@ pub fn road_error(e: &RoadError) -> CliError {
     }
 }
 
+/// A run over its budget (`suspension::budget`), refused before it starts: the library's
+/// line (the estimate and the limit with their unit), and a hint naming `--allow-large`
+/// when the large budget allows it, and `shorten` (the command's own flags that reduce
+/// the work, e.g. "shorten --duration or lengthen --time-step").
+pub fn budget_error(e: &suspension::budget::BudgetError, shorten: &str) -> CliError {
+    use suspension::budget::{Budget, Quantity};
+    let message = format!("{e}; nothing was computed");
+    let large = Budget::LARGE.limit(e.quantity);
+    let hint = if e.raisable {
+        let what = match e.quantity {
+            Quantity::MemoryBytes => format!("{} GiB", large >> 30),
+            q => format!("{} {}", fmt_count(large), q.unit()),
+        };
+        format!("{shorten}, or add --allow-large to raise the limit to {what}")
+    } else {
+        format!("{shorten}: this is beyond even the --allow-large limit")
+    };
+    CliError::input(message).with_hint(hint)
+}
+
+/// A count for a hint: 2e8, 1e10, 5000.
+fn fmt_count(v: u64) -> String {
+    if v < 1_000_000 {
+        return v.to_string();
+    }
+    let s = format!("{:e}", v as f64);
+    s.replace("e", "e")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -75,25 +75,104 @@ pub fn check_outputs(plot: Option<&Path>, csv: Option<&str>) -> Result<(), CliEr
 /// is removed and an existing `path` is left as it was.
 pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
     use std::io::Write;
-    let name = path
-        .file_name()
-        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
-    let temporary = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let written = (|| {
-        let mut file = std::fs::File::create(&temporary)?;
-        file.write_all(contents)?;
-        file.sync_all()?;
-        std::fs::rename(&temporary, path)
-    })();
-    if written.is_err() {
-        let _ = std::fs::remove_file(&temporary);
+    let mut file = AtomicFile::create(path)?;
+    file.writer().write_all(contents)?;
+    file.commit()
+}
+
+/// An output file written whole or not at all, row by row (a streamed CSV): the rows go
+/// through a buffer to a temporary file beside `path`; [`AtomicFile::commit`] flushes,
+/// syncs and renames it over `path`. Dropped without a commit (an error, a failed run),
+/// the temporary file is removed and an existing `path` is left as it was.
+pub struct AtomicFile {
+    temporary: std::path::PathBuf,
+    target: std::path::PathBuf,
+    writer: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl AtomicFile {
+    /// Create the temporary file of `path`.
+    pub fn create(path: &Path) -> std::io::Result<AtomicFile> {
+        let name = path
+            .file_name()
+            .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+        let temporary = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        let file = std::fs::File::create(&temporary)?;
+        Ok(AtomicFile {
+            temporary,
+            target: path.to_path_buf(),
+            writer: Some(std::io::BufWriter::with_capacity(1 << 20, file)),
+        })
     }
-    written
+
+    /// The buffered writer of the temporary file.
+    pub fn writer(&mut self) -> &mut std::io::BufWriter<std::fs::File> {
+        self.writer
+            .as_mut()
+            .expect("the writer is present until commit consumes the file")
+    }
+
+    /// Flush and sync the temporary file and rename it over the target.
+    pub fn commit(mut self) -> std::io::Result<()> {
+        let writer = self
+            .writer
+            .take()
+            .expect("the writer is present until commit consumes the file");
+        let file = writer.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        drop(file);
+        std::fs::rename(&self.temporary, &self.target)
+        // On an error, drop removes the temporary file.
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        // Committed: the temporary was renamed and no longer exists; otherwise remove it.
+        drop(self.writer.take());
+        let _ = std::fs::remove_file(&self.temporary);
+    }
+}
+
+/// Write a CSV number as [`csv_number`] does, without allocating (the streamed CSV's hot
+/// path): shortest round-trip decimal, in exponent form outside [1e−3, 1e6); nothing for
+/// a missing or non-finite value.
+pub fn write_csv_number(w: &mut impl std::io::Write, v: Option<f64>) -> std::io::Result<()> {
+    match v {
+        Some(x) if x.is_finite() => {
+            let a = x.abs();
+            if a == 0.0 || (1e-3..1e6).contains(&a) {
+                write!(w, "{x}")
+            } else {
+                write!(w, "{x:e}")
+            }
+        }
+        _ => Ok(()),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn streamed_numbers_are_the_csv_numbers() {
+        for v in [
+            0.0,
+            -0.0,
+            1e-3,
+            9.99e-4,
+            123.456,
+            1e6,
+            -2.5e-7,
+            1.0 / 3.0,
+            f64::NAN,
+        ] {
+            let mut out = Vec::new();
+            write_csv_number(&mut out, Some(v)).unwrap();
+            assert_eq!(String::from_utf8(out).unwrap(), csv_number(Some(v)), "{v}");
+        }
+    }
 
     #[test]
     fn csv_cells() {

@@ -7,7 +7,6 @@
 
 use suspension::analysis::frequency::{magnitude_db, FrequencyGrid, FrequencyResponse, Spacing};
 use suspension::analysis::hydraulic_runs::HydraulicPoint;
-use suspension::analysis::time::TimeResponse;
 use suspension::analysis::{Controller, Output};
 use suspension_plot::{
     render_figure_svg, render_svg, Axis, Band, Chart, Figure, LineStyle, Marker, Panel, PlotError,
@@ -119,17 +118,111 @@ pub fn frequency_svg(
 pub struct StepCurve<'a> {
     /// The controller.
     pub controller: Controller,
-    /// Its samples.
-    pub response: &'a TimeResponse,
+    /// The time of its last sample (s).
+    pub duration_s: f64,
+    /// The points of the plotted outputs (at most [`Decimator`]'s bound each).
+    pub series: &'a [(Output, Curve)],
+}
+
+/// The outputs [`step_svg`] draws, with their axis labels.
+pub const STEP_PANELS: [(Output, &str); 4] = [
+    (Output::BodyDisplacement, "body displacement x2 (m)"),
+    (Output::AxleDisplacement, "axle displacement x1 (m)"),
+    (Output::SuspensionTravel, "travel x1 − x2 (m)"),
+    (Output::ActuatorForce, "actuator force (N)"),
+];
+
+/// Responses of at most this many samples are drawn from every sample.
+pub const PLOT_EVERY_SAMPLE_UP_TO: usize = 20_000;
+
+/// Longer responses are drawn from this many buckets of consecutive samples, each
+/// reduced to its smallest and largest value (in time order), so a peak is never lost
+/// and a plot has at most twice this many points per series.
+pub const PLOT_BUCKETS: usize = 4_000;
+
+/// The points of one series for a plot, from a stream of samples in bounded memory: every
+/// sample of a short response, the minimum and maximum of each bucket of a long one. This
+/// is display only: the figures of a run come from all of its samples.
+pub struct Decimator {
+    bucket: usize,
+    in_bucket: usize,
+    low: (f64, f64),
+    high: (f64, f64),
+    points: Curve,
+}
+
+impl Decimator {
+    /// A decimator for a series of `samples` samples.
+    pub fn new(samples: usize) -> Self {
+        let bucket = if samples <= PLOT_EVERY_SAMPLE_UP_TO {
+            1
+        } else {
+            samples.div_ceil(PLOT_BUCKETS)
+        };
+        let capacity = if bucket == 1 {
+            samples
+        } else {
+            2 * PLOT_BUCKETS + 2
+        };
+        Self {
+            bucket,
+            in_bucket: 0,
+            low: (0.0, f64::INFINITY),
+            high: (0.0, f64::NEG_INFINITY),
+            points: Vec::with_capacity(capacity),
+        }
+    }
+
+    /// Add the sample `(t, v)`; a non-finite value is skipped.
+    pub fn push(&mut self, t: f64, v: f64) {
+        if !v.is_finite() {
+            return;
+        }
+        if self.bucket == 1 {
+            self.points.push((t, v));
+            return;
+        }
+        if v < self.low.1 {
+            self.low = (t, v);
+        }
+        if v > self.high.1 {
+            self.high = (t, v);
+        }
+        self.in_bucket += 1;
+        if self.in_bucket == self.bucket {
+            self.flush();
+        }
+    }
+
+    fn flush(&mut self) {
+        if self.in_bucket == 0 {
+            return;
+        }
+        let (a, b) = if self.low.0 <= self.high.0 {
+            (self.low, self.high)
+        } else {
+            (self.high, self.low)
+        };
+        self.points.push(a);
+        if b != a {
+            self.points.push(b);
+        }
+        self.in_bucket = 0;
+        self.low = (0.0, f64::INFINITY);
+        self.high = (0.0, f64::NEG_INFINITY);
+    }
+
+    /// The points.
+    pub fn finish(mut self) -> Curve {
+        self.flush();
+        self.points
+    }
 }
 
 /// Body and axle displacement, suspension travel and actuator force against time (s), one
 /// panel each, one series per controller, the step height as a reference line.
 pub fn step_svg(curves: &[StepCurve<'_>], amplitude_m: f64) -> Result<String, CliError> {
-    let duration = curves
-        .iter()
-        .filter_map(|c| c.response.time_s.last().copied())
-        .fold(0.0_f64, f64::max);
+    let duration = curves.iter().map(|c| c.duration_s).fold(0.0_f64, f64::max);
     let mut x = Axis::linear("time (s)");
     if duration > 0.0 {
         x = x.with_range(0.0, duration);
@@ -141,24 +234,13 @@ pub fn step_svg(curves: &[StepCurve<'_>], amplitude_m: f64) -> Result<String, Cl
         ),
         x,
     );
-    let panels = [
-        (Output::BodyDisplacement, "body displacement x2 (m)"),
-        (Output::AxleDisplacement, "axle displacement x1 (m)"),
-        (Output::SuspensionTravel, "travel x1 − x2 (m)"),
-        (Output::ActuatorForce, "actuator force (N)"),
-    ];
-    for (output, label) in panels {
+    for (output, label) in STEP_PANELS {
         let mut panel = Panel::new(output.description(), Axis::linear(label));
         for c in curves {
-            if let Some(values) = c.response.of(output) {
-                let points = c
-                    .response
-                    .time_s
-                    .iter()
-                    .zip(values)
-                    .map(|(&t, &v)| (t, v))
-                    .collect();
-                panel.series.push(Series::new(c.controller.name(), points));
+            if let Some((_, points)) = c.series.iter().find(|(o, _)| *o == output) {
+                panel
+                    .series
+                    .push(Series::new(c.controller.name(), points.clone()));
             }
         }
         if matches!(output, Output::BodyDisplacement | Output::AxleDisplacement) {

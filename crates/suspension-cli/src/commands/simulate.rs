@@ -21,14 +21,18 @@ use crate::config::load;
 use crate::config::Config;
 use crate::controllers::{design_report, parse_controller};
 use crate::error::CliError;
+use crate::error::{analysis_error, budget_error};
 use crate::files::check_outputs;
-use crate::files::{csv_number, is_stdout, write_file};
+use crate::files::{csv_number, is_stdout, write_csv_number, write_file, AtomicFile};
 use crate::flags::{reject_integrator_args, run_settings};
 use crate::model::simulate::simulate_json;
 use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::plots;
 use crate::stderr::{warn, warn_if_unstable_at_rest};
 use crate::tables::table;
+use suspension::analysis::actuator::desired_force;
+use suspension::analysis::hydraulic_runs::{estimate_run, RunInput};
+use suspension::budget::{Budget, Estimate};
 
 /// Run `suspension simulate` and return the text to print.
 pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
@@ -59,6 +63,24 @@ pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
         None
     };
     let report = design_report(&config)?;
+    let budget = Budget::new(args.allow_large);
+    check_budget(
+        &config,
+        &report,
+        controller,
+        &spec,
+        settings.as_ref(),
+        args,
+        &budget,
+    )?;
+    // The run itself stops at the budget's steps too (the adaptive and implicit estimates
+    // are not upper bounds).
+    let settings = settings.map(|mut s| {
+        s.max_steps_per_run = s
+            .max_steps_per_run
+            .or(Some(usize::try_from(budget.steps).unwrap_or(usize::MAX)));
+        s
+    });
     let sim = match &settings {
         Some(settings) => hydraulic_run(&config, &report, controller, &spec, settings)?,
         None => ideal_run(&config, &report, controller, &spec)?,
@@ -83,11 +105,10 @@ pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
         notes.push(format!("Plot written to {}.", path.display()));
     }
     if let Some(destination) = &args.csv {
-        let text = csv_text(&sim);
         if is_stdout(destination) {
-            return Ok(text);
+            return Ok(csv_text(&sim));
         }
-        write_file(std::path::Path::new(destination), &text, "CSV")?;
+        write_csv_file(destination, &sim)?;
         notes.push(format!(
             "CSV written to {destination} ({} rows).",
             sim.time_s.len()
@@ -110,7 +131,99 @@ pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
     Ok(out)
 }
 
+// ------------------------------------------------------------------------------ budget
+
+/// Bytes of text per value of a series held for the outputs: a CSV cell (`--csv -`), a
+/// JSON number in its tree and its text (`--json`), an SVG point and its coordinates
+/// (`--plot`).
+const CSV_BYTES_PER_VALUE: f64 = 25.0;
+const JSON_BYTES_PER_VALUE: f64 = 100.0;
+const PLOT_BYTES_PER_VALUE: f64 = 60.0;
+
+/// Check the run against its budget before it starts: the samples held (one time and
+/// every column), the integration steps of the plan, and the text of the outputs asked
+/// for (a `--csv FILE` is written row by row from the samples, without the text).
+fn check_budget(
+    config: &Config,
+    report: &suspension::lqr::DesignReport,
+    controller: suspension::analysis::Controller,
+    spec: &RunSpec,
+    settings: Option<&RunSettings>,
+    args: &SimulateArgs,
+    budget: &Budget,
+) -> Result<(), CliError> {
+    let error = |e| analysis_error(config, &e);
+    let intervals = (spec.duration_s / spec.output_step_s).round();
+    let mut estimate = match settings {
+        Some(settings) => {
+            let law = desired_force(controller, config.study(), report).map_err(error)?;
+            // A road profile is not synthesised to estimate its run: the plan is that of
+            // the rest state every road input starts from.
+            let input = match spec.form {
+                InputForm::Road(..) => RunInput::RoadStep { height_m: 0.0 },
+                _ => spec.run_input(config)?,
+            };
+            estimate_run(
+                config.study(),
+                law,
+                &input,
+                spec.duration_s,
+                spec.output_step_s,
+                settings,
+            )
+            .map_err(error)?
+        }
+        // The ideal run holds the road, six outputs and two velocities, and the times.
+        None => Estimate::in_memory_series(
+            format!(
+                "the {} s run at an output step of {} s",
+                fmt_shortest(spec.duration_s),
+                fmt_shortest(spec.output_step_s)
+            ),
+            intervals + 1.0,
+            12,
+        ),
+    };
+    let values = (intervals + 1.0) * 18.0;
+    if args.csv.as_deref().is_some_and(is_stdout) {
+        estimate.add_bytes(values * CSV_BYTES_PER_VALUE);
+    }
+    if args.json {
+        estimate.add_bytes(values * JSON_BYTES_PER_VALUE);
+    }
+    if args.plot.is_some() {
+        estimate.add_bytes(values * PLOT_BYTES_PER_VALUE);
+    }
+    budget
+        .check(&estimate)
+        .map_err(|e| budget_error(&e, "shorten --duration or lengthen --output-step"))
+}
+
 // --------------------------------------------------------------------------------- CSV
+
+/// Write the time series to `destination` row by row (through a temporary file renamed
+/// when whole), without building its text.
+fn write_csv_file(destination: &str, sim: &SimRun) -> Result<(), CliError> {
+    use std::io::Write;
+    let failed = |e: std::io::Error| {
+        CliError::input(format!("cannot write the CSV file '{destination}': {e}"))
+            .with_hint("give a path in an existing, writable directory with room for the file; nothing was written")
+    };
+    let mut file = AtomicFile::create(std::path::Path::new(destination)).map_err(failed)?;
+    let w = file.writer();
+    let mut header = vec!["time_s"];
+    header.extend(sim.columns.iter().map(|(n, _)| *n));
+    writeln!(w, "{}", header.join(",")).map_err(failed)?;
+    for (k, t) in sim.time_s.iter().enumerate() {
+        write_csv_number(w, Some(*t)).map_err(failed)?;
+        for (_, values) in &sim.columns {
+            w.write_all(b",").map_err(failed)?;
+            write_csv_number(w, values.get(k).copied()).map_err(failed)?;
+        }
+        w.write_all(b"\n").map_err(failed)?;
+    }
+    file.commit().map_err(failed)
+}
 
 /// The time series: `time_s`, then every column.
 pub fn csv_text(sim: &SimRun) -> String {

@@ -9,28 +9,34 @@
 
 use schemars::JsonSchema;
 use serde::Serialize;
+use std::io::Write;
+use std::ops::ControlFlow;
+use std::path::Path;
 use suspension::analysis::compare::{
     semi_active_law, semi_active_time_response, SEMI_ACTIVE_INTEGRATOR,
 };
 use suspension::analysis::time::{
-    step_metrics, time_response, RoadInput, StepMetrics, TimeResponse, MAX_SAMPLES,
+    check_step_sampling, sample_count, step_metrics, time_response_into, RoadInput, StepMetrics,
+    StepMetricsAccumulator, TimeResponse, MAX_SAMPLES, MIN_STEP_INTERVALS,
 };
 use suspension::analysis::{linear_closed_loop, Controller, Output};
 use suspension::baseline::semi_active::RoadInterpolation;
+use suspension::budget::{Budget, Estimate};
 use suspension::lqr::DesignReport;
 
 use crate::cli::StepArgs;
 use crate::config::load;
 use crate::config::Config;
 use crate::controllers::{design_report, parse_controllers};
-use crate::error::analysis_error;
 use crate::error::CliError;
+use crate::error::{analysis_error, budget_error};
 use crate::files::check_outputs;
-use crate::files::{csv_field, csv_number, is_stdout, write_file};
+use crate::files::{csv_field, is_stdout, write_csv_number, write_file, AtomicFile};
 use crate::flags::require_positive;
 use crate::model::step::step_json;
 use crate::output::{fmt_shortest, fmt_sig, json_text};
-use crate::plots::{self, StepCurve};
+use crate::plots::{self, Curve, Decimator, StepCurve};
+use crate::stderr::progress_bar;
 use crate::tables::{cell, table, unit_suffix};
 
 /// How a response was computed (in JSON: `exact` or `simulated`).
@@ -43,16 +49,37 @@ pub enum Method {
     Simulated,
 }
 
-/// One controller's step response.
+/// One controller's step response: its figures and the points of its plot, computed
+/// while its samples streamed past (nothing is held per sample for the linear laws).
 pub struct StepResult {
     /// The controller.
     pub controller: Controller,
     /// How it was computed.
     pub method: Method,
-    /// Every output.
-    pub response: TimeResponse,
+    /// The number of samples, the one at t = 0 included.
+    pub samples: usize,
+    /// The time of the last sample (s).
+    pub duration_s: f64,
     /// The characteristics of every output.
     pub metrics: Vec<StepMetrics>,
+    /// The plotted outputs' points (decimated for a long run), when a plot is asked for.
+    pub curves: Vec<(Output, Curve)>,
+}
+
+/// Where the CSV rows of a run go: a temporary file renamed when whole, or a buffer for
+/// standard output.
+enum CsvSink {
+    File(AtomicFile),
+    Buffer(Vec<u8>),
+}
+
+impl CsvSink {
+    fn writer(&mut self) -> &mut dyn Write {
+        match self {
+            CsvSink::File(f) => f.writer(),
+            CsvSink::Buffer(b) => b,
+        }
+    }
 }
 
 /// Run `suspension step` and return the text to print.
@@ -69,10 +96,65 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
     }
     require_positive("--duration", args.duration, "s")?;
     require_positive("--time-step", args.time_step, "s")?;
+    if check_step_sampling(args.duration, args.time_step).is_err() {
+        let largest = args.duration / MIN_STEP_INTERVALS;
+        return Err(CliError::input(format!(
+            "--time-step {} s is too long for --duration {} s: it gives {} samples; a step test needs at least {MIN_STEP_INTERVALS} steps, a time step of at most {} s",
+            fmt_shortest(args.time_step),
+            fmt_shortest(args.duration),
+            fmt_count((args.duration / args.time_step).round() + 1.0),
+            fmt_shortest(largest)
+        ))
+        .with_hint(format!(
+            "give --time-step {} or less, or a longer --duration",
+            fmt_shortest(largest)
+        )));
+    }
+    let samples = sample_count(
+        &RoadInput::Step {
+            amplitude_m: args.amplitude,
+        },
+        args.time_step,
+        args.duration,
+    )
+    .map_err(|e| analysis_error(&config, &e))?;
+    check_budget(args, &controllers, samples)?;
     let report = design_report(&config)?;
+
+    let several = controllers.len() > 1;
+    let mut csv = match args.csv.as_deref() {
+        None => None,
+        Some(d) if is_stdout(d) => Some(CsvSink::Buffer(Vec::new())),
+        Some(d) => Some(CsvSink::File(
+            AtomicFile::create(Path::new(d)).map_err(|e| csv_write_error(d, &e))?,
+        )),
+    };
+    if let Some(sink) = csv.as_mut() {
+        write_header(sink.writer(), several).map_err(|e| csv_write_error(csv_name(args), &e))?;
+    }
+    let total = samples * controllers.len();
+    let mut progress = (total >= PROGRESS_FROM_SAMPLES).then(|| progress_bar("step".into()));
     let mut results = Vec::with_capacity(controllers.len());
-    for controller in controllers {
-        results.push(step_response(&config, &report, controller, args)?);
+    for (i, controller) in controllers.into_iter().enumerate() {
+        let mut report_progress = |done: usize| {
+            if let Some(p) = progress.as_mut() {
+                p(i * samples + done, total);
+            }
+        };
+        let r = step_response(
+            &config,
+            &report,
+            controller,
+            args,
+            samples,
+            several,
+            csv.as_mut(),
+            &mut report_progress,
+        )?;
+        results.push(r);
+    }
+    if let Some(p) = progress.as_mut() {
+        p(total, total);
     }
 
     let mut notes = Vec::new();
@@ -81,21 +163,27 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
             .iter()
             .map(|r| StepCurve {
                 controller: r.controller,
-                response: &r.response,
+                duration_s: r.duration_s,
+                series: &r.curves,
             })
             .collect();
         let svg = plots::step_svg(&curves, args.amplitude)?;
         write_file(path, &svg, "plot")?;
         notes.push(format!("Plot written to {}.", path.display()));
     }
-    if let Some(destination) = &args.csv {
-        let text = csv_text(&results);
-        if is_stdout(destination) {
-            return Ok(text);
+    match csv {
+        Some(CsvSink::Buffer(bytes)) => {
+            return String::from_utf8(bytes)
+                .map_err(|e| CliError::internal(format!("the CSV is not UTF-8: {e}")));
         }
-        write_file(std::path::Path::new(destination), &text, "CSV")?;
-        let rows: usize = results.iter().map(|r| r.response.time_s.len()).sum();
-        notes.push(format!("CSV written to {destination} ({rows} rows)."));
+        Some(CsvSink::File(file)) => {
+            let destination = csv_name(args);
+            file.commit()
+                .map_err(|e| csv_write_error(destination, &e))?;
+            let rows: usize = results.iter().map(|r| r.samples).sum();
+            notes.push(format!("CSV written to {destination} ({rows} rows)."));
+        }
+        None => {}
     }
     if args.json {
         return Ok(json_text(&step_json(
@@ -112,43 +200,169 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
     Ok(out)
 }
 
-/// The step response of one controller.
+/// Runs of at least this many samples in all show a progress bar on a terminal (about a
+/// second of exact discretisation with CSV output).
+const PROGRESS_FROM_SAMPLES: usize = 1_000_000;
+
+/// Samples between two progress updates.
+const PROGRESS_EVERY: usize = 1 << 16;
+
+/// Bytes of one CSV row held in memory for `--csv -` (11 numbers of at most 24
+/// characters and their separators; a controller name).
+const CSV_ROW_BYTES: f64 = 300.0;
+
+/// Check the run against its budget before any work: the linear laws stream (nothing per
+/// sample); the semi-active laws are simulated in memory (the road, the times and the
+/// simulated signals); `--csv -` holds the text.
+fn check_budget(
+    args: &StepArgs,
+    controllers: &[Controller],
+    samples: usize,
+) -> Result<(), CliError> {
+    let n = samples as f64;
+    let mut estimate = Estimate::new(if controllers.len() > 1 {
+        format!("the step responses of {} controllers", controllers.len())
+    } else {
+        "the step response".to_string()
+    });
+    for c in controllers {
+        let part = if c.is_nonlinear() {
+            Estimate::in_memory_series("", n, SEMI_ACTIVE_VALUES_PER_SAMPLE)
+        } else {
+            Estimate::streamed_series("", n)
+        };
+        estimate = estimate.and(&part);
+    }
+    if args.csv.as_deref().is_some_and(is_stdout) {
+        estimate.add_bytes(n * controllers.len() as f64 * CSV_ROW_BYTES);
+    }
+    let shorten = if args.csv.as_deref().is_some_and(is_stdout) {
+        "shorten --duration or lengthen --time-step (a --csv FILE is streamed to disk, --csv - is held in memory)"
+    } else {
+        "shorten --duration or lengthen --time-step"
+    };
+    Budget::new(args.allow_large)
+        .check(&estimate)
+        .map_err(|e| budget_error(&e, shorten))
+}
+
+/// Values per sample a semi-active step response holds: the road, the times, the road
+/// samples and the eight outputs, and the simulation's four states.
+const SEMI_ACTIVE_VALUES_PER_SAMPLE: usize = 15;
+
+fn csv_name(args: &StepArgs) -> &str {
+    args.csv.as_deref().unwrap_or("-")
+}
+
+fn csv_write_error(destination: &str, e: &std::io::Error) -> CliError {
+    CliError::input(format!("cannot write the CSV file '{destination}': {e}"))
+        .with_hint("give a path in an existing, writable directory with room for the file; nothing was written")
+}
+
+/// The step response of one controller: streamed for a linear law, simulated in memory
+/// for a semi-active one; each sample goes to the metrics, the CSV and the plot.
+#[allow(clippy::too_many_arguments)]
 fn step_response(
     config: &Config,
     report: &DesignReport,
     controller: Controller,
     args: &StepArgs,
+    samples: usize,
+    several: bool,
+    mut csv: Option<&mut CsvSink>,
+    progress: &mut dyn FnMut(usize),
 ) -> Result<StepResult, CliError> {
     let study = config.study();
     let error = |e| analysis_error(config, &e);
-    if controller.is_nonlinear() {
+    let mut curves: Vec<(Output, Decimator)> = if args.plot.is_some() {
+        plots::STEP_PANELS
+            .iter()
+            .map(|&(o, _)| (o, Decimator::new(samples)))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let plotted: Vec<(usize, usize)> = curves
+        .iter()
+        .enumerate()
+        .filter_map(|(c, (o, _))| Output::ALL.iter().position(|x| x == o).map(|i| (c, i)))
+        .collect();
+    let name = csv_field(controller.name());
+    let mut io_error: Option<std::io::Error> = None;
+    let mut count = 0usize;
+    let mut last_t = 0.0;
+    let mut sample = |t: f64, x0: f64, y: &[f64]| -> ControlFlow<()> {
+        for &(c, i) in &plotted {
+            curves[c].1.push(t, y[i]);
+        }
+        if let Some(sink) = csv.as_deref_mut() {
+            if let Err(e) = write_row(sink.writer(), several.then_some(name.as_str()), t, x0, y) {
+                io_error = Some(e);
+                return ControlFlow::Break(());
+            }
+        }
+        count += 1;
+        last_t = t;
+        if count.is_multiple_of(PROGRESS_EVERY) {
+            progress(count);
+        }
+        ControlFlow::Continue(())
+    };
+    let (method, metrics) = if controller.is_nonlinear() {
         let response = semi_active_step(config, controller, args)?;
-        let metrics = step_metrics(&response, args.amplitude);
-        return Ok(StepResult {
-            controller,
-            method: Method::Simulated,
-            response,
-            metrics,
-        });
+        let mut y = vec![f64::NAN; Output::ALL.len()];
+        for k in 0..response.time_s.len() {
+            for (slot, o) in y.iter_mut().zip(Output::ALL) {
+                *slot = response
+                    .of(o)
+                    .and_then(|v| v.get(k))
+                    .copied()
+                    .unwrap_or(f64::NAN);
+            }
+            let x0 = response.road_m.get(k).copied().unwrap_or(f64::NAN);
+            if sample(response.time_s[k], x0, &y).is_break() {
+                break;
+            }
+        }
+        (Method::Simulated, step_metrics(&response, args.amplitude))
+    } else {
+        let closed_loop = linear_closed_loop(controller, study, report).map_err(error)?;
+        let mut online: Vec<StepMetricsAccumulator> = Output::ALL
+            .iter()
+            .map(|&o| StepMetricsAccumulator::new(o, args.amplitude))
+            .collect();
+        time_response_into(
+            &closed_loop,
+            &RoadInput::Step {
+                amplitude_m: args.amplitude,
+            },
+            args.time_step,
+            args.duration,
+            None,
+            &Output::ALL,
+            |t, x0, y| {
+                for (m, v) in online.iter_mut().zip(y) {
+                    m.push(t, *v);
+                }
+                sample(t, x0, y)
+            },
+        )
+        .map_err(error)?;
+        (
+            Method::Exact,
+            online.iter().map(StepMetricsAccumulator::finish).collect(),
+        )
+    };
+    if let Some(e) = io_error {
+        return Err(csv_write_error(csv_name(args), &e));
     }
-    let closed_loop = linear_closed_loop(controller, study, report).map_err(error)?;
-    let response = time_response(
-        &closed_loop,
-        &RoadInput::Step {
-            amplitude_m: args.amplitude,
-        },
-        args.time_step,
-        args.duration,
-        None,
-        &Output::ALL,
-    )
-    .map_err(error)?;
-    let metrics = step_metrics(&response, args.amplitude);
     Ok(StepResult {
         controller,
-        method: Method::Exact,
-        response,
+        method,
+        samples: count,
+        duration_s: last_t,
         metrics,
+        curves: curves.into_iter().map(|(o, d)| (o, d.finish())).collect(),
     })
 }
 
@@ -162,9 +376,10 @@ fn semi_active_step(
     let steps = (args.duration / args.time_step).round();
     if !(steps < MAX_SAMPLES as f64) {
         return Err(CliError::input(format!(
-            "--duration {} s at --time-step {} s is {steps} samples, more than the limit of {MAX_SAMPLES}",
+            "--duration {} s at --time-step {} s is {} samples, more than the limit of {MAX_SAMPLES} for a simulated law",
             fmt_shortest(args.duration),
-            fmt_shortest(args.time_step)
+            fmt_shortest(args.time_step),
+            fmt_count(steps + 1.0)
         ))
         .with_hint("shorten --duration or lengthen --time-step"));
     }
@@ -185,6 +400,15 @@ fn semi_active_step(
     .map_err(|e| analysis_error(config, &e))
 }
 
+/// A count for a message: exact up to 10⁶, else three significant digits.
+fn fmt_count(v: f64) -> String {
+    if v.abs() < 1e6 {
+        format!("{}", v.round())
+    } else {
+        fmt_sig(v, 3)
+    }
+}
+
 // ----------------------------------------------------------------------------- columns
 
 /// The CSV column of an output: its key with its unit, e.g. `body_acceleration_m_per_s2`.
@@ -198,10 +422,9 @@ pub fn column(output: Output) -> String {
 
 // --------------------------------------------------------------------------------- CSV
 
-/// The time series: `time_s`, `road_m`, then every output; with several controllers a
+/// The CSV header: `time_s`, `road_m`, then every output; with several controllers a
 /// leading `controller` column.
-fn csv_text(results: &[StepResult]) -> String {
-    let several = results.len() > 1;
+fn write_header(w: &mut dyn Write, several: bool) -> std::io::Result<()> {
     let mut header: Vec<String> = Vec::new();
     if several {
         header.push("controller".into());
@@ -209,25 +432,31 @@ fn csv_text(results: &[StepResult]) -> String {
     header.push("time_s".into());
     header.push("road_m".into());
     header.extend(Output::ALL.iter().map(|&o| column(o)));
-    let mut out = header.join(",");
-    out.push('\n');
-    for r in results {
-        let t = &r.response;
-        for k in 0..t.time_s.len() {
-            let mut row: Vec<String> = Vec::with_capacity(header.len());
-            if several {
-                row.push(csv_field(r.controller.name()));
-            }
-            row.push(fmt_shortest(t.time_s[k]));
-            row.push(csv_number(t.road_m.get(k).copied()));
-            for o in Output::ALL {
-                row.push(csv_number(t.of(o).and_then(|v| v.get(k)).copied()));
-            }
-            out.push_str(&row.join(","));
-            out.push('\n');
-        }
+    writeln!(w, "{}", header.join(","))
+}
+
+/// One CSV row: the numbers as [`csv_number`](crate::files::csv_number) writes them
+/// (empty for a missing or non-finite value), without allocating.
+fn write_row(
+    w: &mut dyn Write,
+    controller: Option<&str>,
+    t: f64,
+    x0: f64,
+    y: &[f64],
+) -> std::io::Result<()> {
+    let mut w = w;
+    if let Some(name) = controller {
+        w.write_all(name.as_bytes())?;
+        w.write_all(b",")?;
     }
-    out
+    write_csv_number(&mut w, Some(t))?;
+    w.write_all(b",")?;
+    write_csv_number(&mut w, Some(x0))?;
+    for v in y {
+        w.write_all(b",")?;
+        write_csv_number(&mut w, Some(*v))?;
+    }
+    w.write_all(b"\n")
 }
 
 // -------------------------------------------------------------------------------- text
@@ -250,9 +479,9 @@ fn report_text(config: &Config, results: &[StepResult], args: &StepArgs) -> Stri
         ));
         out.push_str(&format!(
             "{} s sampled every {} s ({} samples, {how}).\n\n",
-            fmt_shortest(r.response.time_s.last().copied().unwrap_or(0.0)),
+            fmt_shortest(r.duration_s),
             fmt_shortest(args.time_step),
-            r.response.time_s.len()
+            r.samples
         ));
         let header = vec![
             vec![

@@ -61,9 +61,9 @@ impl<'a> StepResultJson<'a> {
             controller: r.controller,
             method: r.method,
             amplitude_m,
-            duration_s: r.response.time_s.last().copied().unwrap_or(0.0),
+            duration_s: r.duration_s,
             time_step_s,
-            samples: r.response.time_s.len(),
+            samples: r.samples,
             metrics: r
                 .metrics
                 .iter()
