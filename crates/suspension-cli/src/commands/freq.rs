@@ -237,6 +237,40 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
     let grid = grid_of(config, args.from, args.to, args.points, args.log)?;
     let frequencies = grid.frequencies_hz();
     let report = design_report(config)?;
+    // The whole sweep's work, checked before any run: one periodic run per controller and
+    // frequency, each at least the minimum periods of its samples per period.
+    let mut estimate = suspension::budget::Estimate::new(format!(
+        "the nonlinear frequency response at {} frequencies{}",
+        frequencies.len(),
+        if controllers.len() > 1 {
+            format!(" for {} controllers", controllers.len())
+        } else {
+            String::new()
+        }
+    ));
+    for &controller in &controllers {
+        let error = |e| crate::error::analysis_error(config, &e);
+        let law =
+            suspension::analysis::actuator::desired_force(controller, config.study(), &report)
+                .map_err(error)?;
+        let part = suspension::analysis::hydraulic_runs::estimate_frequency_response(
+            config.study(),
+            law,
+            &frequencies,
+            &settings,
+            &suspension::analysis::periodic::PeriodicOptions::DEFAULT,
+        )
+        .map_err(error)?;
+        estimate = estimate.and(&part);
+    }
+    suspension::budget::Budget::new(args.allow_large)
+        .check(&estimate)
+        .map_err(|e| {
+            crate::error::budget_error(
+                &e,
+                "raise --from (the steps per period grow as 1/f), give fewer --points",
+            )
+        })?;
     let threads = threads(args.threads);
     let mut responses = Vec::with_capacity(controllers.len());
     for &controller in &controllers {

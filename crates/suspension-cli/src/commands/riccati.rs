@@ -318,6 +318,27 @@ fn options(
 }
 
 /// Run `suspension riccati` and return the text to print.
+/// Matrices of the 2n × 2n Hamiltonian the solver holds at once (the iterate, its inverse,
+/// the scaled copy and the work space of the Schur and Newton steps).
+const HAMILTONIAN_COPIES: f64 = 8.0;
+
+/// Refuse, before any solve, a CARE whose 2n × 2n Hamiltonian is over the budget's matrix
+/// order (the solve costs O(n³) time and O(n²) memory).
+fn check_size(n: usize, allow_large: bool) -> Result<(), CliError> {
+    let order = 2.0 * n as f64;
+    let estimate = suspension::budget::Estimate::dense(
+        format!(
+            "the Riccati equation with n = {n} (its Hamiltonian is {0} × {0})",
+            2 * n
+        ),
+        order,
+        HAMILTONIAN_COPIES,
+    );
+    suspension::budget::Budget::new(allow_large)
+        .check(&estimate)
+        .map_err(|e| crate::error::budget_error(&e, "give smaller matrices"))
+}
+
 pub fn run(args: &RiccatiArgs) -> Result<String, CliError> {
     if args.input == "-" && args.initial_gain.as_deref() == Some("-") {
         return Err(
@@ -327,6 +348,7 @@ pub fn run(args: &RiccatiArgs) -> Result<String, CliError> {
     }
     let (text, label) = read_source(&args.input, "input")?;
     let input = parse_input(&text, &label)?;
+    check_size(input.a.nrows(), args.allow_large)?;
     let initial_gain = match &args.initial_gain {
         Some(path) => {
             let (text, label) = read_source(path, "initial gain")?;

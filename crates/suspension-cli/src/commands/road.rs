@@ -11,13 +11,15 @@ use suspension::road::{
 };
 
 use crate::cli::{RoadArgs, RoadMethod};
-use crate::error::road_error;
 use crate::error::CliError;
+use crate::error::{budget_error, road_error};
 use crate::files::check_outputs;
 use crate::files::{is_stdout, write_file};
+use crate::files::{write_csv_number, AtomicFile};
 use crate::flags::require_positive;
 use crate::output::{fmt_shortest, fmt_sig};
 use crate::plots::{self, RoadPsdPlot};
+use suspension::budget::{Budget, Estimate};
 
 /// The road spectrum of the arguments and the class it belongs to.
 fn road_of(args: &RoadArgs) -> Result<(IsoRoad, RoadClass, bool), CliError> {
@@ -94,6 +96,7 @@ pub fn run(args: &RoadArgs) -> Result<String, CliError> {
         time_step_s: args.time_step,
         seed: args.seed,
     };
+    check_budget(args, &settings)?;
     let series = match method_of(args.method) {
         Some(method) => synthesize(&road, &method, &settings),
         None => road
@@ -109,11 +112,10 @@ pub fn run(args: &RoadArgs) -> Result<String, CliError> {
         notes.push(format!("Plot written to {}.", path.display()));
     }
     if let Some(destination) = &args.csv {
-        let text = csv_text(&series);
         if is_stdout(destination) {
-            return Ok(text);
+            return Ok(csv_text(&series));
         }
-        write_file(std::path::Path::new(destination), &text, "CSV")?;
+        write_csv_file(destination, &series)?;
         notes.push(format!(
             "CSV written to {destination} ({} rows).",
             series.len()
@@ -128,6 +130,69 @@ pub fn run(args: &RoadArgs) -> Result<String, CliError> {
         out.push('\n');
     }
     Ok(out)
+}
+
+/// Values per sample a synthesis holds at its peak: the displacement and velocity of the
+/// series, and the method's work space (complex spectra of the inverse FFT, the Welch
+/// estimate of the summary and plot).
+const VALUES_PER_SAMPLE: usize = 8;
+
+/// Bytes of CSV text per sample held for `--csv -` (four numbers and separators).
+const CSV_BYTES_PER_SAMPLE: f64 = 100.0;
+
+/// Check the synthesis against its budget before it starts (the series is held in
+/// memory: the summary, the PSD and the plot need all of it; `--csv FILE` is written row
+/// by row from it, `--csv -` also holds the text).
+fn check_budget(args: &RoadArgs, settings: &SynthesisSettings) -> Result<(), CliError> {
+    let samples = settings.sample_count().map_err(|e| road_error(&e))? as f64;
+    let mut estimate = Estimate::in_memory_series(
+        format!(
+            "the {} s road at a time step of {} s",
+            fmt_shortest(args.duration),
+            fmt_shortest(args.time_step)
+        ),
+        samples,
+        VALUES_PER_SAMPLE,
+    );
+    if args.csv.as_deref().is_some_and(is_stdout) {
+        estimate.add_bytes(samples * CSV_BYTES_PER_SAMPLE);
+    }
+    Budget::new(args.allow_large)
+        .check(&estimate)
+        .map_err(|e| budget_error(&e, "shorten --duration or lengthen --time-step"))
+}
+
+/// Write the profile to `destination` row by row (a temporary file renamed when whole),
+/// without building its text.
+fn write_csv_file(destination: &str, series: &RoadSeries) -> Result<(), CliError> {
+    use std::io::Write;
+    let failed = |e: std::io::Error| {
+        CliError::input(format!("cannot write the CSV file '{destination}': {e}"))
+            .with_hint("give a path in an existing, writable directory with room for the file; nothing was written")
+    };
+    let mut file = AtomicFile::create(std::path::Path::new(destination)).map_err(failed)?;
+    let w = file.writer();
+    w.write_all(b"time_s,distance_m,displacement_m,velocity_m_per_s\n")
+        .map_err(failed)?;
+    for k in 0..series.len() {
+        let t = series.time_s(k);
+        for (i, v) in [
+            t,
+            series.speed_m_per_s * t,
+            series.displacement_m[k],
+            series.velocity_m_per_s[k],
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if i > 0 {
+                w.write_all(b",").map_err(failed)?;
+            }
+            write_csv_number(w, Some(v)).map_err(failed)?;
+        }
+        w.write_all(b"\n").map_err(failed)?;
+    }
+    file.commit().map_err(failed)
 }
 
 /// The profile: `time_s`, `distance_m` (V t), `displacement_m`, `velocity_m_per_s`.

@@ -36,10 +36,13 @@ const MAX_CHECK_POINTS: usize = 10_000;
 
 /// Run `suspension size-valve` and return the text to print.
 pub fn run(args: &SizeValveArgs) -> Result<String, CliError> {
-    if !(args.target_fraction.is_finite() && args.target_fraction > 0.0) {
+    let (lo, hi) = suspension::analysis::valve_sizing::TARGET_FRACTION_RANGE;
+    if !(args.target_fraction >= lo && args.target_fraction <= hi) {
         return Err(CliError::input(format!(
-            "--target-fraction {} is not accepted: a finite fraction > 0 of the body's critical damping",
-            fmt_shortest(args.target_fraction)
+            "--target-fraction {} is not accepted: a fraction of the body's critical damping from {} to {}",
+            fmt_shortest(args.target_fraction),
+            fmt_shortest(lo),
+            fmt_shortest(hi)
         ))
         .with_hint("for example --target-fraction 0.02 (c_eq at 2 % of critical damping; the thesis's 50-fold is 0.022)"));
     }

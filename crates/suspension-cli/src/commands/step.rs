@@ -110,6 +110,12 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
             fmt_shortest(largest)
         )));
     }
+    // The budget first (it names the estimate), then the library's exact count.
+    check_budget(
+        args,
+        &controllers,
+        (args.duration / args.time_step).round() + 1.0,
+    )?;
     let samples = sample_count(
         &RoadInput::Step {
             amplitude_m: args.amplitude,
@@ -118,7 +124,6 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
         args.duration,
     )
     .map_err(|e| analysis_error(&config, &e))?;
-    check_budget(args, &controllers, samples)?;
     let report = design_report(&config)?;
 
     let several = controllers.len() > 1;
@@ -214,16 +219,15 @@ const CSV_ROW_BYTES: f64 = 300.0;
 /// Check the run against its budget before any work: the linear laws stream (nothing per
 /// sample); the semi-active laws are simulated in memory (the road, the times and the
 /// simulated signals); `--csv -` holds the text.
-fn check_budget(
-    args: &StepArgs,
-    controllers: &[Controller],
-    samples: usize,
-) -> Result<(), CliError> {
-    let n = samples as f64;
+fn check_budget(args: &StepArgs, controllers: &[Controller], n: f64) -> Result<(), CliError> {
     let mut estimate = Estimate::new(if controllers.len() > 1 {
-        format!("the step responses of {} controllers", controllers.len())
+        format!(
+            "the step responses of {} controllers ({} samples each)",
+            controllers.len(),
+            fmt_count(n)
+        )
     } else {
-        "the step response".to_string()
+        format!("the step response ({} samples)", fmt_count(n))
     });
     for c in controllers {
         let part = if c.is_nonlinear() {

@@ -148,3 +148,228 @@ fn a_bad_output_path_is_refused_before_any_file_is_written() {
     assert_input_error(&r, &["cannot write the plot file", "is a directory"]);
     assert!(!csv.exists());
 }
+
+// ------------------------------------------------------------------------------------
+// Bounded work and streamed time series (issue 12, scope item 2): one budget checked
+// before a run starts, `--allow-large` to raise it, streamed CSV.
+// ------------------------------------------------------------------------------------
+
+/// A run over its budget: exit 2 before any work, the estimate and the limit with their
+/// unit, a hint that names `--allow-large` when the large budget allows it, and no file.
+fn assert_over_budget(args: &[&str], needles: &[&str], raisable: bool) {
+    let r = run(args);
+    assert_input_error(&r, &["more than the limit of"]);
+    for needle in needles {
+        assert!(r.stderr.contains(needle), "{needle:?} not in {}", r.stderr);
+    }
+    assert!(r.stderr.contains("nothing was computed"), "{}", r.stderr);
+    assert_eq!(
+        r.stderr.contains("--allow-large to raise the limit"),
+        raisable,
+        "{}",
+        r.stderr
+    );
+}
+
+#[test]
+fn long_runs_are_refused_up_front_with_the_estimate() {
+    // step --duration 5 --time-step 1e-6 --csv - held 1.3 GB: its text is over the
+    // memory limit; to a file it is streamed (5e6 samples, within the budget).
+    assert_over_budget(
+        &[
+            "step",
+            "--duration",
+            "5",
+            "--time-step",
+            "1e-6",
+            "--csv",
+            "-",
+        ],
+        &["bytes (estimated memory)", "--csv - is held in memory"],
+        true,
+    );
+    // 5e8 streamed samples: over the default, within --allow-large.
+    assert_over_budget(
+        &["step", "--duration", "5000", "--time-step", "1e-5"],
+        &["5e8 samples (samples streamed)", "limit of 2e8 samples"],
+        true,
+    );
+    // Beyond even the large budget: said so, no --allow-large offered.
+    assert_over_budget(
+        &[
+            "step",
+            "--duration",
+            "1e6",
+            "--time-step",
+            "1e-5",
+            "--allow-large",
+        ],
+        &["1e11 samples", "beyond even the --allow-large limit"],
+        false,
+    );
+    // simulate --duration 19999 held 5.4 GB and ran on: 2e7 samples of 18 values.
+    assert_over_budget(
+        &["simulate", "--duration", "19999"],
+        &["the 19999 s run", "2.88e9 bytes"],
+        true,
+    );
+    // road --method white --duration 9999 --time-step 1e-4 --csv: 1e8 samples in memory.
+    let csv = temp_path("budget-road.csv");
+    assert_over_budget(
+        &[
+            "road",
+            "--method",
+            "white",
+            "--duration",
+            "9999",
+            "--time-step",
+            "1e-4",
+            "--csv",
+            csv.to_str().unwrap(),
+        ],
+        &["the 9999 s road", "bytes (estimated memory)"],
+        true,
+    );
+    assert!(!csv.exists());
+    // The nonlinear frequency response at 1e-5 Hz: 1/(f h) RK4 steps per period.
+    assert_over_budget(
+        &[
+            "freq",
+            "--actuator",
+            "hydraulic",
+            "--from",
+            "1e-5",
+            "--to",
+            "2e-5",
+            "--points",
+            "2",
+        ],
+        &["integration steps", "raise --from"],
+        true,
+    );
+}
+
+#[test]
+fn a_step_over_the_memory_limit_exits_2_before_allocating() {
+    // step --duration 49 --time-step 1e-6 --csv - used to abort (exit 134) under a 3 GB
+    // address-space limit; the refusal comes before any allocation, so it holds under a
+    // 1 GB limit too (prlimit, where the tool exists).
+    let args = [
+        "step",
+        "--duration",
+        "49",
+        "--time-step",
+        "1e-6",
+        "--csv",
+        "-",
+    ];
+    let limited = Command::new("prlimit")
+        .arg("--as=1000000000")
+        .arg(env!("CARGO_BIN_EXE_suspension"))
+        .args(args)
+        .stdin(Stdio::null())
+        .output();
+    if let Ok(out) = limited {
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        if !stderr.contains("prlimit:") {
+            assert_eq!(out.status.code(), Some(2), "{stderr}");
+            assert!(stderr.contains("estimated memory"), "{stderr}");
+        }
+    }
+    // 4.9e7 samples of about 300 bytes of text: 1.47e10 bytes.
+    assert_over_budget(&args, &["1.47e10 bytes"], true);
+}
+
+#[test]
+fn riccati_and_valve_sizing_are_bounded() {
+    // A CARE of order n = 600: its 1200 × 1200 Hamiltonian is over the default 1000.
+    let n = 600;
+    let row = |i: usize, v: f64| {
+        let cells: Vec<String> = (0..n)
+            .map(|j| if i == j { v.to_string() } else { "0".into() })
+            .collect();
+        format!("[{}]", cells.join(","))
+    };
+    let a: Vec<String> = (0..n).map(|i| row(i, -1.0)).collect();
+    let q: Vec<String> = (0..n).map(|i| row(i, 1.0)).collect();
+    let b: Vec<String> = (0..n).map(|_| "[1]".to_string()).collect();
+    let json = format!(
+        "{{\"a\":[{}],\"b\":[{}],\"q\":[{}],\"r\":[[1]]}}",
+        a.join(","),
+        b.join(","),
+        q.join(",")
+    );
+    let path = temp_path("budget-care.json");
+    std::fs::write(&path, json).unwrap();
+    assert_over_budget(
+        &["riccati", "--input", path.to_str().unwrap()],
+        &["n = 600", "1200 rows (matrix order)", "limit of 1000 rows"],
+        true,
+    );
+    let _ = std::fs::remove_file(&path);
+    // size-valve --target-fraction 1e-300 ran without end: the range is documented.
+    for fraction in ["1e-300", "2", "0", "nan"] {
+        let r = run(&["size-valve", "--target-fraction", fraction]);
+        assert_input_error(&r, &["from 0.001 to 1"]);
+    }
+}
+
+#[test]
+fn a_time_step_beyond_a_tenth_of_the_duration_is_refused_with_the_figures() {
+    // step --time-step 1e3 printed "1 samples", a peak of 0 and an overshoot of −100 %.
+    let r = run(&["step", "--time-step", "1e3"]);
+    assert_input_error(&r, &["--time-step 1000 s", "1 samples", "at most 0.3 s"]);
+    // At exactly a tenth it runs: 11 samples.
+    let out = crate::support::ok(&["step", "--duration", "1", "--time-step", "0.1"]);
+    assert!(out.contains("(11 samples"), "{out}");
+}
+
+#[test]
+fn a_streamed_step_csv_equals_the_in_memory_one_and_its_figures() {
+    // The file is streamed row by row; `--csv -` is built in memory: the same bytes. The
+    // figures of the streamed run (its JSON) are those of the run without CSV.
+    let path = temp_path("budget-step.csv");
+    let args = [
+        "step",
+        "--controller",
+        "optimal,semi-active-skyhook",
+        "--duration",
+        "0.5",
+    ];
+    let mut with_file = args.to_vec();
+    with_file.extend(["--csv", path.to_str().unwrap()]);
+    let note = crate::support::ok(&with_file);
+    assert!(note.contains("(1002 rows)"), "{note}");
+    let mut to_stdout = args.to_vec();
+    to_stdout.extend(["--csv", "-"]);
+    let text = crate::support::ok(&to_stdout);
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
+    let dir = path.parent().unwrap();
+    let leftovers: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().contains("budget-step.csv."))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    let _ = std::fs::remove_file(&path);
+}
+
+#[test]
+fn a_long_step_plot_is_drawn_from_a_bounded_number_of_points() {
+    // 2e5 samples: the plot keeps each bucket's minimum and maximum, at most 8000 points
+    // per series, and the peak (it is the largest value of its bucket).
+    let svg = temp_path("budget-step.svg");
+    crate::support::ok(&[
+        "step",
+        "--duration",
+        "2",
+        "--time-step",
+        "1e-5",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let size = std::fs::metadata(&svg).unwrap().len();
+    // Four panels × at most 8002 points of about 20 bytes, plus the frame.
+    assert!(size < 4 * 8002 * 40 + 200_000, "{size} bytes");
+    let _ = std::fs::remove_file(&svg);
+}

@@ -306,6 +306,12 @@ fn finite(what: &str, value: f64) -> Result<f64, AnalysisError> {
     }
 }
 
+/// The accepted range of [`ValveSizingRequest::target_fraction_of_critical`]: from 10⁻³
+/// (a valve about 20 times the thesis's 50-fold at the preset; below it the sized valve's
+/// loop is so stiff that the check sweep's runs grow without useful bound) to 1 (critical
+/// damping).
+pub const TARGET_FRACTION_RANGE: (f64, f64) = (1e-3, 1.0);
+
 /// Size the servo valve for `controller` (an active law through the actuator) on the
 /// study (module documentation: the three criteria and their equations).
 ///
@@ -325,12 +331,17 @@ pub fn size_valve(
     controller: Controller,
     request: &ValveSizingRequest,
 ) -> Result<ValveSizing, AnalysisError> {
-    require_positive(
-        "valve_sizing.target_fraction_of_critical",
-        request.target_fraction_of_critical,
-        "",
-        "a fraction of the body's critical damping",
-    )?;
+    let (lo, hi) = TARGET_FRACTION_RANGE;
+    let fraction = request.target_fraction_of_critical;
+    if !(fraction >= lo && fraction <= hi) {
+        return Err(ParameterError::new(
+            "valve_sizing.target_fraction_of_critical",
+            fraction,
+            "",
+            format!("a fraction of the body's critical damping from {lo} to {hi}"),
+        )
+        .into());
+    }
     require_positive(
         "valve_sizing.bandwidth",
         request.bandwidth_hz,
