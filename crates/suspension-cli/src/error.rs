@@ -307,8 +307,7 @@ fn fmt_count(v: u64) -> String {
     if v < 1_000_000 {
         return v.to_string();
     }
-    let s = format!("{:e}", v as f64);
-    s.replace("e", "e")
+    format!("{:e}", v as f64)
 }
 
 #[cfg(test)]
