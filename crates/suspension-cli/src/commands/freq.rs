@@ -37,6 +37,23 @@ use crate::plots;
 use crate::stderr::warn_if_unstable_at_rest;
 use crate::tables::table;
 
+/// Bytes held per frequency and controller by the exact responses and their output: a
+/// complex value (16 bytes) per output, and a table, CSV or JSON row of at most 50
+/// characters per value.
+const LINEAR_BYTES_PER_POINT: f64 = (Output::ALL.len() * (16 + 50)) as f64;
+
+/// Check the exact responses against the budget before any work: they are held in memory
+/// (`points × controllers` complex values per output, and the text made of them).
+fn check_linear_budget(args: &FreqArgs, controllers: usize, points: usize) -> Result<(), CliError> {
+    let mut estimate = suspension::budget::Estimate::new(format!(
+        "the frequency responses of {controllers} controller(s) at {points} frequencies"
+    ));
+    estimate.add_bytes(points as f64 * controllers as f64 * LINEAR_BYTES_PER_POINT);
+    suspension::budget::Budget::new(args.allow_large)
+        .check(&estimate)
+        .map_err(|e| crate::error::budget_error(&e, "give fewer --points or fewer controllers"))
+}
+
 /// Run `suspension freq` and return the text to print.
 pub fn run(args: &FreqArgs) -> Result<String, CliError> {
     check_outputs(args.plot.as_deref(), args.csv.as_deref(), args.json)?;
@@ -60,6 +77,7 @@ pub fn run(args: &FreqArgs) -> Result<String, CliError> {
         true,
     )?;
     let grid = grid_of(&config, args.from, args.to, args.points, args.log)?;
+    check_linear_budget(args, controllers.len(), grid.points)?;
     let frequencies = grid.frequencies_hz();
     let report = design_report(&config)?;
     let mut responses = Vec::with_capacity(controllers.len());
@@ -243,6 +261,40 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
     let grid = grid_of(config, args.from, args.to, args.points, args.log)?;
     let frequencies = grid.frequencies_hz();
     let report = design_report(config)?;
+    // The whole sweep's work, checked before any run: one periodic run per controller and
+    // frequency, each at least the minimum periods of its samples per period.
+    let mut estimate = suspension::budget::Estimate::new(format!(
+        "the nonlinear frequency response at {} frequencies{}",
+        frequencies.len(),
+        if controllers.len() > 1 {
+            format!(" for {} controllers", controllers.len())
+        } else {
+            String::new()
+        }
+    ));
+    for &controller in &controllers {
+        let error = |e| crate::error::analysis_error(config, &e);
+        let law =
+            suspension::analysis::actuator::desired_force(controller, config.study(), &report)
+                .map_err(error)?;
+        let part = suspension::analysis::hydraulic_runs::estimate_frequency_response(
+            config.study(),
+            law,
+            &frequencies,
+            &settings,
+            &suspension::analysis::periodic::PeriodicOptions::DEFAULT,
+        )
+        .map_err(error)?;
+        estimate = estimate.and(&part);
+    }
+    suspension::budget::Budget::new(args.allow_large)
+        .check(&estimate)
+        .map_err(|e| {
+            crate::error::budget_error(
+                &e,
+                "raise --from (the steps per period grow as 1/f), give fewer --points",
+            )
+        })?;
     let threads = threads(args.threads);
     let mut responses = Vec::with_capacity(controllers.len());
     for &controller in &controllers {

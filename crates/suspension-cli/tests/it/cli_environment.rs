@@ -158,8 +158,15 @@ fn two_reports_writing_the_same_page_at_once_leave_one_whole_page() {
 fn long_numbers_in_messages_are_written_in_exponent_notation() {
     // 1e300 used to be printed as its 301 digits, in the error and in the hint.
     for (args, needle) in [
-        (&["step", "--duration", "1e300"][..], "1e303 samples"),
-        (&["simulate", "--duration", "1e300"][..], "samples"),
+        (
+            &["step", "--duration", "1e300"][..],
+            "needs about 1e303 samples",
+        ),
+        (&["simulate", "--duration", "1e300"][..], "the 1e300 s run"),
+        (
+            &["freq", "--from", "1e-300", "--to", "1e300"][..],
+            "to = 1e300 Hz",
+        ),
     ] {
         let r = run(args);
         let error = assert_input_error(&r, &[needle]);

@@ -39,6 +39,12 @@ pub struct FrequencyGrid {
 /// Largest grid accepted (points), so that a mistyped count cannot exhaust memory.
 pub const MAX_GRID_POINTS: usize = 10_000_000;
 
+/// Highest frequency of a grid (Hz): far above every mode of the model (the hydraulic one
+/// is near 110 Hz, a servo valve's a few kHz), and low enough that (2π f)² and the
+/// responses' magnitudes stay finite in double precision, so that an absurd `--to` is
+/// refused by name instead of failing as a false "pole on the imaginary axis".
+pub const MAX_FREQUENCY_HZ: f64 = 1e9;
+
 impl FrequencyGrid {
     /// The thesis's plotting range, 1–15 Hz (docs/model.md section 1.6), 281 points (0.05 Hz).
     pub const THESIS: Self = Self {
@@ -63,6 +69,12 @@ impl FrequencyGrid {
         if !(to_hz.is_finite() && to_hz > from_hz) {
             return Err(AnalysisError::Grid(format!(
                 "to = {to_hz} Hz is not accepted: a finite frequency > from = {from_hz} Hz"
+            )));
+        }
+        if to_hz > MAX_FREQUENCY_HZ {
+            return Err(AnalysisError::Grid(format!(
+                "to = {to_hz} Hz is not accepted: at most {MAX_FREQUENCY_HZ:e} Hz, far above \
+                 every mode of the model"
             )));
         }
         if !(2..=MAX_GRID_POINTS).contains(&points) {
