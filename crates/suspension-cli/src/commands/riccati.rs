@@ -217,8 +217,9 @@ pub fn parse_gain(text: &str, label: &str) -> Result<DMatrix<f64>, CliError> {
     }
 }
 
-/// The input error for a solver error, with a hint for the common causes.
-pub fn care_error(e: &CareError) -> CliError {
+/// The input error for a solver error, with a hint for the common causes that fits the
+/// method that was used.
+pub fn care_error(e: &CareError, method: Method) -> CliError {
     let hint = match e {
         CareError::DimensionMismatch { .. } => {
             "A is n×n, B is n×m, Q is n×n, R is m×m and the initial gain m×n"
@@ -240,10 +241,23 @@ pub fn care_error(e: &CareError) -> CliError {
         CareError::InitialGainNotStabilising { .. } => {
             "give a gain K0 with every eigenvalue of A − B K0 in the left half plane, or omit --initial-gain"
         }
-        CareError::NoConvergence { .. } => {
-            "for --method kleinman try a larger --max-iterations or a looser --tolerance, or use --method direct"
+        CareError::InitialGainTooLarge { .. } => {
+            "give an initial gain of the size of the optimal one, or omit --initial-gain to let the toolkit find one"
         }
-        _ => "see `suspension riccati --help` for what the solver needs",
+        CareError::NotRepresentable { .. } => {
+            "change the units of the data as the message says; the equation itself is solvable"
+        }
+        CareError::NonFiniteDiagnostic { .. } | CareError::BadlyScaled { .. } => {
+            "bring the entries of A, B, Q and R closer to unit size by a change of units (time, states, inputs)"
+        }
+        CareError::NoConvergence { .. } | CareError::Lyapunov(_) => match method {
+            Method::Kleinman => {
+                "try a larger --max-iterations or a looser --tolerance, or use --method direct"
+            }
+            Method::Direct => {
+                "the problem is nearly without a stabilising solution or too badly scaled; try --method kleinman, or bring A, B, Q and R closer to unit size"
+            }
+        },
     };
     CliError::input(format!("no solution: {e}")).with_hint(hint)
 }
@@ -342,7 +356,7 @@ pub fn run(args: &RiccatiArgs) -> Result<String, CliError> {
         let start = Instant::now();
         let result = solve_care(&input.a, &input.b, &input.q, &input.r, &options);
         times.push(start.elapsed().as_secs_f64());
-        solution = Some(result.map_err(|e| care_error(&e))?);
+        solution = Some(result.map_err(|e| care_error(&e, args.method))?);
     }
     let Some(solution) = solution else {
         return Err(CliError::internal("no solve was run"));
@@ -416,6 +430,10 @@ impl Report<'_> {
         out.push_str(&format!(
             "\nrelative residual  ‖Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q‖_F / ‖X‖_F = {:.3e}\n",
             d.relative_residual
+        ));
+        out.push_str(&format!(
+            "backward error     ‖residual‖_F / (2‖A‖‖X‖ + ‖B R⁻¹ Bᵀ‖‖X‖² + ‖Q‖) = {:.3e}\n",
+            d.backward_error
         ));
         out.push_str(&format!(
             "symmetry error     ‖X − Xᵀ‖_F / ‖X‖_F before symmetrising  = {:.3e}\n",

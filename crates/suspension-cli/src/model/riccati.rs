@@ -87,8 +87,12 @@ pub struct RiccatiJson<'a> {
     #[serde(serialize_with = "matrix")]
     #[schemars(with = "Vec<Vec<f64>>")]
     k: &'a DMatrix<f64>,
-    /// ‖Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q‖_F / ‖X‖_F (dimensionless).
+    /// ‖Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q‖_F / ‖X‖_F (in the units of A, 1/s for a model in
+    /// seconds).
     relative_residual: f64,
+    /// Normwise backward error ‖Aᵀ X + X A − X G X + Q‖_F / (2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F² +
+    /// ‖Q‖_F), G = B R⁻¹ Bᵀ (dimensionless; the same in any units).
+    backward_error: f64,
     /// ‖X − Xᵀ‖_F / ‖X‖_F before symmetrising (dimensionless).
     symmetry_error: f64,
     /// The eigenvalues of A − B K (rad/s).
@@ -147,6 +151,7 @@ pub fn riccati_json(
         x: &solution.x,
         k: &solution.gain,
         relative_residual: d.relative_residual,
+        backward_error: d.backward_error,
         symmetry_error: d.symmetry_error,
         closed_loop_poles: &d.closed_loop_poles,
         iterations: d.iterations,

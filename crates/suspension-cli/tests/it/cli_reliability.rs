@@ -148,3 +148,96 @@ fn a_bad_output_path_is_refused_before_any_file_is_written() {
     assert_input_error(&r, &["cannot write the plot file", "is a directory"]);
     assert!(!csv.exists());
 }
+
+// ---------------------------------------------------------------------------------------
+// Numerics (issue 12, scope 3): results finite or the run fails, true diagnoses.
+// ---------------------------------------------------------------------------------------
+
+mod numerics {
+    use crate::support::{assert_input_error, json, number, run_with_stdin};
+
+    /// `riccati --json` on `doc` (standard input) with `extra` flags.
+    fn riccati(doc: &str, extra: &[&str]) -> crate::support::Run {
+        let mut args = vec!["riccati", "--input", "-", "--json"];
+        args.extend_from_slice(extra);
+        run_with_stdin(&args, doc)
+    }
+
+    #[test]
+    fn riccati_extreme_scalings_are_solved_with_finite_diagnostics() {
+        // Each row: the data, the closed-form X and K of the scalar CARE
+        // x = r(a + √(a² + b²q/r))/b², k = x b / r.
+        for (doc, x, k) in [
+            (r#"{"a":1,"b":1,"q":1,"r":1e300}"#, 2e300, 2.0),
+            (r#"{"a":1e200,"b":1,"q":1,"r":1}"#, 2e200, 2e200),
+            (r#"{"a":-1e200,"b":1,"q":1,"r":1}"#, 5e-201, 5e-201),
+            (r#"{"a":1,"b":1e200,"q":1,"r":1}"#, 1e-200, 1.0),
+        ] {
+            for method in ["direct", "kleinman"] {
+                let r = riccati(doc, &["--method", method]);
+                if method == "kleinman" && doc.contains(r#""a":1e200"#) {
+                    // Kleinman's stopping quantity ‖K‖² ≈ 4e400 is beyond the double range:
+                    // a clear refusal, not ∞ in the output.
+                    assert_input_error(&r, &["beyond double precision", "‖K‖_F²"]);
+                    continue;
+                }
+                assert_eq!(r.code, 0, "{doc} {method}: {}", r.stderr);
+                let v = json(&r.stdout);
+                // Closed form to a few rounding units (64ε: the solver's and the formula's).
+                let got_x = number(&v, "/x/0/0");
+                let got_k = number(&v, "/k/0/0");
+                assert!(
+                    ((got_x - x) / x).abs() < 64.0 * f64::EPSILON,
+                    "{doc} {method}: x = {got_x:e}"
+                );
+                assert!(
+                    ((got_k - k) / k).abs() < 64.0 * f64::EPSILON,
+                    "{doc} {method}: k = {got_k:e}"
+                );
+                // Finite numbers, never null: a backward-stable solve leaves a few ε.
+                assert!(
+                    number(&v, "/relative_residual").is_finite(),
+                    "{doc} {method}"
+                );
+                assert!(
+                    number(&v, "/backward_error") < 16.0 * f64::EPSILON,
+                    "{doc} {method}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn riccati_beyond_double_range_and_huge_initial_gains_are_true_diagnoses() {
+        // b = 1e−200 needs X ≈ 2e400: stabilisable (was "not stabilisable"), not representable.
+        let r = riccati(r#"{"a":1,"b":1e-200,"q":1,"r":1}"#, &[]);
+        let err = assert_input_error(
+            &r,
+            &[
+                "beyond double precision",
+                "‖X‖_F ≈ 1e400",
+                "Q and R together",
+            ],
+        );
+        assert!(!err.contains("not stabilisable"), "{err}");
+        // K0 = [1e100, 1e100] stabilises the double integrator in exact arithmetic; its slow
+        // pole is below rounding: "too large", not "does not stabilise".
+        let gain = crate::support::temp_file("numerics-k0.json", r#"{"k": [[1e100, 1e100]]}"#);
+        let r = riccati(
+            r#"{"a":[[0,1],[0,0]],"b":[[0],[1]],"q":[[1,0],[0,1]],"r":[[1]]}"#,
+            &[
+                "--method",
+                "kleinman",
+                "--initial-gain",
+                crate::support::arg(&gain),
+            ],
+        );
+        let err = assert_input_error(&r, &["initial gain is too large"]);
+        assert!(!err.contains("does not stabilise"), "{err}");
+        assert!(
+            r.stderr.contains("hint: ") && r.stderr.contains("--initial-gain"),
+            "{}",
+            r.stderr
+        );
+    }
+}

@@ -105,6 +105,38 @@ pub fn sort_eigenvalues(ev: &mut [Complex<f64>]) {
     ev.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
 }
 
+/// Frobenius norm without overflow or underflow of the squares (the scaled sum of squares
+/// of LAPACK's dlassq): entries near 1e300 or 1e−300 give their true norm, where
+/// nalgebra's `norm()` squares them first and returns ∞ or 0. `NaN` if an entry is NaN.
+pub fn frobenius_norm(m: &DMatrix<f64>) -> f64 {
+    norm_of_entries(m.iter().copied())
+}
+
+/// [`frobenius_norm`] of any sequence of entries (a column, a vector).
+pub fn norm_of_entries(entries: impl IntoIterator<Item = f64>) -> f64 {
+    let mut scale = 0.0_f64;
+    let mut sum = 1.0_f64;
+    for v in entries {
+        if v.is_nan() {
+            return f64::NAN;
+        }
+        let a = v.abs();
+        if a == 0.0 {
+            continue;
+        }
+        if a.is_infinite() {
+            return f64::INFINITY;
+        }
+        if scale < a {
+            sum = 1.0 + sum * (scale / a) * (scale / a);
+            scale = a;
+        } else {
+            sum += (a / scale) * (a / scale);
+        }
+    }
+    scale * sum.sqrt()
+}
+
 /// (M + Mᵀ)/2.
 pub fn symmetric_part(m: &DMatrix<f64>) -> DMatrix<f64> {
     (m + m.transpose()) * 0.5

@@ -66,18 +66,64 @@ pub enum CareError {
         min_eigenvalue: f64,
     },
     /// (A, B) is not stabilisable: an eigenvalue of A with Re ≥ 0 is uncontrollable.
-    #[error("(A, B) is not stabilisable: the mode at {re:e} {im:+e}j (Re ≥ 0) is not controllable (PBH test: σ_min[A − λI, B] / ‖[A, B]‖ = {pbh_ratio:e}); no feedback can stabilise it")]
+    #[error("(A, B) is not stabilisable: the mode at {re:e} {im:+e}j (Re ≥ 0) is not controllable (PBH test on the balanced pair with B scaled to ‖A‖: σ_min[A − λI, B] / ‖A‖_F = {pbh_ratio:e}); no feedback can stabilise it")]
     NotStabilisable {
         /// Real part of the uncontrollable eigenvalue (rad/s).
         re: f64,
         /// Imaginary part (rad/s).
         im: f64,
-        /// Smallest singular value of [A − λI, B] relative to ‖[A, B]‖_F.
+        /// Smallest singular value of [A − λI, B] relative to ‖A‖_F, after a diagonal
+        /// balancing of the states and with B scaled to the norm of A (so the ratio does
+        /// not depend on the units of the states, the inputs or time).
         pbh_ratio: f64,
+    },
+    /// The stabilising solution exists, but X or K (or a pole) lies outside the range of
+    /// double precision.
+    #[error("the stabilising solution is beyond double precision: {quantity} ≈ 1e{log10_norm:.0}, outside the range 2.2e-308 to 1.8e308 of a double; {advice}")]
+    NotRepresentable {
+        /// Which quantity (`‖X‖_F`, `‖K‖_F`, …).
+        quantity: &'static str,
+        /// log10 of its size, from the solution of the scaled problem.
+        log10_norm: f64,
+        /// What change of units brings it into range.
+        advice: &'static str,
+    },
+    /// Data whose scales differ by so much that, even after exact rescaling, the solver
+    /// fails on them; the inner failure is not proof that no solution exists.
+    #[error("the data are too badly scaled to solve in double precision: ‖A‖_F = {a_norm:e}, ‖B R⁻¹ Bᵀ‖_F = {g_norm:e}, ‖Q‖_F = {q_norm:e}, and after exact power-of-two rescaling of time, states, inputs and X the solver still failed ({reason})")]
+    BadlyScaled {
+        /// ‖A‖_F (1/s).
+        a_norm: f64,
+        /// ‖B R⁻¹ Bᵀ‖_F, or its estimate beyond the double range (∞).
+        g_norm: f64,
+        /// ‖Q‖_F.
+        q_norm: f64,
+        /// What the solver reported on the rescaled data.
+        reason: String,
+    },
+    /// A diagnostic of the computed solution is not finite.
+    #[error("the {quantity} of the computed solution is {value}: the data are too badly scaled for double precision")]
+    NonFiniteDiagnostic {
+        /// Which diagnostic.
+        quantity: &'static str,
+        /// Its value (∞ or NaN).
+        value: f64,
+    },
+    /// The initial gain is so large that the stability of A − B K0 is below rounding.
+    #[error("the initial gain is too large to judge its closed loop: A − B K0 has the eigenvalue {re:e} {im:+e}j, within the rounding level {rounding_level:e} of ‖A − B K0‖_F = {closed_loop_norm:e} (‖B K0‖_F is more than 1e8 ‖A‖_F), so whether it is stable cannot be decided in double precision")]
+    InitialGainTooLarge {
+        /// Real part of the undecided eigenvalue (rad/s).
+        re: f64,
+        /// Imaginary part (rad/s).
+        im: f64,
+        /// ‖A − B K0‖_F (rad/s).
+        closed_loop_norm: f64,
+        /// The eigenvalue error of rounding, 1e3·n·ε·‖A − B K0‖_F (rad/s).
+        rounding_level: f64,
     },
     /// The Hamiltonian has eigenvalues on (or numerically at) the imaginary axis, so no
     /// stabilising solution exists (typically an undetectable imaginary-axis mode of (Q, A)).
-    #[error("the Hamiltonian matrix has an eigenvalue at {re:e} {im:+e}j, on the imaginary axis to working accuracy (|Re λ| ≤ {tolerance:e}·‖H‖): no stabilising solution exists; check that every imaginary-axis mode of A is seen by Q")]
+    #[error("the Hamiltonian matrix has an eigenvalue at {re:e} {im:+e}j, on the imaginary axis to working accuracy (|Re λ| ≤ {tolerance:e}·‖H‖): no stabilising solution exists; check that every imaginary-axis mode of A is seen by Q{}", near_zero_note(*.near_zero, *.h_norm))]
     ImaginaryAxisEigenvalues {
         /// Real part of the closest eigenvalue.
         re: f64,
@@ -85,6 +131,11 @@ pub enum CareError {
         im: f64,
         /// Relative tolerance used.
         tolerance: f64,
+        /// |λ| ≤ tolerance·‖H‖: the eigenvalue is at zero to working accuracy, where a
+        /// badly scaled problem and an undetectable mode look alike.
+        near_zero: bool,
+        /// ‖H‖_F of the balanced Hamiltonian.
+        h_norm: f64,
     },
     /// The initial gain given to Kleinman's iteration does not stabilise A − B K0.
     #[error("the initial gain does not stabilise A − B K0: closed-loop eigenvalue {re:e} {im:+e}j has Re ≥ 0; Kleinman's iteration needs a stabilising start")]
@@ -105,6 +156,15 @@ pub enum CareError {
     /// A Lyapunov equation inside the solver was singular.
     #[error("singular Lyapunov equation: {0}")]
     Lyapunov(#[from] crate::linalg::lyapunov::LyapunovError),
+}
+
+/// The note of [`CareError::ImaginaryAxisEigenvalues`] for an eigenvalue at zero.
+fn near_zero_note(near_zero: bool, h_norm: f64) -> String {
+    if near_zero {
+        format!(" (|λ| itself is below that level, so the data may instead be too badly scaled to tell: ‖H‖_F = {h_norm:e}; bring A, B, Q and R closer to unit size)")
+    } else {
+        String::new()
+    }
 }
 
 /// Relative tolerance on the asymmetry of Q and R: data typed or read from a file with
@@ -155,24 +215,41 @@ pub(crate) fn relative_asymmetry(m: &DMatrix<f64>) -> f64 {
     (m - m.transpose()).norm() / norm
 }
 
-/// PBH test on the eigenvalues of A with Re λ ≥ −tol: (A, B) is stabilisable iff
-/// rank [A − λI, B] = n for each of them (Hautus 1969). Returns the error for the first
-/// uncontrollable one, judged by σ_min[A − λI, B] ≤ 1e3·n·ε·‖[A, B]‖_F.
+/// PBH test on the eigenvalues of A with Re λ ≥ −tol·‖A‖: (A, B) is stabilisable iff
+/// rank [A − λI, B] = n for each of them (Hautus 1969). The test is made scale-invariant
+/// first: the states are balanced by a diagonal similarity of [A, B; 0, 0] (powers of
+/// two: D⁻¹AD, D⁻¹B, which changes no rank), and each column of B is scaled to ‖A‖_F
+/// (the unit of an input changes no rank either). A mode is uncontrollable when
+/// σ_min[A − λI, B] ≤ 1e3·n·ε·‖A‖_F. So `{a: 1e200, b: 1}` or `{a: 1, b: 1e-200}` are
+/// stabilisable (the unscaled ratio σ_min/‖[A, B]‖ called them not).
 pub(crate) fn stabilisability_error(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Option<CareError> {
     use nalgebra::Complex;
     let n = a.nrows();
     let m = b.ncols();
-    let scale = (a.norm_squared() + b.norm_squared())
-        .sqrt()
-        .max(f64::MIN_POSITIVE);
+    // Balance the states of the pair: the square matrix [A, B; 0, 0].
+    let mut pair = DMatrix::<f64>::zeros(n + m, n + m);
+    pair.view_mut((0, 0), (n, n)).copy_from(a);
+    pair.view_mut((0, n), (n, m)).copy_from(b);
+    let (balanced, _) = crate::linalg::balance(&pair);
+    let a = balanced.view((0, 0), (n, n)).into_owned();
+    let mut b = balanced.view((0, n), (n, m)).into_owned();
+    let a_norm = crate::linalg::frobenius_norm(&a);
+    let scale = if a_norm > 0.0 { a_norm } else { 1.0 };
+    for mut col in b.column_iter_mut() {
+        let c = crate::linalg::norm_of_entries(col.iter().copied());
+        if c > 0.0 {
+            col *= scale / c;
+        }
+    }
     let tol = 1e3 * (n as f64) * f64::EPSILON;
-    let ev = crate::linalg::eigenvalues(a)?;
+    let ev = crate::linalg::eigenvalues(&a)?;
     for lambda in ev {
         if lambda.re < -tol * scale {
             continue;
         }
+        // Divided by the scale, so that the singular values are of order one.
         let pbh = DMatrix::<Complex<f64>>::from_fn(n, n + m, |i, j| {
-            if j < n {
+            let v = if j < n {
                 let v = Complex::new(a[(i, j)], 0.0);
                 if i == j {
                     v - lambda
@@ -181,11 +258,11 @@ pub(crate) fn stabilisability_error(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Optio
                 }
             } else {
                 Complex::new(b[(i, j - n)], 0.0)
-            }
+            };
+            v / scale
         });
         let sv = pbh.singular_values();
-        let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);
-        let ratio = smin / scale;
+        let ratio = sv.iter().copied().fold(f64::INFINITY, f64::min);
         if ratio <= tol {
             return Some(CareError::NotStabilisable {
                 re: lambda.re,
@@ -214,7 +291,7 @@ pub(crate) fn imaginary_axis_error(
     h.view_mut((0, n), (n, n)).copy_from(&(-g));
     h.view_mut((n, 0), (n, n)).copy_from(&(-q));
     h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
-    let scale = h.norm();
+    let scale = crate::linalg::frobenius_norm(&h);
     let ev = crate::linalg::eigenvalues(&h)?;
     let closest = ev
         .iter()
@@ -225,6 +302,8 @@ pub(crate) fn imaginary_axis_error(
             re: closest.re,
             im: closest.im,
             tolerance: IMAGINARY_AXIS_TOLERANCE,
+            near_zero: closest.norm() <= IMAGINARY_AXIS_TOLERANCE * scale,
+            h_norm: scale,
         })
     } else {
         None

@@ -16,6 +16,13 @@
 //!   change of ‖K‖² is below a tolerance; every iterate's closed-loop eigenvalues are
 //!   recorded.
 //!
+//! Before either method the data are brought to unit scale by exact powers of two (time,
+//! solution and input units: see `prescale`), so that entries anywhere in 1e±300 are
+//! solved whenever X and K are representable; a solution or gain beyond the double range
+//! is [`CareError::NotRepresentable`], never ∞ or NaN. Stabilisability is judged on
+//! balanced data with B normalised (scale-invariant), so a badly scaled problem is never
+//! called "not stabilisable".
+//!
 //! Conventions: the returned gain is `K = R⁻¹ Bᵀ X`, so the optimal control is
 //! `u = −K x`. (The thesis writes `u = +K x` with `K = −R⁻¹ bᵀ P`; the LQR design module
 //! converts.)
@@ -25,6 +32,7 @@
 pub mod carex;
 mod checks;
 mod newton;
+mod prescale;
 mod scaling;
 mod sign;
 
@@ -146,8 +154,15 @@ pub struct KleinmanIterate {
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
 pub struct CareDiagnostics {
-    /// ‖Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q‖_F / ‖X‖_F, evaluated in the original coordinates.
+    /// ‖Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q‖_F / ‖X‖_F (1/s when A is in 1/s), evaluated in the
+    /// original coordinates (through exact power-of-two scalings). It carries the units of
+    /// A, so it is large for a fast or badly scaled problem; `backward_error` is the
+    /// scale-free measure.
     pub relative_residual: f64,
+    /// Normwise backward error ‖Aᵀ X + X A − X G X + Q‖_F / (2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F² +
+    /// ‖Q‖_F), G = B R⁻¹ Bᵀ (dimensionless, invariant under every change of units): a few
+    /// multiples of the rounding unit 1.1e−16 for a backward-stable solve.
+    pub backward_error: f64,
     /// ‖X − Xᵀ‖_F / ‖X‖_F of the computed X before it was symmetrised.
     pub symmetry_error: f64,
     /// Eigenvalues of A − B K (rad/s).
@@ -231,7 +246,175 @@ pub fn solve_care(
     r: &DMatrix<f64>,
     options: &CareOptions,
 ) -> Result<CareSolution, CareError> {
-    let data = CareData::new(a, b, q, r)?;
+    validate(a, b, q, r)?;
+    let candidates = prescale::ProblemScaling::compute(a, b, q, r);
+    if candidates.first.is_identity() {
+        return solve_scaled(a, b, q, r, options, false);
+    }
+    // A badly scaled problem: SB02MD's level of X first, then (when A dominates) the
+    // scalar model's; the first whose backward error is at the rounding level is taken,
+    // else the more accurate one. A solution beyond the double range is reported as such.
+    let mut best: Option<CareSolution> = None;
+    let mut first_error: Option<CareError> = None;
+    for scaling in std::iter::once(candidates.first).chain(candidates.second) {
+        match solve_prescaled(a, b, q, r, options, &scaling) {
+            Ok(s) => {
+                if s.diagnostics.backward_error <= ACCEPTED_BACKWARD_ERROR {
+                    return Ok(s);
+                }
+                if best
+                    .as_ref()
+                    .is_none_or(|b| s.diagnostics.backward_error < b.diagnostics.backward_error)
+                {
+                    best = Some(s);
+                }
+            }
+            Err(e) => {
+                let specific = matches!(e, CareError::NotRepresentable { .. });
+                if first_error.is_none() || specific {
+                    first_error = Some(e);
+                }
+            }
+        }
+    }
+    if best.is_none() && candidates.moderate {
+        // Moderate data on which A dominates: the data as given have the last word.
+        return solve_scaled(a, b, q, r, options, false);
+    }
+    match (best, first_error) {
+        (_, Some(e @ CareError::NotRepresentable { .. })) => Err(e),
+        (Some(s), _) => Ok(s),
+        // Verdicts that do not depend on the units stand; "not stabilisable" is checked
+        // again on the data as given (the PBH test is scale-invariant, while the scaled
+        // data may have lost entries of A to underflow). The others were reached on data
+        // spanning hundreds of decades, where they are no proof that no solution exists.
+        (None, Some(CareError::NotStabilisable { .. }))
+            if checks::stabilisability_error(a, b).is_some() =>
+        {
+            Err(checks::stabilisability_error(a, b).expect("just checked"))
+        }
+        (
+            None,
+            Some(
+                e @ (CareError::RNotPositiveDefinite { .. }
+                | CareError::InitialGainNotStabilising { .. }),
+            ),
+        ) => Err(e),
+        (None, Some(e)) => {
+            use crate::linalg::frobenius_norm as norm;
+            let g_norm = prescale::gain_weight_norm(b, r);
+            Err(CareError::BadlyScaled {
+                a_norm: norm(a),
+                g_norm,
+                q_norm: norm(q),
+                reason: e.to_string(),
+            })
+        }
+        (None, None) => Err(CareError::NoConvergence {
+            method: "CARE solver",
+            detail: "no scaling of the data was tried".into(),
+        }),
+    }
+}
+
+/// Backward error up to which the first scaling's solution is taken without trying the
+/// next: a few hundred rounding units, what a backward-stable solve leaves.
+const ACCEPTED_BACKWARD_ERROR: f64 = 1e-13;
+
+/// Solve the problem in the units of `scaling` and return the solution in the original
+/// ones.
+fn solve_prescaled(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    options: &CareOptions,
+    scaling: &prescale::ProblemScaling,
+) -> Result<CareSolution, CareError> {
+    let [a_s, b_s, q_s, r_s] = scaling.apply(a, b, q, r);
+    let gain_exponent = scaling.gain_exponent();
+    let mut scaled_options = options.clone();
+    if let Some(k0) = &options.initial_gain {
+        checks::check_shape("initial gain", k0, b.ncols(), a.nrows())?;
+        checks::check_finite("initial gain", k0)?;
+        scaled_options.initial_gain = Some(prescale::times_power_of_two(k0, -gain_exponent));
+    }
+    if let KleinmanStop::Absolute(tol) = options.kleinman_stop {
+        scaled_options.kleinman_stop =
+            KleinmanStop::Absolute(prescale::scalar_times_power_of_two(tol, -2 * gain_exponent));
+    }
+    let scaled = solve_scaled(&a_s, &b_s, &q_s, &r_s, &scaled_options, scaling.centred)?;
+    let mut solution = unscale_solution(scaled, scaling)?;
+    // K = R⁻¹BᵀX formed again from X in units where B and R are of unit size: the scaled
+    // K̃ can underflow to zero where K itself is representable (A stable and dominant).
+    solution.gain =
+        prescale::gain_from_solution(b, r, &solution.x).ok_or(CareError::NotRepresentable {
+            quantity: "‖K‖_F",
+            log10_norm: f64::INFINITY,
+            advice: K_ADVICE,
+        })?;
+    if solution.gain.iter().any(|v| !v.is_finite()) {
+        return Err(CareError::NotRepresentable {
+            quantity: "‖K‖_F",
+            log10_norm: f64::INFINITY,
+            advice: K_ADVICE,
+        });
+    }
+    Ok(solution)
+}
+
+/// Shape, finiteness and symmetry of the data (R's definiteness is checked on the
+/// scaled data, where its Cholesky factor is formed).
+fn validate(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<(), CareError> {
+    let n = a.nrows();
+    if n == 0 {
+        return Err(CareError::Empty { matrix: "A" });
+    }
+    checks::check_shape("A", a, n, n)?;
+    let m = b.ncols();
+    if m == 0 {
+        return Err(CareError::Empty { matrix: "B" });
+    }
+    checks::check_shape("B", b, n, m)?;
+    checks::check_shape("Q", q, n, n)?;
+    checks::check_shape("R", r, m, m)?;
+    checks::check_finite("A", a)?;
+    checks::check_finite("B", b)?;
+    checks::check_finite("Q", q)?;
+    checks::check_finite("R", r)?;
+    let qa = checks::relative_asymmetry(q);
+    if qa > checks::SYMMETRY_TOLERANCE {
+        return Err(CareError::QNotSymmetric {
+            relative_asymmetry: qa,
+            tolerance: checks::SYMMETRY_TOLERANCE,
+        });
+    }
+    let ra = checks::relative_asymmetry(r);
+    if ra > checks::SYMMETRY_TOLERANCE {
+        return Err(CareError::RNotSymmetric {
+            relative_asymmetry: ra,
+            tolerance: checks::SYMMETRY_TOLERANCE,
+        });
+    }
+    Ok(())
+}
+
+/// The solve itself, on data of unit scale (`prescaled`) or as given.
+fn solve_scaled(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    options: &CareOptions,
+    prescaled: bool,
+) -> Result<CareSolution, CareError> {
+    let mut data = CareData::new(a, b, q, r)?;
+    data.prescaled = prescaled;
     let (x, iterations, refinement_steps, symmetry_error, iterates) = match options.method {
         CareMethod::Direct => {
             let (x, its, steps, sym) = data.direct(options)?;
@@ -262,6 +445,100 @@ pub fn solve_care(
     data.finish(x, iterations, refinement_steps, symmetry_error, iterates)
 }
 
+/// m · 2^e, or [`CareError::NotRepresentable`] when that leaves the double range (an
+/// entry overflows, or a non-zero matrix underflows to zero).
+fn unscale_matrix(
+    m: &DMatrix<f64>,
+    e: i32,
+    quantity: &'static str,
+    advice: &'static str,
+) -> Result<DMatrix<f64>, CareError> {
+    let out = prescale::times_power_of_two(m, e);
+    let norm = crate::linalg::frobenius_norm(m);
+    let lost = norm > 0.0 && crate::linalg::frobenius_norm(&out) == 0.0;
+    if lost || out.iter().any(|v| !v.is_finite()) {
+        return Err(CareError::NotRepresentable {
+            quantity,
+            log10_norm: norm.log10() + f64::from(e) * std::f64::consts::LOG10_2,
+            advice,
+        });
+    }
+    Ok(out)
+}
+
+/// The advice for an X beyond the double range: X scales with Q and R together.
+const X_ADVICE: &str = "X scales with Q and R together (K does not): scale both by the same factor, or measure the states in other units";
+/// The advice for a K beyond the double range: K scales inversely with the input's unit.
+const K_ADVICE: &str = "K = R⁻¹BᵀX is in input units per state unit: measure the input in other units (B·s with R·s² gives K/s)";
+
+/// The solution of the prescaled problem in the original units.
+fn unscale_solution(
+    s: CareSolution,
+    scaling: &prescale::ProblemScaling,
+) -> Result<CareSolution, CareError> {
+    let ge = scaling.gain_exponent();
+    let x = unscale_matrix(&s.x, scaling.solution, "‖X‖_F", X_ADVICE)?;
+    let gain = unscale_matrix(&s.gain, ge, "‖K‖_F", K_ADVICE)?;
+    let pole = |p: &Complex<f64>| {
+        Complex::new(
+            prescale::scalar_times_power_of_two(p.re, scaling.time),
+            prescale::scalar_times_power_of_two(p.im, scaling.time),
+        )
+    };
+    let poles_advice =
+        "the closed-loop poles are beyond the double range: measure time in other units";
+    let poles = |ps: &[Complex<f64>]| -> Result<Vec<Complex<f64>>, CareError> {
+        let out: Vec<_> = ps.iter().map(pole).collect();
+        if out.iter().any(|p| !(p.re.is_finite() && p.im.is_finite())) {
+            let largest = ps.iter().map(|p| p.norm()).fold(0.0, f64::max);
+            return Err(CareError::NotRepresentable {
+                quantity: "the largest closed-loop pole |λ| (rad/s)",
+                log10_norm: largest.log10() + f64::from(scaling.time) * std::f64::consts::LOG10_2,
+                advice: poles_advice,
+            });
+        }
+        Ok(out)
+    };
+    let d = s.diagnostics;
+    let relative_residual = prescale::scalar_times_power_of_two(d.relative_residual, scaling.time);
+    if !relative_residual.is_finite() {
+        return Err(CareError::NonFiniteDiagnostic {
+            quantity: "relative residual ‖R(X)‖_F/‖X‖_F",
+            value: relative_residual,
+        });
+    }
+    let mut kleinman_iterates = Vec::with_capacity(d.kleinman_iterates.len());
+    for it in &d.kleinman_iterates {
+        let gain_norm_squared = prescale::scalar_times_power_of_two(it.gain_norm_squared, 2 * ge);
+        if !gain_norm_squared.is_finite() {
+            return Err(CareError::NotRepresentable {
+                quantity: "a Kleinman iterate's ‖K‖_F² (its stopping quantity)",
+                log10_norm: it.gain_norm_squared.log10()
+                    + f64::from(2 * ge) * std::f64::consts::LOG10_2,
+                advice: K_ADVICE,
+            });
+        }
+        kleinman_iterates.push(KleinmanIterate {
+            gain: unscale_matrix(&it.gain, ge, "a Kleinman iterate's ‖K‖_F", K_ADVICE)?,
+            gain_norm_squared,
+            closed_loop_poles: poles(&it.closed_loop_poles)?,
+        });
+    }
+    Ok(CareSolution {
+        x,
+        gain,
+        diagnostics: CareDiagnostics {
+            relative_residual,
+            backward_error: d.backward_error,
+            symmetry_error: d.symmetry_error,
+            closed_loop_poles: poles(&d.closed_loop_poles)?,
+            iterations: d.iterations,
+            refinement_steps: d.refinement_steps,
+            kleinman_iterates,
+        },
+    })
+}
+
 /// Validated CARE data with G = B R⁻¹ Bᵀ formed once.
 struct CareData {
     a: DMatrix<f64>,
@@ -270,6 +547,8 @@ struct CareData {
     r: DMatrix<f64>,
     r_chol: nalgebra::Cholesky<f64, nalgebra::Dyn>,
     g: DMatrix<f64>,
+    /// The data were brought to unit scale first (`prescale`): balancing is centred.
+    prescaled: bool,
 }
 
 impl CareData {
@@ -279,36 +558,7 @@ impl CareData {
         q: &DMatrix<f64>,
         r: &DMatrix<f64>,
     ) -> Result<Self, CareError> {
-        let n = a.nrows();
-        if n == 0 {
-            return Err(CareError::Empty { matrix: "A" });
-        }
-        checks::check_shape("A", a, n, n)?;
-        let m = b.ncols();
-        if m == 0 {
-            return Err(CareError::Empty { matrix: "B" });
-        }
-        checks::check_shape("B", b, n, m)?;
-        checks::check_shape("Q", q, n, n)?;
-        checks::check_shape("R", r, m, m)?;
-        checks::check_finite("A", a)?;
-        checks::check_finite("B", b)?;
-        checks::check_finite("Q", q)?;
-        checks::check_finite("R", r)?;
-        let qa = checks::relative_asymmetry(q);
-        if qa > checks::SYMMETRY_TOLERANCE {
-            return Err(CareError::QNotSymmetric {
-                relative_asymmetry: qa,
-                tolerance: checks::SYMMETRY_TOLERANCE,
-            });
-        }
-        let ra = checks::relative_asymmetry(r);
-        if ra > checks::SYMMETRY_TOLERANCE {
-            return Err(CareError::RNotSymmetric {
-                relative_asymmetry: ra,
-                tolerance: checks::SYMMETRY_TOLERANCE,
-            });
-        }
+        validate(a, b, q, r)?;
         let r_sym = crate::linalg::symmetric_part(r);
         let r_chol = r_sym
             .clone()
@@ -325,6 +575,7 @@ impl CareData {
             r: r_sym,
             r_chol,
             g,
+            prescaled: false,
         })
     }
 
@@ -342,7 +593,7 @@ impl CareData {
         options: &CareOptions,
     ) -> Result<(DMatrix<f64>, usize, usize, f64), CareError> {
         let scaling = if options.balance {
-            scaling::Scaling::compute(&self.a, &self.g, &self.q)
+            scaling::Scaling::compute(&self.a, &self.g, &self.q, self.prescaled)
         } else {
             scaling::Scaling::identity(self.n())
         };
@@ -453,6 +704,7 @@ impl CareData {
             r: self.r.clone(),
             r_chol: self.r_chol.clone(),
             g: self.g.clone(),
+            prescaled: self.prescaled,
         }
     }
 
@@ -473,7 +725,23 @@ impl CareData {
             });
         }
         let gain = self.r_chol.solve(&(self.b.transpose() * &x));
+        if gain.iter().any(|v| !v.is_finite()) {
+            return Err(CareError::NotRepresentable {
+                quantity: "‖K‖_F",
+                log10_norm: f64::INFINITY,
+                advice: K_ADVICE,
+            });
+        }
         let relative_residual = relative_residual(&self.a, &self.b, &self.q, &self.r_chol, &x);
+        let backward_error = backward_error(&self.a, &self.b, &self.q, &self.g, &self.r_chol, &x);
+        for (quantity, value) in [
+            ("relative residual ‖R(X)‖_F/‖X‖_F", relative_residual),
+            ("backward error", backward_error),
+        ] {
+            if !value.is_finite() {
+                return Err(CareError::NonFiniteDiagnostic { quantity, value });
+            }
+        }
         let ac = &self.a - &self.b * &gain;
         let closed_loop_poles =
             crate::linalg::eigenvalues(&ac).ok_or_else(|| CareError::NoConvergence {
@@ -484,7 +752,7 @@ impl CareData {
             if let Some(err) = checks::stabilisability_error(&self.a, &self.b) {
                 return Err(err);
             }
-            let scaling = scaling::Scaling::compute(&self.a, &self.g, &self.q);
+            let scaling = scaling::Scaling::compute(&self.a, &self.g, &self.q, self.prescaled);
             let (a_s, g_s, q_s) = scaling.apply(&self.a, &self.g, &self.q);
             if let Some(err) = checks::imaginary_axis_error(&a_s, &g_s, &q_s) {
                 return Err(err);
@@ -502,6 +770,7 @@ impl CareData {
             gain,
             diagnostics: CareDiagnostics {
                 relative_residual,
+                backward_error,
                 symmetry_error,
                 closed_loop_poles,
                 iterations,
@@ -528,10 +797,38 @@ pub fn relative_residual(
         .solve_lower_triangular(&(b.transpose() * x))
         .unwrap_or_else(|| DMatrix::from_element(b.ncols(), x.ncols(), f64::NAN));
     let res = &xa + xa.transpose() - w.transpose() * w + q;
-    let xn = x.norm();
+    let xn = crate::linalg::frobenius_norm(x);
+    let rn = crate::linalg::frobenius_norm(&res);
     if xn > 0.0 {
-        res.norm() / xn
+        rn / xn
     } else {
-        res.norm()
+        rn
+    }
+}
+
+/// ‖R(X)‖_F / (2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F² + ‖Q‖_F), the normwise backward error; the
+/// residual's quadratic term through W = L⁻¹BᵀX as in [`relative_residual`]. Every norm
+/// is overflow-free, and the ratio is the same for the data in any units.
+fn backward_error(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    r_chol: &nalgebra::Cholesky<f64, nalgebra::Dyn>,
+    x: &DMatrix<f64>,
+) -> f64 {
+    use crate::linalg::frobenius_norm as norm;
+    let xa = x * a;
+    let w = r_chol
+        .l()
+        .solve_lower_triangular(&(b.transpose() * x))
+        .unwrap_or_else(|| DMatrix::from_element(b.ncols(), x.ncols(), f64::NAN));
+    let res = &xa + xa.transpose() - w.transpose() * w + q;
+    let xn = norm(x);
+    let scale = 2.0 * norm(a) * xn + norm(g) * xn * xn + norm(q);
+    if scale > 0.0 {
+        norm(&res) / scale
+    } else {
+        norm(&res)
     }
 }

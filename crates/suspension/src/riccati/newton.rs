@@ -199,7 +199,21 @@ pub(crate) fn kleinman(
         });
         if let Some(p) = poles.iter().find(|p| !(p.re < 0.0)) {
             return if it == 0 {
-                Err(CareError::InitialGainNotStabilising { re: p.re, im: p.im })
+                // A gain that dwarfs A leaves its slow closed-loop eigenvalues at the
+                // rounding level of the fast ones: say so rather than "not stabilising".
+                let closed_loop_norm = linalg::frobenius_norm(&ac);
+                let rounding_level = 1e3 * (a.nrows() as f64) * f64::EPSILON * closed_loop_norm;
+                let bk = linalg::frobenius_norm(&(b * &k));
+                if p.re.abs() <= rounding_level && bk > 1e8 * linalg::frobenius_norm(a) {
+                    Err(CareError::InitialGainTooLarge {
+                        re: p.re,
+                        im: p.im,
+                        closed_loop_norm,
+                        rounding_level,
+                    })
+                } else {
+                    Err(CareError::InitialGainNotStabilising { re: p.re, im: p.im })
+                }
             } else {
                 Err(CareError::NoConvergence {
                     method: "Kleinman iteration",

@@ -9,6 +9,13 @@
 //!   that row and column norms of H pair up;
 //! * norm scaling (as in SLICOT SB02MD, Petkov, Christov & Konstantinov 1991): X = σ X̃
 //!   turns G into σG and Q into Q/σ; σ ≈ sqrt(‖Q‖/‖G‖) equalises the two.
+//!
+//! When the whole problem was first brought to unit scale by
+//! [`super::prescale::ProblemScaling`] (an extreme scaling of A, B, Q or R), the level
+//! of X is already chosen there: the balancing is then *centred* (D is divided by the
+//! power of two nearest the geometric mean of its entries, and the diagonals of Q and G,
+//! which D scales quadratically, take no part in choosing it), and σ is 1. Otherwise the
+//! two steps are as above, unchanged.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -35,8 +42,14 @@ impl Scaling {
         }
     }
 
-    /// Balance the Hamiltonian of (A, G, Q) and equalise ‖G‖ and ‖Q‖.
-    pub(crate) fn compute(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Self {
+    /// Balance the Hamiltonian of (A, G, Q) and equalise ‖G‖ and ‖Q‖; with `centred`,
+    /// only redistribute the scale between the states (see the module doc).
+    pub(crate) fn compute(
+        a: &DMatrix<f64>,
+        g: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        centred: bool,
+    ) -> Self {
         let n = a.nrows();
         let mut d = DVector::from_element(n, 1.0);
         // Work on absolute values, updated in place as factors are applied.
@@ -56,8 +69,10 @@ impl Scaling {
                         grow += aa[(k, i)];
                         shrink += aa[(i, k)];
                     }
-                    grow += qa[(k, i)];
-                    shrink += ga[(k, i)];
+                    if !(centred && k == i) {
+                        grow += qa[(k, i)];
+                        shrink += ga[(k, i)];
+                    }
                 }
                 if grow == 0.0 || shrink == 0.0 {
                     continue;
@@ -84,6 +99,16 @@ impl Scaling {
             if !changed {
                 break;
             }
+        }
+        if centred {
+            // Keep the level of X chosen by the problem scaling: divide D by the power of
+            // two nearest the geometric mean of its entries (exact), and take σ = 1.
+            let mean_log2 = d.iter().map(|v| v.log2()).sum::<f64>() / n.max(1) as f64;
+            let c = 2f64.powi(mean_log2.round() as i32);
+            return Self {
+                d: d.map(|v| v / c),
+                sigma: 1.0,
+            };
         }
         let qn = qa.norm();
         let gn = ga.norm();

@@ -41,6 +41,7 @@ mod ode_stiff;
 mod random;
 mod riccati_carex;
 mod riccati_closed_form;
+mod riccati_scaling;
 mod road_iso8608;
 mod road_psd;
 mod road_synthesis;
