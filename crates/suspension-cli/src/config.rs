@@ -237,6 +237,32 @@ impl Config {
         }
     }
 
+    /// The values that differ from the preset's origin, for hints: `: the values not from
+    /// the preset are baseline.passive_damping = 0 N·s/m (--set baseline.passive_damping=0)`,
+    /// or nothing when every value is the preset's.
+    pub fn changed_values(&self) -> String {
+        let mut parts = Vec::new();
+        for key in suspension::config::KEYS {
+            let from = match self.origin(key.key) {
+                Some(Origin::Set(arg)) => format!("--set {arg}"),
+                Some(Origin::Vary(arg)) => format!("--vary {arg}"),
+                Some(Origin::File(path)) => format!("in {path}"),
+                _ => continue,
+            };
+            let value = key.display(key.raw(self.study()));
+            parts.push(format!(
+                "{} = {value} {} ({from})",
+                key.key,
+                key.unit_label()
+            ));
+        }
+        if parts.is_empty() {
+            String::new()
+        } else {
+            format!(": the values not from the preset are {}", parts.join(", "))
+        }
+    }
+
     /// The input error for a parameter error, with a hint naming where the value came from.
     pub fn parameter_error(&self, e: &ParameterError) -> CliError {
         CliError::input(parameter_message(e)).with_hint(self.fix_hint(&e.key, &e.accepted))

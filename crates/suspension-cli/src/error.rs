@@ -148,6 +148,10 @@ pub fn analysis_error(config: &Config, e: &AnalysisError) -> CliError {
         AnalysisError::Design(d) => design_error(config, d),
         AnalysisError::Grid(message) => CliError::input(format!("invalid frequency grid: {message}"))
             .with_hint("give 0 < --from < --to (Hz) and --points from 2 up"),
+        AnalysisError::MarginallyStable { .. } => CliError::input(e.to_string()).with_hint(format!(
+            "an undamped mode comes from a zero or tiny damping or weight in the configuration{}; give it a positive value (`suspension config --list` shows each key with its unit)",
+            config.changed_values()
+        )),
         AnalysisError::Unstable { .. } | AnalysisError::SingularAt { .. } => {
             CliError::input(e.to_string()).with_hint(
                 "the loop comes from the configuration: check the [weights], [frequency_shaped] and [baseline] values (`suspension config`)",

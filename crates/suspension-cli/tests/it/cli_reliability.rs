@@ -240,4 +240,29 @@ mod numerics {
             r.stderr
         );
     }
+
+    #[test]
+    fn compare_with_zero_passive_damping_is_a_configuration_error() {
+        // The undamped passive car has poles on the imaginary axis: its stationary RMS is
+        // infinite. It was exit 1 "Lyapunov solve failed" with no hint.
+        for v in ["0", "1e-300"] {
+            let set = format!("baseline.passive_damping={v}");
+            let r = crate::support::run(&["compare", "--set", &set]);
+            assert_input_error(
+                &r,
+                &[
+                    "on the imaginary axis",
+                    "stationary RMS values are infinite",
+                ],
+            );
+            assert!(
+                r.stderr.contains("hint: ")
+                    && r.stderr.contains(&format!(
+                        "baseline.passive_damping = {v} N·s/m (--set {set})"
+                    )),
+                "{}",
+                r.stderr
+            );
+        }
+    }
 }

@@ -82,6 +82,17 @@ pub enum AnalysisError {
         /// The limit.
         limit: usize,
     },
+    /// The closed loop has an undamped mode (a pole on the imaginary axis to working
+    /// accuracy), so its stationary variances are infinite.
+    #[error("the closed loop has a pole at {re:e} {im:+e}j, on the imaginary axis to working accuracy (an undamped mode: λi + λj ≈ 0, |λi + λj| = {separation:e} 1/s): its stationary RMS values are infinite")]
+    MarginallyStable {
+        /// Real part of the pole closest to the axis (1/s).
+        re: f64,
+        /// Its imaginary part (rad/s).
+        im: f64,
+        /// The smallest |λi + λj| the Lyapunov solver found (1/s).
+        separation: f64,
+    },
     /// The Lyapunov equation failed.
     #[error("Lyapunov solve failed: {0}")]
     Lyapunov(#[from] crate::linalg::lyapunov::LyapunovError),

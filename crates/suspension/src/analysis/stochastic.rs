@@ -61,7 +61,32 @@ pub fn stationary_covariance(
     let g = &closed_loop.road_velocity_input;
     let q = g * g.transpose() * intensity;
     // solve_lyapunov solves Mᵀ X + X M + Q = 0; M = Aᵀ gives A P + P Aᵀ + Q = 0.
-    Ok(solve_lyapunov(&closed_loop.state_matrix.transpose(), &q)?)
+    solve_lyapunov(&closed_loop.state_matrix.transpose(), &q).map_err(|e| marginal(closed_loop, e))
+}
+
+/// A singular Lyapunov operator of a loop that passed the stability test is an undamped
+/// mode within rounding of the axis (zero damping from the configuration, e.g.
+/// `baseline.passive_damping = 0`): say so, with the pole closest to the axis.
+fn marginal(
+    closed_loop: &LinearClosedLoop,
+    e: crate::linalg::lyapunov::LyapunovError,
+) -> AnalysisError {
+    use crate::linalg::lyapunov::LyapunovError;
+    match e {
+        LyapunovError::Singular { min_separation } => {
+            let closest = crate::linalg::eigenvalues(&closed_loop.state_matrix)
+                .and_then(|ev| ev.into_iter().max_by(|a, b| a.re.total_cmp(&b.re)));
+            match closest {
+                Some(p) => AnalysisError::MarginallyStable {
+                    re: p.re,
+                    im: p.im,
+                    separation: min_separation,
+                },
+                None => AnalysisError::Lyapunov(LyapunovError::Singular { min_separation }),
+            }
+        }
+        other => AnalysisError::Lyapunov(other),
+    }
 }
 
 fn check_intensity(intensity: f64) -> Result<(), AnalysisError> {
@@ -152,7 +177,7 @@ pub fn stochastic_metrics(
     require_stable(closed_loop)?;
     let (a, g, c_w) = augment_with_weighting(closed_loop, Weighting::Wk);
     let q = &g * g.transpose() * intensity;
-    let p_aug = solve_lyapunov(&a.transpose(), &q)?;
+    let p_aug = solve_lyapunov(&a.transpose(), &q).map_err(|e| marginal(closed_loop, e))?;
     let n = closed_loop.order();
     // The loop's own covariance is the leading block of the augmented one.
     let p = p_aug.view((0, 0), (n, n)).into_owned();
