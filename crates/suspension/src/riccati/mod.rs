@@ -281,6 +281,16 @@ pub fn solve_care(
         // Moderate data on which A dominates: the data as given have the last word.
         return solve_scaled(a, b, q, r, options, false);
     }
+    if best.is_none() {
+        // Last resort: the data as given (the balancing and norm scaling alone solve some
+        // problems the rescaled ones do not), taken only at rounding-level backward error;
+        // every diagnostic is then finite (checked in `finish`).
+        if let Ok(s) = solve_scaled(a, b, q, r, options, false) {
+            if s.diagnostics.backward_error <= ACCEPTED_BACKWARD_ERROR {
+                return Ok(s);
+            }
+        }
+    }
     match (best, first_error) {
         (_, Some(e @ CareError::NotRepresentable { .. })) => Err(e),
         (Some(s), _) => Ok(s),
