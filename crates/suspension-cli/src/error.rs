@@ -207,6 +207,10 @@ pub fn analysis_error(config: &Config, e: &AnalysisError) -> CliError {
                 ],
                 "the frequency grid comes from fixed settings of this command",
             )),
+        AnalysisError::MarginallyStable { .. } => CliError::input(e.to_string()).with_hint(format!(
+            "an undamped mode comes from a zero or tiny damping or weight in the configuration{}; give it a positive value (`suspension config --list` shows each key with its unit)",
+            config.changed_values()
+        )),
         AnalysisError::Unstable { .. } | AnalysisError::SingularAt { .. } => {
             CliError::input(e.to_string()).with_hint(
                 "the loop comes from the configuration: check the [weights], [frequency_shaped] and [baseline] values (`suspension config`)",
