@@ -1,6 +1,8 @@
 //! The integration tests of the `suspension` binary, as one test binary: each `cli_*`
 //! module runs the real executable (`CARGO_BIN_EXE_suspension`) for one command or
-//! concern; `support` runs it, checks error reports and makes temporary files. Run one
+//! concern; `parsers_properties` calls the input parsers in process (the crate's library
+//! target) with drawn documents; `support` runs the binary, checks error reports and
+//! makes temporary files. Run one
 //! module with a filter, e.g. `cargo test --release -p suspension-cli --test it cli_freq`.
 
 mod support;
@@ -22,3 +24,4 @@ mod cli_simulate;
 mod cli_size_valve;
 mod cli_step;
 mod cli_sweep;
+mod parsers_properties;

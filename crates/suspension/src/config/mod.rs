@@ -58,7 +58,7 @@ pub enum Expected {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
     /// The document is not TOML.
-    #[error("cannot parse {document} as TOML{}: {message}", at_text(*.at))]
+    #[error("cannot parse {} as TOML{}: {}", shown(document), at_text(*.at), shown(message))]
     Toml {
         /// The document, e.g. `config file 'my.toml'`.
         document: String,
@@ -68,7 +68,12 @@ pub enum ConfigError {
         message: String,
     },
     /// A bare `key = value` whose name is a section.
-    #[error("'{section}' in {document} must be a section [{section}], found {found}")]
+    #[error(
+        "'{}' in {} must be a section [{}], found {found}",
+        shown(section),
+        shown(document),
+        shown(section)
+    )]
     NotASection {
         /// The section name.
         section: String,
@@ -79,7 +84,9 @@ pub enum ConfigError {
     },
     /// A `[section]` that does not exist.
     #[error(
-        "unknown configuration section [{section}] in {document}{}",
+        "unknown configuration section [{}] in {}{}",
+        shown(section),
+        shown(document),
         suggestion.map_or(String::new(), |s| format!(" (did you mean [{s}]?)"))
     )]
     UnknownSection {
@@ -91,7 +98,7 @@ pub enum ConfigError {
         suggestion: Option<&'static str>,
     },
     /// A key that is not in [`KEYS`].
-    #[error("unknown configuration key '{key}'{place}{}", did_you_mean(*.suggestion))]
+    #[error("unknown configuration key '{}'{}{}", shown(key), shown(place), did_you_mean(*.suggestion))]
     UnknownKey {
         /// The key as written.
         key: String,
@@ -101,7 +108,12 @@ pub enum ConfigError {
         suggestion: Option<&'static str>,
     },
     /// A TOML string that is not one of the key's choices.
-    #[error("{key}{place}: '{text}' is not one of {}", choice_list(key))]
+    #[error(
+        "{key}{}: '{}' is not one of {}",
+        shown(place),
+        shown(text),
+        choice_list(key)
+    )]
     NotAChoice {
         /// The key.
         key: &'static str,
@@ -111,7 +123,7 @@ pub enum ConfigError {
         place: String,
     },
     /// A TOML value of the wrong type.
-    #[error("{key}{place} must be {}, found {found}", expected_text(key, *.expected))]
+    #[error("{key}{} must be {}, found {found}", shown(place), expected_text(key, *.expected))]
     WrongType {
         /// The key.
         key: &'static str,
@@ -123,7 +135,7 @@ pub enum ConfigError {
         found: &'static str,
     },
     /// An override value (`KEY=VALUE`) that is not one of the key's choices.
-    #[error("{flag}: '{}' is not a choice of {key} ({})", text.trim(), description(key))]
+    #[error("{}: '{}' is not a choice of {key} ({})", shown(flag), shown(text.trim()), description(key))]
     OverrideNotAChoice {
         /// The key.
         key: &'static str,
@@ -134,8 +146,9 @@ pub enum ConfigError {
     },
     /// An override value that is not a number.
     #[error(
-        "{flag}: '{}' is not a number ({} in {})",
-        text.trim(),
+        "{}: '{}' is not a number ({} in {})",
+        shown(flag),
+        shown(text.trim()),
         description(key),
         unit_of(key)
     )]
@@ -148,13 +161,13 @@ pub enum ConfigError {
         flag: String,
     },
     /// An override without `=`.
-    #[error("--set expects KEY=VALUE, got '{arg}'")]
+    #[error("--set expects KEY=VALUE, got '{}'", shown(arg))]
     OverrideSyntax {
         /// The override as given.
         arg: String,
     },
     /// A preset name that is not in [`PRESETS`].
-    #[error("unknown preset '{name}'{}", did_you_mean(*.suggestion))]
+    #[error("unknown preset '{}'{}", shown(name), did_you_mean(*.suggestion))]
     UnknownPreset {
         /// The name given.
         name: String,
@@ -172,6 +185,24 @@ pub enum ConfigError {
     /// A value that is read but not accepted.
     #[error("{}", parameter_message(.0))]
     Parameter(#[from] ParameterError),
+}
+
+/// Text from the user (a key, a value, a file name) or from the TOML parser as a message
+/// shows it: control characters (a line break, a tab) escaped as `\r`, `\n`, `\u{1}`, so
+/// that every message stays one line whatever was typed.
+fn shown(text: &str) -> String {
+    if !text.contains(char::is_control) {
+        return text.to_string();
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// ` at line L, column C`, or nothing.

@@ -38,6 +38,7 @@ mod lqr_sub_optimal;
 mod lqr_thesis;
 mod ode;
 mod ode_stiff;
+mod properties;
 mod random;
 mod riccati_carex;
 mod riccati_closed_form;

@@ -1,6 +1,12 @@
 //! Helpers shared by the command-line tests: run the binary, check error reports, make
-//! temporary files, and the output keys `freq` and `step` share.
+//! temporary files, and the output keys `freq` and `step` share. `parsers` holds the
+//! input parsers' properties (shared with the fuzz targets); it uses the library tests'
+//! `properties` (the CARE checks), included from there so that it is defined once.
 
+pub mod parsers;
+#[allow(dead_code)]
+#[path = "../../../../suspension/tests/it/support/properties.rs"]
+pub mod properties;
 pub mod schema;
 
 use std::io::Write;

@@ -2,10 +2,12 @@
 //! reproducible), residual norms and error measures computed independently of the
 //! library, and fixtures shared by several areas. The fixtures of one area live in its
 //! submodule: `hydraulic` (the rig model), `lqr` (printed-digit assertions and the RK4
-//! cost quadrature), `road` (the sampling error of a Welch estimate).
+//! cost quadrature), `properties` (the reliability checks shared with the fuzz targets),
+//! `road` (the sampling error of a Welch estimate).
 
 pub mod hydraulic;
 pub mod lqr;
+pub mod properties;
 pub mod road;
 
 use suspension::ode::OdeSystem;
