@@ -260,6 +260,17 @@ pub fn analysis_error(config: &Config, e: &AnalysisError) -> CliError {
                 "`suspension force-loop` lists the closed loop's modes at rest: an undamped or growing one never settles; check the configuration (`suspension config`), or leave that frequency out of the grid"
             },
         ),
+        AnalysisError::Integration(suspension::ode::OdeError::RunStepBudgetExceeded {
+            ..
+        }) => CliError::input(format!("the hydraulic run was stopped: {e}")).with_hint(
+            if has_flag("--from") && has_flag("--allow-large") {
+                "raise --from or give fewer --points (a run's steps grow as 1/f), or add --allow-large"
+            } else if has_flag("--allow-large") {
+                "shorten --duration, choose --integrator stiff, or add --allow-large"
+            } else {
+                "the run needs more integrator steps than its budget: check the [hydraulic] values (`suspension config`)"
+            },
+        ),
         AnalysisError::Integration(_) => CliError::input(format!(
             "the hydraulic run could not be integrated: {e}"
         ))

@@ -257,9 +257,18 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
         "--controller",
         false,
     )?;
-    let settings = run_settings(&args.integrator)?;
+    let mut settings = run_settings(&args.integrator)?;
     let grid = grid_of(config, args.from, args.to, args.points, args.log)?;
     let frequencies = grid.frequencies_hz();
+    // The estimate below assumes the fewest periods; a run that settles late takes more.
+    // Each run is stopped at its share of the budget's steps, so the whole sweep is bounded
+    // by that budget whatever the periodic detection does.
+    let budget = suspension::budget::Budget::new(args.allow_large);
+    let runs = (controllers.len() * frequencies.len()).max(1) as u64;
+    settings.max_steps_per_run = Some(
+        usize::try_from(budget.limit(suspension::budget::Quantity::Steps) / runs)
+            .unwrap_or(usize::MAX),
+    );
     let report = design_report(config)?;
     // The whole sweep's work, checked before any run: one periodic run per controller and
     // frequency, each at least the minimum periods of its samples per period.
@@ -287,14 +296,12 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
         .map_err(error)?;
         estimate = estimate.and(&part);
     }
-    suspension::budget::Budget::new(args.allow_large)
-        .check(&estimate)
-        .map_err(|e| {
-            crate::error::budget_error(
-                &e,
-                "raise --from (the steps per period grow as 1/f), give fewer --points",
-            )
-        })?;
+    budget.check(&estimate).map_err(|e| {
+        crate::error::budget_error(
+            &e,
+            "raise --from (the steps per period grow as 1/f), give fewer --points",
+        )
+    })?;
     let threads = threads(args.threads);
     let mut responses = Vec::with_capacity(controllers.len());
     for &controller in &controllers {

@@ -282,3 +282,45 @@ fn a_dash_sends_any_output_file_to_standard_output() {
         assert_input_error(&r, &[needle]);
     }
 }
+
+#[test]
+fn an_interrupt_while_a_csv_is_streamed_leaves_no_file_and_no_temporary() {
+    // A long streamed step response (3·10⁷ rows) is interrupted with SIGINT once its
+    // temporary file has appeared: exit 130, no CSV, no temporary, an old file untouched.
+    let dir = temp_path("interrupted-stream");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("long.csv");
+    std::fs::write(&csv, "old\n").unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_suspension"))
+        .args(["step", "--duration", "300", "--time-step", "1e-5", "--csv"])
+        .arg(&csv)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the binary starts");
+    // Wait (at most about a minute) for the temporary file to appear: then the interrupt
+    // comes while the rows are being written.
+    let mut seen = false;
+    for _ in 0..600 {
+        if !temporaries_in(&dir).is_empty() {
+            seen = true;
+            break;
+        }
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    assert!(seen, "the streamed CSV's temporary file never appeared");
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "old\n");
+    assert!(temporaries_in(&dir).is_empty(), "{:?}", temporaries_in(&dir));
+}

@@ -84,7 +84,7 @@ pub struct RunSettings {
     /// Run an RK4 step beyond the linearised stability limit anyway.
     pub allow_unstable_step: bool,
     /// Stop one run (a time series, or one frequency of a sweep) with
-    /// [`OdeError::MaxStepsExceeded`] once its integrator has taken more than this many
+    /// [`OdeError::RunStepBudgetExceeded`] once its integrator has taken more than this many
     /// steps (accepted and rejected); `None` = no limit beyond the periodic detection's
     /// `max_periods`. A parameter search sets it so that a wildly unphysical trial point
     /// (a 10 g body, a stiff loop at a fixed step) fails quickly instead of running for
@@ -354,11 +354,7 @@ impl Propagator for ModelPropagator<'_> {
         if let Some(limit) = self.step_budget {
             let stats = self.statistics();
             if stats.accepted_steps + stats.rejected_steps > limit {
-                return Err(OdeError::MaxStepsExceeded {
-                    time_s: t_s,
-                    target_s: t_s,
-                    max_steps: limit,
-                });
+                return Err(OdeError::RunStepBudgetExceeded { time_s: t_s, limit });
             }
         }
         Ok(())

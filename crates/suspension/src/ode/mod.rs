@@ -236,6 +236,18 @@ pub enum OdeError {
         /// The limit.
         max_steps: usize,
     },
+    /// A whole run (a time series, or one frequency of a sweep) took more integrator steps
+    /// than its budget before it ended: it is stopped there rather than left to run on.
+    #[error(
+        "the run took more than its budget of {limit} integrator steps (accepted and \
+         rejected) by t = {time_s} s, before its end"
+    )]
+    RunStepBudgetExceeded {
+        /// Time reached when the budget ran out (s).
+        time_s: f64,
+        /// The budget (steps).
+        limit: usize,
+    },
     /// A fixed-step integration would need more than [`MAX_FIXED_STEPS`] steps.
     #[error(
         "integrating {span_s} s with steps of at most {step_s} s needs more than {limit} \

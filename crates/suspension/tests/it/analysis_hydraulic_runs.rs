@@ -372,7 +372,8 @@ fn mass_conserving_leakage_relieves_lock_up_and_the_thesis_form_creates_fluid() 
 #[test]
 fn a_run_stops_with_an_error_past_its_step_budget() {
     // The thesis step over 1 s takes about 500 RK4 steps at the automatic step; a budget
-    // of 100 must stop it with MaxStepsExceeded (never a silent truncation), and a budget
+    // of 100 must stop it with RunStepBudgetExceeded before its end (never a silent
+    // truncation), and a budget
     // of 10 000 must not change the answer.
     let study = Study::THESIS_RIG;
     let law = sub_optimal(&study);
@@ -388,11 +389,12 @@ fn a_run_stops_with_an_error_past_its_step_budget() {
         simulate_hydraulic(&study, law, &input, 1.0, 1e-3, &s)
     };
     match with(Some(100)) {
-        Err(AnalysisError::Integration(suspension::ode::OdeError::MaxStepsExceeded {
-            max_steps,
-            ..
+        Err(AnalysisError::Integration(suspension::ode::OdeError::RunStepBudgetExceeded {
+            time_s,
+            limit,
         })) => {
-            assert_eq!(max_steps, 100)
+            assert_eq!(limit, 100);
+            assert!(time_s > 0.0 && time_s < 1.0, "stopped at {time_s} s");
         }
         other => panic!("{other:?}"),
     }
