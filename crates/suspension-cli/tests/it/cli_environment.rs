@@ -322,5 +322,9 @@ fn an_interrupt_while_a_csv_is_streamed_leaves_no_file_and_no_temporary() {
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130), "{status:?}");
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), "old\n");
-    assert!(temporaries_in(&dir).is_empty(), "{:?}", temporaries_in(&dir));
+    assert!(
+        temporaries_in(&dir).is_empty(),
+        "{:?}",
+        temporaries_in(&dir)
+    );
 }

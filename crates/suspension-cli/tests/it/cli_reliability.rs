@@ -1,6 +1,26 @@
-//! Reliability (issue 12, the rows fixed so far): a closed standard error does not stop a
-//! run, out-of-range counts are refused before any work, and output files are written
-//! whole or not at all.
+//! Reliability (issue 12): the hostile and careless inputs of the issue's table, replayed
+//! with the behaviour each now has. Where each row is replayed (`env::` is
+//! `cli_environment.rs`, `extremes::` is `cli_extremes.rs`):
+//!
+//! | row of the issue | test |
+//! |---|---|
+//! | a warning on a closed stderr panicked | `a_closed_stderr_does_not_stop_a_run_that_warns` |
+//! | `fit --starts 18446744073709551615` | `fit_counts_are_bounded_before_any_work` |
+//! | `riccati` with `r = 1e300`, `a = 1e200`; Kleinman start `[[1e100,1e100]]` | `numerics::riccati_extreme_scalings_are_solved_with_finite_diagnostics`, `numerics::riccati_beyond_double_range_and_huge_initial_gains_are_true_diagnoses` |
+//! | `step --duration 5 --time-step 1e-6 --csv`; `simulate --duration 19999`; `road --method white --duration 9999` | `long_runs_are_refused_up_front_with_the_estimate`, `a_streamed_step_csv_equals_the_in_memory_one_and_its_figures` |
+//! | `step --duration 49 --time-step 1e-6` under a memory limit | `a_step_over_the_memory_limit_exits_2_before_allocating` |
+//! | `riccati` n = 2000; `size-valve --target-fraction 1e-300`; `freq` at 1e-4 Hz | `riccati_and_valve_sizing_are_bounded`, `long_runs_are_refused_up_front_with_the_estimate` (and the library's `a_run_stops_with_an_error_past_its_step_budget`) |
+//! | `fit --bounds …=0:1e300`, `=-1:1` | `extremes::` |
+//! | `compare --set baseline.passive_damping=0` and other extreme keys | `numerics::compare_with_zero_passive_damping_is_a_configuration_error`, `extremes::` |
+//! | a 200 000-row `fit` file | `env::a_long_measured_file_with_a_repeated_time_is_rejected_at_once` |
+//! | a full disk while writing `--csv`; the report's stray temporary | `env::a_full_disk_leaves_the_old_csv_whole_and_no_temporary`, `a_failed_write_leaves_the_old_file_and_no_temporary` |
+//! | `freq --csv /nonexistent/x.csv --plot keep.svg` | `a_bad_output_path_is_refused_before_any_file_is_written` |
+//! | stdout on `/dev/full` | `env::a_full_standard_output_is_an_input_error_as_a_full_csv_is` |
+//! | `step --time-step 1e3` | `a_time_step_beyond_a_tenth_of_the_duration_is_refused_with_the_figures` |
+//! | `--plot -` | `env::a_dash_sends_any_output_file_to_standard_output` |
+//! | `fit --threads 0`, `report --threads 0` | `fit_counts_are_bounded_before_any_work` |
+//! | 300-digit numbers; hints naming flags a command lacks | `env::long_numbers_in_messages_are_written_in_exponent_notation`; every hint of every test run, by `support::assert_hints_name_real_flags` |
+//! | Ctrl-C; two `report --out same` at once | `env::an_interrupt_while_a_csv_is_streamed_leaves_no_file_and_no_temporary`, `env::two_reports_writing_the_same_page_at_once_leave_one_whole_page` |
 
 use std::process::{Command, Stdio};
 
