@@ -1123,6 +1123,11 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub integrator: IntegratorArgs,
 
+    /// Raise the work limits (integration steps, estimated memory) of the whole sweep from
+    /// the default budget to the large one; the large budget's limits still apply.
+    #[arg(long)]
+    pub allow_large: bool,
+
     /// Write one JSON array (one object per value) instead of the table.
     #[arg(long)]
     pub json: bool,

@@ -14,16 +14,23 @@ use crate::cli::SweepArgs;
 use crate::config::load;
 use crate::config::{find_key, parse_key_value, unknown_key_error, Config, Key, KeyKind};
 use crate::controllers::{design_report, parse_controller};
-use crate::error::CliError;
+use crate::error::{analysis_error, budget_error, CliError};
 use crate::files::{check_stdout, path_is_stdout, write_or_stdout};
 use crate::flags::{run_settings, threads};
 use crate::model::sweep::{frequency_entry, sweep_json, time_entry, SweepEntryJson};
 use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::plots::{self, SweepCurve};
 use crate::responses::{db_cell, grid_line, grid_of, hydraulic_points, ideal_db, ideal_response};
+use crate::runs::InputForm;
 use crate::runs::{hydraulic_run, RunSpec, SimRun};
 use crate::stderr::{warn, warn_if_unstable_at_rest};
 use crate::tables::table;
+use suspension::analysis::actuator::desired_force;
+use suspension::analysis::hydraulic_runs::{
+    estimate_frequency_response, estimate_run, RunInput, RunSettings,
+};
+use suspension::analysis::periodic::PeriodicOptions;
+use suspension::budget::{Budget, Estimate, Quantity};
 
 /// One value of the swept key, with the configuration it gives.
 struct SweepValue {
@@ -116,6 +123,19 @@ pub fn run(args: &SweepArgs) -> Result<String, CliError> {
     }
 }
 
+/// `settings` with each run stopped at its share of the budget's integration steps, so the
+/// whole sweep is bounded by the budget even where a run's estimate is not an upper bound
+/// (the adaptive and implicit integrators, a periodic run that settles late).
+fn share_of_steps(settings: &RunSettings, budget: &Budget, runs: usize) -> RunSettings {
+    let share = budget.limit(Quantity::Steps) / (runs.max(1) as u64);
+    RunSettings {
+        max_steps_per_run: settings
+            .max_steps_per_run
+            .or(Some(usize::try_from(share).unwrap_or(usize::MAX))),
+        ..*settings
+    }
+}
+
 // ------------------------------------------------------------------ frequency sweep
 
 struct FrequencyRun {
@@ -134,6 +154,35 @@ fn frequency_sweep(
     let grid = grid_of(base, args.from, args.to, args.points, args.log)?;
     let frequencies = grid.frequencies_hz();
     let threads = threads(args.threads);
+    // The whole sweep's work, checked before any run (one periodic run per value and
+    // frequency); each run also stops at its share of the step budget.
+    let budget = Budget::new(args.allow_large);
+    let mut estimate = Estimate::new(format!(
+        "the sweep of {} values at {} frequencies",
+        values.len(),
+        frequencies.len()
+    ));
+    for v in values {
+        let error = |e| analysis_error(&v.config, &e);
+        let report = design_report(&v.config)?;
+        let law = desired_force(controller, v.config.study(), &report).map_err(error)?;
+        let part = estimate_frequency_response(
+            v.config.study(),
+            law,
+            &frequencies,
+            settings,
+            &PeriodicOptions::DEFAULT,
+        )
+        .map_err(error)?;
+        estimate = estimate.and(&part);
+    }
+    budget.check(&estimate).map_err(|e| {
+        budget_error(
+            &e,
+            "give fewer --vary values or --points, or raise --from (the steps per period grow as 1/f)",
+        )
+    })?;
+    let settings = &share_of_steps(settings, &budget, values.len() * frequencies.len());
     let mut runs = Vec::with_capacity(values.len());
     for (i, v) in values.iter().enumerate() {
         let report = design_report(&v.config)?;
@@ -319,6 +368,43 @@ fn time_sweep(
     spec: &RunSpec,
     settings: &suspension::analysis::hydraulic_runs::RunSettings,
 ) -> Result<String, CliError> {
+    // The whole sweep's work (every value's run held in memory), checked before any run;
+    // each run also stops at its share of the step budget.
+    let budget = Budget::new(args.allow_large);
+    let mut estimate = Estimate::new(format!(
+        "the sweep of {} runs of {} s at an output step of {} s",
+        values.len(),
+        fmt_shortest(spec.duration_s),
+        fmt_shortest(spec.output_step_s)
+    ));
+    for v in values {
+        let error = |e| analysis_error(&v.config, &e);
+        let report = design_report(&v.config)?;
+        let law = desired_force(controller, v.config.study(), &report).map_err(error)?;
+        // A road profile is not synthesised to estimate its run: the plan is that of the
+        // rest state every road input starts from.
+        let input = match spec.form {
+            InputForm::Road(..) => RunInput::RoadStep { height_m: 0.0 },
+            _ => spec.run_input(&v.config)?,
+        };
+        let part = estimate_run(
+            v.config.study(),
+            law,
+            &input,
+            spec.duration_s,
+            spec.output_step_s,
+            settings,
+        )
+        .map_err(error)?;
+        estimate = estimate.and(&part);
+    }
+    budget.check(&estimate).map_err(|e| {
+        budget_error(
+            &e,
+            "give fewer --vary values, shorten --duration or lengthen --output-step",
+        )
+    })?;
+    let settings = &share_of_steps(settings, &budget, values.len());
     let mut runs: Vec<SimRun> = Vec::with_capacity(values.len());
     for v in values {
         let report = design_report(&v.config)?;

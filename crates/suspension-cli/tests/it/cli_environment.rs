@@ -328,3 +328,42 @@ fn an_interrupt_while_a_csv_is_streamed_leaves_no_file_and_no_temporary() {
         temporaries_in(&dir)
     );
 }
+
+#[test]
+fn a_sweep_is_checked_against_the_budget_before_any_run() {
+    // A frequency sweep at 1e-5 Hz: 5e9 integration steps, refused at once with the
+    // estimate; a long time sweep: its runs held in memory, refused the same way.
+    let r = run(&[
+        "sweep",
+        "--vary",
+        "hydraulic.flow_coefficient=1e-4,2e-4",
+        "--from",
+        "1e-5",
+        "--to",
+        "1e-4",
+        "--points",
+        "3",
+    ]);
+    assert_input_error(
+        &r,
+        &[
+            "the sweep of 2 values at 3 frequencies",
+            "steps",
+            "nothing was computed",
+        ],
+    );
+    assert!(r.stderr.contains("--allow-large"), "{}", r.stderr);
+    let r = run(&[
+        "sweep",
+        "--vary",
+        "hydraulic.flow_coefficient=1e-4,2e-4",
+        "--input",
+        "step:thesis",
+        "--duration",
+        "30000",
+    ]);
+    assert_input_error(
+        &r,
+        &["the sweep of 2 runs of 30000 s", "bytes (estimated memory)"],
+    );
+}
