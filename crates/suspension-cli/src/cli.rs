@@ -762,6 +762,11 @@ pub struct CompareArgs {
     /// Write the rows as CSV to FILE (`-`: standard output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<String>,
+
+    /// Raise the work limits (the simulated record held in memory) from the default
+    /// budget to the large one; the large budget's limits still apply.
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 // ------------------------------------------------------------------------------ road

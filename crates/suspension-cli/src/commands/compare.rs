@@ -153,6 +153,25 @@ pub fn run(args: &CompareArgs) -> Result<String, CliError> {
         },
         simulate_linear: args.simulate_linear,
     };
+    // The simulated rows hold the road record (its displacement and velocity, 16 bytes a
+    // sample) over the warm-up and the duration; checked before any work.
+    if args.simulate_linear || controllers.iter().any(|c| c.is_nonlinear()) {
+        let samples = ((args.warm_up + args.duration) / args.time_step).ceil() + 1.0;
+        let estimate = suspension::budget::Estimate::in_memory_series(
+            format!(
+                "the simulated record of {} s at a time step of {} s",
+                crate::output::fmt_shortest(args.warm_up + args.duration),
+                crate::output::fmt_shortest(args.time_step)
+            ),
+            samples,
+            2,
+        );
+        suspension::budget::Budget::new(args.allow_large)
+            .check(&estimate)
+            .map_err(|e| {
+                crate::error::budget_error(&e, "shorten --duration or lengthen --time-step")
+            })?;
+    }
     let report = design_report(&config)?;
     let rows = compare(config.study(), &report, &controllers, &settings)
         .map_err(|e| compare_error(&config, &e))?;

@@ -367,3 +367,24 @@ fn a_sweep_is_checked_against_the_budget_before_any_run() {
         &["the sweep of 2 runs of 30000 s", "bytes (estimated memory)"],
     );
 }
+
+#[test]
+fn compare_checks_its_simulated_record_against_the_budget() {
+    // 9005 s at 1e-4 s held 1.41 GB (measured peak); over the 1 GiB default it is refused
+    // at once, and the linear laws alone (exact, nothing simulated) are not limited.
+    let r = run(&["compare", "--duration", "9000", "--time-step", "1e-4"]);
+    assert_input_error(
+        &r,
+        &["the simulated record of 9005 s", "bytes (estimated memory)"],
+    );
+    let r = run(&[
+        "compare",
+        "--controllers",
+        "optimal",
+        "--duration",
+        "9000",
+        "--time-step",
+        "1e-4",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+}
