@@ -11,7 +11,9 @@ use crate::cli::FitArgs;
 
 use std::time::Instant;
 
-use suspension::analysis::identification::{key_parameter, RIG_DIFFERENCE_STEP};
+use suspension::analysis::identification::{
+    key_parameter, BoundsError, MAX_SEARCH_DECADES, RIG_DIFFERENCE_STEP,
+};
 use suspension::analysis::identification::{
     FrequencyData, RigData, RigResiduals, Signal, SignalWeights,
 };
@@ -42,7 +44,6 @@ struct FitParameter {
 /// A `--params` key while `--bounds` are read: its value and the bounds given, if any.
 struct Requested {
     key: &'static Key,
-    value: f64,
     bounds: Option<(f64, f64)>,
 }
 
@@ -69,11 +70,7 @@ fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliE
             return Err(CliError::input(format!("--params names {dotted} twice"))
                 .with_hint("give each key once"));
         }
-        out.push(Requested {
-            key,
-            value: key.raw(config.study()),
-            bounds: None,
-        });
+        out.push(Requested { key, bounds: None });
     }
     if out.is_empty() {
         return Err(CliError::input("--params names no key")
@@ -124,21 +121,58 @@ fn parameters(config: &Config, args: &FitArgs) -> Result<Vec<FitParameter>, CliE
     for p in &out {
         // The library's policy: a decade either side of the value unless --bounds, the
         // start moved inside the box, the scale from the box.
-        let Some(parameter) = key_parameter(p.key, p.value, p.bounds) else {
-            return Err(CliError::input(format!(
-                "--params {}: its value {} {} is not positive, so it has no default range: it needs --bounds",
-                p.key.key,
-                fmt_shortest(p.value),
-                p.key.unit_label()
-            ))
-            .with_hint(format!("give --bounds {}=LO:HI", p.key.key)));
-        };
+        let parameter = key_parameter(config.study(), p.key, p.bounds)
+            .map_err(|e| bounds_error(&e, p.key, config))?;
         fitted.push(FitParameter {
             key: p.key,
             parameter,
         });
     }
     Ok(fitted)
+}
+
+/// The CLI's line for a refused search range: the library's message, and a hint that
+/// names `--bounds` with a range the key accepts.
+fn bounds_error(error: &BoundsError, key: &'static Key, config: &Config) -> CliError {
+    let hint = match error {
+        BoundsError::NoDefaultRange { .. } => format!("give --bounds {}=LO:HI", key.key),
+        BoundsError::NotOrdered { .. } => "give LO < HI".to_string(),
+        BoundsError::NotAccepted { .. } => format!(
+            "give --bounds {}=LO:HI within the values the key accepts (`suspension config \
+             --list` shows its value and unit)",
+            key.key
+        ),
+        BoundsError::TooWide { .. } => {
+            let value = key.raw(config.study());
+            let half = 10f64.powf(0.5 * MAX_SEARCH_DECADES);
+            if value > 0.0 {
+                format!(
+                    "narrow --bounds {} to at most {MAX_SEARCH_DECADES} decades, e.g. {}:{} \
+                     around its value {}",
+                    key.key,
+                    fmt_sig(value / half, 3),
+                    fmt_sig(value * half, 3),
+                    fmt_shortest(value)
+                )
+            } else {
+                format!(
+                    "narrow --bounds {} to at most {MAX_SEARCH_DECADES} decades",
+                    key.key
+                )
+            }
+        }
+    };
+    if let BoundsError::NoDefaultRange { value, .. } = error {
+        return CliError::input(format!(
+            "--params {}: its value {} {} is not positive, so it has no default range: it \
+             needs --bounds",
+            key.key,
+            fmt_shortest(*value),
+            key.unit_label()
+        ))
+        .with_hint(hint);
+    }
+    CliError::input(format!("--bounds {error}")).with_hint(hint)
 }
 
 /// Parse `--weight SIGNAL=W`.

@@ -58,13 +58,129 @@ pub const DEFAULT_RANGE_FACTOR: f64 = 10.0;
 /// step makes, where the optimiser's generic 1e−6 would drown in it.
 pub const RIG_DIFFERENCE_STEP: f64 = 1e-3;
 
+/// The widest range a parameter searched in logarithmic coordinates may span, in
+/// decades (upper/lower ≤ 10⁶). The default range spans two; six cover any honest prior
+/// uncertainty of a physical parameter, while wider boxes (the survey's
+/// `flow_coefficient=…:1e300`) only send the starts of a multi-start search to values
+/// where the model is meaningless and every run spends its whole step budget.
+pub const MAX_SEARCH_DECADES: f64 = 6.0;
+
+/// Why the search range of a parameter fitted by its configuration key is refused
+/// ([`key_parameter`]). Every variant names the key, the offending value and its unit.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BoundsError {
+    /// No bounds were given and the value is not positive, so there is no default range.
+    #[error(
+        "{key}: its value {} {unit} is not positive, so it has no default range \
+         [v/10, 10 v]: it needs bounds",
+        num(*.value)
+    )]
+    NoDefaultRange {
+        /// The key.
+        key: &'static str,
+        /// Its value in the study.
+        value: f64,
+        /// Its unit.
+        unit: &'static str,
+    },
+    /// The bounds are not finite, or lower ≥ upper.
+    #[error(
+        "{key}: the bounds {} to {} {unit} are not finite numbers with lower < upper",
+        num(*.lower),
+        num(*.upper)
+    )]
+    NotOrdered {
+        /// The key.
+        key: &'static str,
+        /// The lower bound (in `unit`).
+        lower: f64,
+        /// The upper bound (in `unit`).
+        upper: f64,
+        /// Its unit.
+        unit: &'static str,
+    },
+    /// A bound is a value the configuration does not accept for the key (with the other
+    /// keys as configured): every trial point of the search would fail there, e.g. a
+    /// lower bound ≤ 0 of a positive-only key.
+    #[error(
+        "{key}: the {which} bound {} {unit} is not an accepted value: {reason}",
+        num(*.bound)
+    )]
+    NotAccepted {
+        /// The key.
+        key: &'static str,
+        /// `lower` or `upper`.
+        which: &'static str,
+        /// The bound (in `unit`).
+        bound: f64,
+        /// Its unit.
+        unit: &'static str,
+        /// The validation's message: what is accepted.
+        reason: String,
+    },
+    /// A logarithmic range spans more than [`MAX_SEARCH_DECADES`].
+    #[error(
+        "{key}: the range {} to {} {unit} spans {decades:.1} decades; at most {max} decades \
+         are searched in logarithmic coordinates",
+        num(*.lower),
+        num(*.upper),
+        max = MAX_SEARCH_DECADES
+    )]
+    TooWide {
+        /// The key.
+        key: &'static str,
+        /// The lower bound (in `unit`).
+        lower: f64,
+        /// The upper bound (in `unit`).
+        upper: f64,
+        /// Its unit.
+        unit: &'static str,
+        /// log10(upper/lower).
+        decades: f64,
+    },
+}
+
+fn num(v: f64) -> String {
+    crate::config::format_number(v)
+}
+
+/// Whether a numeric key accepts only positive values (with the other keys of `study`
+/// as they are): the configuration refuses both 0 and −|v| for it, and its value v is
+/// positive. Such a key is fitted in logarithmic coordinates ([`key_parameter`]). The
+/// accepted values are those of the configuration's validation, the single source of
+/// every key's limits, so nothing is restated here.
+pub fn is_positive_only(study: &Study, key: &'static crate::config::Key) -> bool {
+    if key.kind != crate::config::KeyKind::Number {
+        return false;
+    }
+    let value = key.raw(study);
+    if !(value.is_finite() && value > 0.0) {
+        return false;
+    }
+    [0.0, -value]
+        .iter()
+        .all(|&v| study.with_values(&[key], &[v]).is_err())
+}
+
 /// The parameter to estimate for a numeric configuration key (`key.key` as its name),
-/// starting from its value `value` (in the key's unit) in the study.
+/// starting from its value in `study` (in the key's unit).
 ///
 /// `bounds` (lower, upper) in the key's unit replace the default range
 /// [`DEFAULT_RANGE_FACTOR`]; without them a value ≤ 0 (or not finite) has no default range
-/// and `None` is returned. A start outside the range is moved 1 % of the range inside the
-/// nearest bound. The scale is [`crate::identify::ParameterScale::auto`] of the range.
+/// ([`BoundsError::NoDefaultRange`]). A start outside the range is moved 1 % of the range
+/// inside the nearest bound.
+///
+/// Both bounds must be values the configuration accepts for the key with the rest of
+/// `study` ([`BoundsError::NotAccepted`]): a search that reaches a refused value cannot
+/// evaluate the model there (half the starts of `--bounds
+/// hydraulic.flow_coefficient=-1:1` failed, and its interval ran below zero).
+///
+/// The scale: a positive-only key ([`is_positive_only`]: masses, stiffnesses, areas,
+/// volumes, pressures, gains, Csp, …) is always searched in logarithmic coordinates, so
+/// its search moves in ratios and its confidence interval is p̂·exp(±t·se/p̂), positive
+/// and asymmetric; any other key by [`crate::identify::ParameterScale::auto`] of the
+/// range. A logarithmic range spans at most [`MAX_SEARCH_DECADES`]
+/// ([`BoundsError::TooWide`]).
 ///
 /// A fit by configuration key, as `suspension fit --params hydraulic.flow_coefficient`
 /// does it: synthetic rig data from a "true" study, then Csp estimated from a start a
@@ -100,9 +216,11 @@ pub const RIG_DIFFERENCE_STEP: f64 = 1e-3;
 ///
 /// let start = Study::THESIS_RIG.with("hydraulic.flow_coefficient", 3e-5).unwrap();
 /// let (_, key) = find_key("hydraulic.flow_coefficient").unwrap();
-/// let parameter = key_parameter(key, key.raw(&start), None).unwrap();
+/// let parameter = key_parameter(&start, key, None).unwrap();
 /// // A decade either side of the start (v/10 and 10 v, to rounding).
 /// assert_eq!((parameter.lower, parameter.upper), (3e-5 / 10.0, 3e-5 * 10.0));
+/// // Csp is positive only: a lower bound at or below zero is refused.
+/// assert!(key_parameter(&start, key, Some((-1.0, 1.0))).is_err());
 /// let apply = |v: &[f64]| start.with_values(&[key], v).map_err(|e| e.to_string());
 /// let residuals =
 ///     RigResiduals::new(&apply, law(&start), &data, SignalWeights::DEFAULT).unwrap();
@@ -113,18 +231,75 @@ pub const RIG_DIFFERENCE_STEP: f64 = 1e-3;
 /// // under 1 %.
 /// assert!((result.estimates[0] / 6e-5 - 1.0).abs() < 0.01, "{}", result.estimates[0]);
 /// ```
+///
+/// # Errors
+///
+/// [`BoundsError`], before any evaluation of the model.
 pub fn key_parameter(
+    study: &Study,
     key: &'static crate::config::Key,
-    value: f64,
     bounds: Option<(f64, f64)>,
-) -> Option<crate::identify::Parameter> {
+) -> Result<crate::identify::Parameter, BoundsError> {
+    use crate::config::ConfigError;
+    use crate::identify::ParameterScale;
+    let value = key.raw(study);
+    let unit = key.unit_label();
     let (lower, upper) = match bounds {
         Some(b) => b,
         None if value.is_finite() && value > 0.0 => {
             (value / DEFAULT_RANGE_FACTOR, value * DEFAULT_RANGE_FACTOR)
         }
-        None => return None,
+        None => {
+            return Err(BoundsError::NoDefaultRange {
+                key: key.key,
+                value,
+                unit,
+            })
+        }
     };
+    if !(lower.is_finite() && upper.is_finite() && lower < upper) {
+        return Err(BoundsError::NotOrdered {
+            key: key.key,
+            lower,
+            upper,
+            unit,
+        });
+    }
+    for (which, bound) in [("lower", lower), ("upper", upper)] {
+        if let Err(error) = study.with_values(&[key], &[bound]) {
+            let reason = match &error {
+                ConfigError::Parameter(p) if p.key == key.key => {
+                    format!("{} takes {}", key.key, p.accepted)
+                }
+                other => other.to_string(),
+            };
+            return Err(BoundsError::NotAccepted {
+                key: key.key,
+                which,
+                bound,
+                unit,
+                reason,
+            });
+        }
+    }
+    let scale = if is_positive_only(study, key) {
+        ParameterScale::Logarithmic
+    } else {
+        ParameterScale::auto(lower, upper)
+    };
+    if scale == ParameterScale::Logarithmic {
+        // lower > 0 here: a positive-only key refuses 0 and −v, and `auto` needs it.
+        let decades = (upper / lower).log10();
+        if !(decades <= MAX_SEARCH_DECADES) {
+            return Err(BoundsError::TooWide {
+                key: key.key,
+                lower,
+                upper,
+                unit,
+                decades,
+            });
+        }
+    }
     let initial = if lower <= value && value <= upper {
         value
     } else if value < lower {
@@ -132,12 +307,12 @@ pub fn key_parameter(
     } else {
         upper - 0.01 * (upper - lower)
     };
-    Some(crate::identify::Parameter {
+    Ok(crate::identify::Parameter {
         name: key.key.to_string(),
         initial,
         lower,
         upper,
-        scale: crate::identify::ParameterScale::auto(lower, upper),
+        scale,
     })
 }
 

@@ -228,30 +228,48 @@ fn csp_is_recovered_from_a_step_test() {
 
 #[test]
 fn key_parameters_follow_the_documented_policy() {
-    use suspension::analysis::identification::{key_parameter, DEFAULT_RANGE_FACTOR};
+    use suspension::analysis::identification::{key_parameter, BoundsError, DEFAULT_RANGE_FACTOR};
     use suspension::config::find_key;
     use suspension::identify::ParameterScale;
     let (_, csp) = find_key("hydraulic.flow_coefficient").unwrap();
+    let at = |v: f64| {
+        Study::THESIS_RIG
+            .with("hydraulic.flow_coefficient", v)
+            .unwrap()
+    };
     // Default: a decade either side, two decades in all, so searched in logarithms.
-    let p = key_parameter(csp, 3e-5, None).unwrap();
+    let p = key_parameter(&at(3e-5), csp, None).unwrap();
     assert_eq!(p.name, "hydraulic.flow_coefficient");
     assert_eq!(
         (p.lower, p.initial, p.upper),
         (3e-5 / DEFAULT_RANGE_FACTOR, 3e-5, 3e-5 * 10.0)
     );
     assert_eq!(p.scale, ParameterScale::Logarithmic);
-    // Bounds replace the range; a start outside is moved 1 % of the range inside.
-    let p = key_parameter(csp, 3e-5, Some((1e-4, 2e-4))).unwrap();
+    // Bounds replace the range; a start outside is moved 1 % of the range inside. Csp is
+    // positive only, so even a range of a factor 2 is searched in logarithms.
+    let p = key_parameter(&at(3e-5), csp, Some((1e-4, 2e-4))).unwrap();
     assert_eq!(p.initial, 1e-4 + 0.01 * 1e-4);
-    assert_eq!(p.scale, ParameterScale::Linear);
-    let p = key_parameter(csp, 3e-5, Some((1e-6, 2e-6))).unwrap();
+    assert_eq!(p.scale, ParameterScale::Logarithmic);
+    let p = key_parameter(&at(3e-5), csp, Some((1e-6, 2e-6))).unwrap();
     assert_eq!(p.initial, 2e-6 - 0.01 * 1e-6);
-    // No default range for a value ≤ 0 (or not finite): the caller must give bounds.
+    // No default range for a value ≤ 0: the caller must give bounds. (A non-finite value
+    // cannot be configured at all.)
     let (_, lap) = find_key("hydraulic.spool_lap").unwrap();
-    assert!(key_parameter(lap, 0.0, None).is_none());
-    assert!(key_parameter(lap, -1e-5, None).is_none());
-    assert!(key_parameter(lap, f64::NAN, None).is_none());
-    assert!(key_parameter(lap, 0.0, Some((-1e-5, 1e-5))).is_some());
+    let lapped = |v: f64| Study::THESIS_RIG.with("hydraulic.spool_lap", v).unwrap();
+    assert!(matches!(
+        key_parameter(&lapped(0.0), lap, None),
+        Err(BoundsError::NoDefaultRange { value, .. }) if value == 0.0
+    ));
+    assert!(matches!(
+        key_parameter(&lapped(-1e-5), lap, None),
+        Err(BoundsError::NoDefaultRange { value, .. }) if value == -1e-5
+    ));
+    assert!(Study::THESIS_RIG
+        .with("hydraulic.spool_lap", f64::NAN)
+        .is_err());
+    // The lap takes either sign, so its range may straddle zero and is searched linearly.
+    let p = key_parameter(&lapped(0.0), lap, Some((-1e-5, 1e-5))).unwrap();
+    assert_eq!(p.scale, ParameterScale::Linear);
     // The study a fit evaluates: every key set, the whole study checked.
     let keys = [csp, lap];
     let s = Study::THESIS_RIG.with_values(&keys, &[6e-5, 1e-5]).unwrap();
@@ -259,4 +277,85 @@ fn key_parameters_follow_the_documented_policy() {
     assert_eq!(s.hydraulic_options.spool_lap_m, 1e-5);
     // A lap beyond the spool limit is refused by the model's combined check.
     assert!(Study::THESIS_RIG.with_values(&keys, &[6e-5, 2e-3]).is_err());
+}
+
+#[test]
+fn key_bounds_outside_the_accepted_values_or_too_wide_are_refused() {
+    use suspension::analysis::identification::{
+        is_positive_only, key_parameter, BoundsError, MAX_SEARCH_DECADES,
+    };
+    use suspension::config::find_key;
+    use suspension::identify::ParameterScale;
+    let study = Study::THESIS_RIG;
+    let key = |k: &str| find_key(k).unwrap().1;
+    let csp = key("hydraulic.flow_coefficient");
+    // Positive-only keys refuse 0 and −v; the lap (either sign), the leakage (0 accepted)
+    // and the position gain (any finite number) are not.
+    for k in [
+        "hydraulic.flow_coefficient",
+        "vehicle.body_mass",
+        "hydraulic.spool_limit",
+        "hydraulic.bulk_modulus",
+        "weights.r",
+    ] {
+        assert!(is_positive_only(&study, key(k)), "{k}");
+    }
+    for k in [
+        "hydraulic.spool_lap",
+        "hydraulic.leakage",
+        "hydraulic.position_gain",
+        "weights.q1",
+        "hydraulic.valve_time_constant",
+    ] {
+        assert!(!is_positive_only(&study, key(k)), "{k}");
+    }
+    // The survey's -1:1 and 0:1e300: a bound the configuration refuses, named with its
+    // value, unit and what the key takes.
+    for (lower, upper) in [(-1.0, 1.0), (0.0, 1e300)] {
+        let error = key_parameter(&study, csp, Some((lower, upper))).unwrap_err();
+        assert!(
+            matches!(&error, BoundsError::NotAccepted { which: "lower", bound, .. } if *bound == lower),
+            "{error:?}"
+        );
+        let text = error.to_string();
+        for needle in ["hydraulic.flow_coefficient", "m³/s/(m·√Pa)", "> 0"] {
+            assert!(text.contains(needle), "{text}");
+        }
+    }
+    // An upper bound above what a key accepts (the hybrid blend is at most 1).
+    let blend = key("baseline.hybrid_blend");
+    assert!(matches!(
+        key_parameter(&study, blend, Some((0.2, 1.5))),
+        Err(BoundsError::NotAccepted { which: "upper", .. })
+    ));
+    // A positive range over more than six decades is refused with its span; six exactly
+    // are accepted and searched in logarithms.
+    let error = key_parameter(&study, csp, Some((3e-6, 1e300))).unwrap_err();
+    match error {
+        BoundsError::TooWide { decades, .. } => {
+            assert!((decades - (1e300f64 / 3e-6).log10()).abs() < 1e-9)
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(error_text(&study, csp, (1e-300, 1.0)).contains("300.0 decades"));
+    let p = key_parameter(
+        &study,
+        csp,
+        Some((3e-8, 3e-8 * 10f64.powf(MAX_SEARCH_DECADES))),
+    )
+    .unwrap();
+    assert_eq!(p.scale, ParameterScale::Logarithmic);
+    // Unordered or non-finite bounds.
+    for b in [(2e-5, 1e-5), (f64::NAN, 1e-5), (1e-5, f64::INFINITY)] {
+        assert!(matches!(
+            key_parameter(&study, csp, Some(b)),
+            Err(BoundsError::NotOrdered { .. })
+        ));
+    }
+}
+
+fn error_text(study: &Study, key: &'static suspension::config::Key, bounds: (f64, f64)) -> String {
+    suspension::analysis::identification::key_parameter(study, key, Some(bounds))
+        .unwrap_err()
+        .to_string()
 }

@@ -1264,3 +1264,110 @@ fn student_t_quantile_rejects_invalid_input_with_nan() {
         assert!(student_t_quantile(p, nu).is_nan(), "{p} {nu}");
     }
 }
+
+// Positive parameters: the interval of a logarithmic parameter stays positive where the
+// linear Wald interval crosses zero, and it is checked against two independent routes.
+#[test]
+fn a_poorly_determined_positive_parameter_keeps_a_positive_interval() {
+    // y = e^(−k t) + noise, k = 0.8 at 30 times over 5 s, σ = 1: k is poorly determined
+    // (se/k̂ ≈ 0.6), so k̂ − t·se < 0. The data and the model are cheap, so the routes
+    // below can be evaluated exactly.
+    let (t, y) = decay_data(1.0, 0.8, 1.0, 5);
+    let cost_at = |k: f64| -> f64 {
+        0.5 * t
+            .iter()
+            .zip(&y)
+            .map(|(&t, &y)| ((-k * t).exp() - y).powi(2))
+            .sum::<f64>()
+    };
+    let model = |t: Vec<f64>, y: Vec<f64>, log_coordinate: bool| Model {
+        m: t.len(),
+        f: move |p: &[f64], r: &mut [f64]| {
+            let k = if log_coordinate { p[0].exp() } else { p[0] };
+            for ((r, t), y) in r.iter_mut().zip(&t).zip(&y) {
+                *r = (-k * t).exp() - y;
+            }
+            Ok(())
+        },
+    };
+    let m = t.len();
+    let options = FitOptions::DEFAULT;
+    let quantile = student_t_quantile(0.975, (m - 1) as f64);
+    let log_fit = fit(
+        &model(t.clone(), y.clone(), false),
+        &[logarithmic("k", 0.8, 0.01, 10.0)],
+        &options,
+    )
+    .unwrap();
+    let linear_fit = fit(
+        &model(t.clone(), y.clone(), false),
+        &[linear("k", 0.8, 0.01, 10.0)],
+        &options,
+    )
+    .unwrap();
+    assert!(log_fit.converged && linear_fit.converged);
+    let k = log_fit.estimates[0];
+    let (lo, hi) = log_fit.confidence_intervals[0].unwrap();
+    let (linear_lo, linear_hi) = linear_fit.confidence_intervals[0].unwrap();
+    println!("k̂ = {k}, log interval [{lo}, {hi}], linear [{linear_lo}, {linear_hi}]");
+    // The failure this guards against: the linear interval runs below zero.
+    assert!(linear_lo < 0.0, "{linear_lo}");
+    assert!(0.0 < lo && lo < k && k < hi, "{lo} {k} {hi}");
+
+    // Route 1, the delta method by another parametrisation: fit q = ln k on a linear
+    // scale (the model exponentiates) and map exp(q̂ ± t·se_q) back. The Jacobians are
+    // formed independently (central differences in q here, in u and the chain rule
+    // there); they agree to the difference noise (~1e−10 relative) plus the two fits'
+    // stopping points (step tolerance 1e−8 in u, ln(1000)·1e−8 ≈ 7e−8 in q, where the cost
+    // is flat to second order): 1e−6 relative is a safe bound.
+    let q_fit = fit(
+        &model(t.clone(), y.clone(), true),
+        &[linear("ln k", 0.8f64.ln(), 0.01f64.ln(), 10.0f64.ln())],
+        &options,
+    )
+    .unwrap();
+    assert!(q_fit.converged);
+    let q = q_fit.estimates[0];
+    let se_q = q_fit.standard_errors[0].unwrap();
+    let (q_lo, q_hi) = ((q - quantile * se_q).exp(), (q + quantile * se_q).exp());
+    assert!(relative_error(q.exp(), k) < 1e-6, "{} {k}", q.exp());
+    assert!(relative_error(q_lo, lo) < 1e-6, "{q_lo} {lo}");
+    assert!(relative_error(q_hi, hi) < 1e-6, "{q_hi} {hi}");
+
+    // Route 2, the profile of the cost (Bates & Watts 1988, section 6.1): the exact
+    // 95 % likelihood interval of one parameter is {k : S(k) ≤ S(k̂)(1 + t²/(m − 1))},
+    // found here by bisection on S itself. The Wald interval in ln k is its linearisation,
+    // so they differ by the model's curvature, which is large here (σ = 1: the decay is
+    // buried in the noise after 1 s; measured: profile [0.069, 1.64], logarithmic
+    // [0.097, 1.19], linear [−0.086, 0.77] around k̂ = 0.34). What must hold: the
+    // logarithmic interval follows the profile's asymmetry, each end nearer the profile's
+    // than the linear interval's end, and within a factor 1.5 of it (measured 1.41 and
+    // 1.37).
+    let s_hat = cost_at(k);
+    let level = s_hat * (1.0 + quantile * quantile / (m - 1) as f64);
+    let bisect = |mut inside: f64, mut outside: f64| {
+        for _ in 0..200 {
+            let mid = 0.5 * (inside + outside);
+            if cost_at(mid) <= level {
+                inside = mid;
+            } else {
+                outside = mid;
+            }
+        }
+        0.5 * (inside + outside)
+    };
+    let profile_lo = bisect(k, 1e-6);
+    let profile_hi = bisect(k, 100.0);
+    println!("profile interval [{profile_lo}, {profile_hi}], route 1 [{q_lo}, {q_hi}]");
+    assert!(profile_lo > 0.0 && profile_hi - k > k - profile_lo);
+    assert!((lo - profile_lo).abs() < (linear_lo - profile_lo).abs());
+    assert!((hi - profile_hi).abs() < (linear_hi - profile_hi).abs());
+    assert!(
+        (lo / profile_lo).ln().abs() < 1.5f64.ln(),
+        "{lo} vs {profile_lo}"
+    );
+    assert!(
+        (hi / profile_hi).ln().abs() < 1.5f64.ln(),
+        "{hi} vs {profile_hi}"
+    );
+}
