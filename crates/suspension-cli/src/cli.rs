@@ -1318,8 +1318,10 @@ them, so only the ratios of the weights matter for the standard errors.
 
 Parameters (--params KEY1,KEY2,..): any numeric configuration keys (`suspension config
 --list`). Bounds (--bounds KEY=LO:HI) default to [value/10, value·10] for a positive value;
-a key whose value is ≤ 0 needs --bounds. A positive range spanning a factor 100 or more is
-searched in log coordinates.
+a key whose value is ≤ 0 needs --bounds. Both bounds must be values the key accepts (a
+key that takes only numbers > 0 refuses a bound ≤ 0). A key that takes only numbers > 0
+is searched in log coordinates, over at most 6 decades (HI/LO ≤ 1e6); another key too
+when its range is positive and spans a factor 100 or more.
 
 Output: the estimates with standard errors and confidence intervals from the Jacobian at
 the estimates (linearised; Bates & Watts 1988; for a parameter searched in log

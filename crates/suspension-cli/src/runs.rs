@@ -654,7 +654,13 @@ pub fn plan_text(sim: &SimRun, settings: Option<&RunSettings>) -> String {
     out.push_str(&format!(
         "Linearised at the start: RK4 stability limit {} s, fastest eigenvalue |λ| = {} 1/s, stiffness ratio {}.\n",
         plan.rk4_stability_limit_s.map_or("— (none)".into(), |l| fmt_sig(l, 4)),
-        fmt_sig(plan.fastest_eigenvalue_per_s, 4),
+        // Not finite when the linearisation at the start is not defined (the plan's
+        // reason says so; JSON writes null): "—" as for the other two.
+        if plan.fastest_eigenvalue_per_s.is_finite() {
+            fmt_sig(plan.fastest_eigenvalue_per_s, 4)
+        } else {
+            "— (not defined)".to_string()
+        },
         plan.stiffness_ratio.map_or("—".into(), |r| fmt_sig(r, 3)),
     ));
     if let Some(s) = sim.summary.statistics {

@@ -9,6 +9,7 @@ mod cli_compare;
 mod cli_config;
 mod cli_design;
 mod cli_environment;
+mod cli_extremes;
 mod cli_fit;
 mod cli_force_loop;
 mod cli_freq;

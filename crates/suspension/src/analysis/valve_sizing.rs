@@ -427,6 +427,16 @@ pub fn size_valve(
     for (what, v) in [
         ("the required flow gain", out.required_flow_gain),
         ("the required rated flow", out.required_rated_flow_m3_per_s),
+        // In L/min too (×60 000), the unit it is printed in: 1e304 m³/s is finite, its
+        // L/min overflow (bulk_modulus = 1e-300 printed "inf L/min").
+        (
+            "the required rated flow in L/min",
+            out.required_rated_flow_lpm(),
+        ),
+        (
+            "the required flow coefficient",
+            out.required_flow_coefficient,
+        ),
         (
             "the recommended valve's c_eq",
             out.required_equivalent_damping_n_s_per_m,
