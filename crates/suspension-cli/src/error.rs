@@ -181,7 +181,7 @@ pub fn design_error(config: &Config, e: &DesignError) -> CliError {
             CliError::internal(format!("design failed: {e}"))
         }
         _ => CliError::input(format!("design failed: {e}")).with_hint(
-            "check the [weights] and [frequency_shaped] values; `suspension config` prints the effective configuration",
+            "check the [vehicle], [weights] and [frequency_shaped] values; `suspension config` prints the effective configuration",
         ),
     }
 }

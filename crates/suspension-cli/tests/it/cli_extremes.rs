@@ -221,3 +221,25 @@ fn an_undefined_linearisation_is_said_in_words_not_nan() {
         assert!(!out.split_whitespace().any(|w| w == word), "{out}");
     }
 }
+
+#[test]
+fn a_badly_scaled_vehicle_is_not_called_unstabilisable() {
+    // A 1e-300 kg body or a 1e300 kg axle: in exact arithmetic the quarter car stays
+    // controllable (the axle through −1/M1, the body through 1/M2, distinct modes), but
+    // the entries span hundreds of decades. The survey said "(A, B) is not stabilisable";
+    // the true diagnosis is data out of double precision's range.
+    for set in [
+        "vehicle.body_mass=1e-300",
+        "vehicle.body_mass=1e300",
+        "vehicle.axle_mass=1e-300",
+        "vehicle.axle_mass=1e300",
+        "vehicle.tyre_stiffness=1e-300",
+    ] {
+        let error = assert_input_error(&run(&["design", "--set", set]), &["design failed"]);
+        assert!(!error.contains("not stabilisable"), "{set}: {error}");
+        assert!(
+            error.contains("badly scaled") || error.contains("out of range"),
+            "{set}: {error}"
+        );
+    }
+}

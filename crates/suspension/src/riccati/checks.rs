@@ -242,6 +242,22 @@ pub(crate) fn stabilisability_error(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Optio
         }
     }
     let tol = 1e3 * (n as f64) * f64::EPSILON;
+    // The verdict "not controllable" is a proof only when every nonzero entry of the
+    // balanced, scaled pair is above the test's own rounding level tol·‖A‖_F: an entry
+    // below it is invisible to σ_min, so a mode it alone reaches would be called
+    // uncontrollable although it is not. Balancing cannot always remove such a spread
+    // (a state no other state depends on has a zero column and is left unscaled): a
+    // quarter car with a 1e-300 kg body reaches the axle through 1/M1 ≈ 0.08 beside
+    // 1/M2 = 1e300, which the balancing takes only to 1e150. There the pair is not
+    // declared unstabilisable; the solver tries, and reports the data as badly scaled
+    // if it fails.
+    let smallest = a
+        .iter()
+        .chain(b.iter())
+        .map(|v| v.abs())
+        .filter(|&v| v > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let decidable = smallest >= tol * scale;
     let ev = crate::linalg::eigenvalues(&a)?;
     for lambda in ev {
         if lambda.re < -tol * scale {
@@ -263,7 +279,7 @@ pub(crate) fn stabilisability_error(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Optio
         });
         let sv = pbh.singular_values();
         let ratio = sv.iter().copied().fold(f64::INFINITY, f64::min);
-        if ratio <= tol {
+        if ratio <= tol && decidable {
             return Some(CareError::NotStabilisable {
                 re: lambda.re,
                 im: lambda.im,
