@@ -1,6 +1,16 @@
 //! Measured data of the rig and the residuals of the hydraulic model against them, for
 //! the parameter identification of [`crate::identify`] (thesis section 5.2: Csp·Kf and
 //! the spool limit fitted to the measured frequency response "by trial and error").
+//!
+//! Parameters by configuration key ([`key_parameter`]): both bounds must be values the
+//! configuration accepts for the key (its validation is the single source of every
+//! limit), so a search never asks the model for a refused value. A key that accepts only
+//! numbers > 0 ([`is_positive_only`]) is always searched in ln p, whatever the width of
+//! its range: the search moves in ratios, the parameter cannot reach zero, and its
+//! confidence interval p̂·exp(±t·se/p̂) is positive and asymmetric (a linear interval
+//! p̂ ± t·se of a poorly determined positive parameter runs below zero). Such a range
+//! spans at most [`MAX_SEARCH_DECADES`]; each run of the model keeps its step budget
+//! [`MAX_STEPS_PER_RUN`], so no start is unbounded.
 
 /// One measured point of a frequency response (thesis eq 5.1: 20 log10 of the
 /// peak-to-peak ratio to the road's). Either value may be missing.
