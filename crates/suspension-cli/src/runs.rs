@@ -329,6 +329,33 @@ impl SimRun {
     }
 }
 
+/// The budget estimate of the hydraulic run that [`hydraulic_run`] would make (samples held,
+/// integration steps). A road profile is not synthesised to estimate its run: the plan is
+/// that of the rest state every road input starts from.
+pub fn estimate_hydraulic_run(
+    config: &Config,
+    report: &DesignReport,
+    controller: Controller,
+    spec: &RunSpec,
+    settings: &RunSettings,
+) -> Result<suspension::budget::Estimate, CliError> {
+    let error = |e| analysis_error(config, &e);
+    let law = desired_force(controller, config.study(), report).map_err(error)?;
+    let input = match spec.form {
+        InputForm::Road(..) => RunInput::RoadStep { height_m: 0.0 },
+        _ => spec.run_input(config)?,
+    };
+    suspension::analysis::hydraulic_runs::estimate_run(
+        config.study(),
+        law,
+        &input,
+        spec.duration_s,
+        spec.output_step_s,
+        settings,
+    )
+    .map_err(error)
+}
+
 /// Run `controller` through the hydraulic actuator.
 pub fn hydraulic_run(
     config: &Config,

@@ -21,17 +21,16 @@ use crate::config::load;
 use crate::config::Config;
 use crate::controllers::{design_report, parse_controller};
 use crate::error::CliError;
-use crate::error::{analysis_error, budget_error};
+use crate::error::budget_error;
 use crate::files::check_outputs;
 use crate::files::{csv_number, is_stdout, write_csv_number, write_or_stdout, AtomicFile};
 use crate::flags::{reject_integrator_args, run_settings};
 use crate::model::simulate::simulate_json;
 use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::plots;
+use crate::runs::estimate_hydraulic_run;
 use crate::stderr::{warn, warn_if_unstable_at_rest};
 use crate::tables::table;
-use suspension::analysis::actuator::desired_force;
-use suspension::analysis::hydraulic_runs::{estimate_run, RunInput};
 use suspension::budget::{Budget, Estimate};
 
 /// Run `suspension simulate` and return the text to print.
@@ -158,27 +157,9 @@ fn check_budget(
     args: &SimulateArgs,
     budget: &Budget,
 ) -> Result<(), CliError> {
-    let error = |e| analysis_error(config, &e);
     let intervals = (spec.duration_s / spec.output_step_s).round();
     let mut estimate = match settings {
-        Some(settings) => {
-            let law = desired_force(controller, config.study(), report).map_err(error)?;
-            // A road profile is not synthesised to estimate its run: the plan is that of
-            // the rest state every road input starts from.
-            let input = match spec.form {
-                InputForm::Road(..) => RunInput::RoadStep { height_m: 0.0 },
-                _ => spec.run_input(config)?,
-            };
-            estimate_run(
-                config.study(),
-                law,
-                &input,
-                spec.duration_s,
-                spec.output_step_s,
-                settings,
-            )
-            .map_err(error)?
-        }
+        Some(settings) => estimate_hydraulic_run(config, report, controller, spec, settings)?,
         // The ideal run holds the road, six outputs and two velocities, and the times.
         None => Estimate::in_memory_series(
             format!(

@@ -21,14 +21,12 @@ use crate::model::sweep::{frequency_entry, sweep_json, time_entry, SweepEntryJso
 use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::plots::{self, SweepCurve};
 use crate::responses::{db_cell, grid_line, grid_of, hydraulic_points, ideal_db, ideal_response};
-use crate::runs::InputForm;
+use crate::runs::estimate_hydraulic_run;
 use crate::runs::{hydraulic_run, RunSpec, SimRun};
 use crate::stderr::{warn, warn_if_unstable_at_rest};
 use crate::tables::table;
 use suspension::analysis::actuator::desired_force;
-use suspension::analysis::hydraulic_runs::{
-    estimate_frequency_response, estimate_run, RunInput, RunSettings,
-};
+use suspension::analysis::hydraulic_runs::{estimate_frequency_response, RunSettings};
 use suspension::analysis::periodic::PeriodicOptions;
 use suspension::budget::{Budget, Estimate, Quantity};
 
@@ -378,24 +376,8 @@ fn time_sweep(
         fmt_shortest(spec.output_step_s)
     ));
     for v in values {
-        let error = |e| analysis_error(&v.config, &e);
         let report = design_report(&v.config)?;
-        let law = desired_force(controller, v.config.study(), &report).map_err(error)?;
-        // A road profile is not synthesised to estimate its run: the plan is that of the
-        // rest state every road input starts from.
-        let input = match spec.form {
-            InputForm::Road(..) => RunInput::RoadStep { height_m: 0.0 },
-            _ => spec.run_input(&v.config)?,
-        };
-        let part = estimate_run(
-            v.config.study(),
-            law,
-            &input,
-            spec.duration_s,
-            spec.output_step_s,
-            settings,
-        )
-        .map_err(error)?;
+        let part = estimate_hydraulic_run(&v.config, &report, controller, spec, settings)?;
         estimate = estimate.and(&part);
     }
     budget.check(&estimate).map_err(|e| {

@@ -32,11 +32,7 @@ fn run_with_file_size_limit(kib: u64, args: &[&str]) -> crate::support::Run {
         .stdin(Stdio::null())
         .output()
         .expect("sh runs");
-    crate::support::Run {
-        code: output.status.code().unwrap_or(-1),
-        stdout: String::from_utf8(output.stdout).expect("UTF-8"),
-        stderr: String::from_utf8(output.stderr).expect("UTF-8"),
-    }
+    crate::support::Run::of(output)
 }
 
 #[test]
@@ -208,11 +204,7 @@ fn run_in(dir: &Path, args: &[&str]) -> crate::support::Run {
         .stdin(Stdio::null())
         .output()
         .expect("the binary runs");
-    let run = crate::support::Run {
-        code: output.status.code().unwrap_or(-1),
-        stdout: String::from_utf8(output.stdout).expect("UTF-8"),
-        stderr: String::from_utf8(output.stderr).expect("UTF-8"),
-    };
+    let run = crate::support::Run::of(output);
     crate::support::assert_hints_name_real_flags(args, &run.stderr);
     run
 }

@@ -50,13 +50,20 @@ pub fn run_with_stdin(args: &[&str], stdin: &str) -> Run {
         let _ = input.write_all(stdin.as_bytes());
     }
     let output = child.wait_with_output().expect("the binary runs");
-    let run = Run {
-        code: output.status.code().unwrap_or(-1),
-        stdout: String::from_utf8(output.stdout).expect("stdout is UTF-8"),
-        stderr: String::from_utf8(output.stderr).expect("stderr is UTF-8"),
-    };
+    let run = Run::of(output);
     assert_hints_name_real_flags(args, &run.stderr);
     run
+}
+
+impl Run {
+    /// The exit code (-1 if killed by a signal) and the UTF-8 outputs of a finished process.
+    pub fn of(output: std::process::Output) -> Run {
+        Run {
+            code: output.status.code().unwrap_or(-1),
+            stdout: String::from_utf8(output.stdout).expect("stdout is UTF-8"),
+            stderr: String::from_utf8(output.stderr).expect("stderr is UTF-8"),
+        }
+    }
 }
 
 /// The subcommands of the binary.
