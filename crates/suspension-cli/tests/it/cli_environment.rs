@@ -306,10 +306,12 @@ fn an_interrupt_while_a_csv_is_streamed_leaves_no_file_and_no_temporary() {
         std::thread::sleep(std::time::Duration::from_millis(100));
     }
     assert!(seen, "the streamed CSV's temporary file never appeared");
-    let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+    // The shell's own `kill`, so that no separate kill program is needed.
+    let killed = Command::new("sh")
+        .arg("-c")
+        .arg(format!("kill -INT {}", child.id()))
         .status()
-        .expect("kill runs");
+        .expect("sh runs");
     assert!(killed.success());
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130), "{status:?}");
