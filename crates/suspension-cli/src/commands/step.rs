@@ -99,10 +99,10 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
     if check_step_sampling(args.duration, args.time_step).is_err() {
         let largest = args.duration / MIN_STEP_INTERVALS;
         return Err(CliError::input(format!(
-            "--time-step {} s is too long for --duration {} s: it gives {} samples; a step test needs at least {MIN_STEP_INTERVALS} steps, a time step of at most {} s",
+            "--time-step {} s is too long for --duration {} s: it gives {} step(s); a step test needs at least {MIN_STEP_INTERVALS} steps, a time step of at most {} s",
             fmt_shortest(args.time_step),
             fmt_shortest(args.duration),
-            fmt_count((args.duration / args.time_step).round() + 1.0),
+            fmt_count((args.duration / args.time_step).round()),
             fmt_shortest(largest)
         ))
         .with_hint(format!(

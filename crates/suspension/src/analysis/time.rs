@@ -244,8 +244,8 @@ pub fn check_step_sampling(duration_s: f64, time_step_s: f64) -> Result<(), Anal
                 "s",
                 format!(
                     "at most {largest_s} s: the {duration_s} s duration needs at least \
-                     {MIN_STEP_INTERVALS} steps (this time step gives {} samples)",
-                    (duration_s / time_step_s).round() + 1.0
+                     {MIN_STEP_INTERVALS} steps (this time step gives {} step(s))",
+                    (duration_s / time_step_s).round()
                 ),
             ),
         ));
