@@ -338,7 +338,10 @@ fn riccati_and_valve_sizing_are_bounded() {
 fn a_time_step_beyond_a_tenth_of_the_duration_is_refused_with_the_figures() {
     // step --time-step 1e3 printed "1 samples", a peak of 0 and an overshoot of −100 %.
     let r = run(&["step", "--time-step", "1e3"]);
-    assert_input_error(&r, &["--time-step 1000 s", "gives 0 step(s)", "at most 0.3 s"]);
+    assert_input_error(
+        &r,
+        &["--time-step 1000 s", "gives 0 step(s)", "at most 0.3 s"],
+    );
     // At exactly a tenth it runs: 11 samples.
     let out = crate::support::ok(&["step", "--duration", "1", "--time-step", "0.1"]);
     assert!(out.contains("(11 samples"), "{out}");
