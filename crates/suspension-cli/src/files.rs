@@ -64,6 +64,20 @@ pub fn write_or_stdout(
     Ok(None)
 }
 
+/// Write a plot with [`write_or_stdout`]; a plot written to a file adds its note
+/// ("Plot written to PATH.") to `notes`.
+pub fn write_plot(
+    path: &Path,
+    svg: String,
+    notes: &mut Vec<String>,
+) -> Result<Option<String>, CliError> {
+    let to_stdout = write_or_stdout(path, svg, "plot")?;
+    if to_stdout.is_none() {
+        notes.push(format!("Plot written to {}.", path.display()));
+    }
+    Ok(to_stdout)
+}
+
 /// The hint for a failed write: a full disk (or a file-size limit) is told apart from a
 /// path that cannot be written, and either way the user learns that nothing was replaced.
 pub fn write_hint(e: &std::io::Error) -> &'static str {

@@ -29,7 +29,7 @@ use crate::controllers::{design_report, parse_controllers};
 use crate::error::analysis_error;
 use crate::error::CliError;
 use crate::files::check_outputs;
-use crate::files::{csv_field, csv_number, is_stdout, write_file, write_or_stdout};
+use crate::files::{csv_field, csv_number, is_stdout, write_file, write_plot};
 use crate::flags::{reject_integrator_args, run_settings, threads};
 use crate::model::freq::{hydraulic_json, linear_json};
 use crate::output::{fmt_shortest, fmt_sig, json_text};
@@ -99,10 +99,7 @@ pub fn run(args: &FreqArgs) -> Result<String, CliError> {
     let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let svg = plots::frequency_svg(&responses, &grid)?;
-        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
-        if plot_to_stdout.is_none() {
-            notes.push(format!("Plot written to {}.", path.display()));
-        }
+        plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     let mut csv_to_stdout = None;
     if let Some(destination) = &args.csv {
@@ -334,10 +331,7 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
     let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let svg = plots::hydraulic_frequency_svg(&responses, &grid, config.study().road.amplitude)?;
-        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
-        if plot_to_stdout.is_none() {
-            notes.push(format!("Plot written to {}.", path.display()));
-        }
+        plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     if let Some(destination) = &args.csv {
         let text = hydraulic_csv_text(&responses);

@@ -14,7 +14,7 @@ use crate::cli::{RoadArgs, RoadMethod};
 use crate::error::CliError;
 use crate::error::{budget_error, road_error};
 use crate::files::check_outputs;
-use crate::files::{is_stdout, write_csv_number, write_or_stdout, AtomicFile};
+use crate::files::{is_stdout, write_csv_number, write_plot, AtomicFile};
 use crate::flags::require_positive;
 use crate::output::{fmt_shortest, fmt_sig};
 use crate::plots::{self, RoadPsdPlot};
@@ -108,10 +108,7 @@ pub fn run(args: &RoadArgs) -> Result<String, CliError> {
     let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
         let svg = psd_svg(args, &road, class, from_class, &series)?;
-        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
-        if plot_to_stdout.is_none() {
-            notes.push(format!("Plot written to {}.", path.display()));
-        }
+        plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     if let Some(destination) = &args.csv {
         if is_stdout(destination) {

@@ -23,7 +23,7 @@ use crate::controllers::{design_report, parse_controller};
 use crate::error::budget_error;
 use crate::error::CliError;
 use crate::files::check_outputs;
-use crate::files::{csv_number, is_stdout, write_csv_number, write_or_stdout, AtomicFile};
+use crate::files::{csv_number, is_stdout, write_csv_number, write_plot, AtomicFile};
 use crate::flags::{reject_integrator_args, run_settings};
 use crate::model::simulate::simulate_json;
 use crate::output::{fmt_shortest, fmt_sig, json_text};
@@ -101,10 +101,7 @@ pub fn run(args: &SimulateArgs) -> Result<String, CliError> {
             spec.form.short()
         );
         let svg = plots::simulate_svg(&sim, &title, config.study().actuator.spool_limit)?;
-        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
-        if plot_to_stdout.is_none() {
-            notes.push(format!("Plot written to {}.", path.display()));
-        }
+        plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     if let Some(destination) = &args.csv {
         if is_stdout(destination) {

@@ -31,7 +31,7 @@ use crate::controllers::{design_report, parse_controllers};
 use crate::error::CliError;
 use crate::error::{analysis_error, budget_error};
 use crate::files::check_outputs;
-use crate::files::{csv_field, is_stdout, write_csv_number, write_or_stdout, AtomicFile};
+use crate::files::{csv_field, is_stdout, write_csv_number, write_plot, AtomicFile};
 use crate::flags::require_positive;
 use crate::model::step::step_json;
 use crate::output::{fmt_shortest, fmt_sig, json_text};
@@ -174,10 +174,7 @@ pub fn run(args: &StepArgs) -> Result<String, CliError> {
             })
             .collect();
         let svg = plots::step_svg(&curves, args.amplitude)?;
-        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
-        if plot_to_stdout.is_none() {
-            notes.push(format!("Plot written to {}.", path.display()));
-        }
+        plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     match csv {
         Some(CsvSink::Buffer(bytes)) => {

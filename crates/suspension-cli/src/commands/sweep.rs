@@ -15,7 +15,7 @@ use crate::config::load;
 use crate::config::{find_key, parse_key_value, unknown_key_error, Config, Key, KeyKind};
 use crate::controllers::{design_report, parse_controller};
 use crate::error::{analysis_error, budget_error, CliError};
-use crate::files::{check_stdout, path_is_stdout, write_or_stdout};
+use crate::files::{check_stdout, path_is_stdout, write_plot};
 use crate::flags::{run_settings, threads};
 use crate::model::sweep::{frequency_entry, sweep_json, time_entry, SweepEntryJson};
 use crate::output::{fmt_shortest, fmt_sig, json_text};
@@ -238,10 +238,7 @@ fn frequency_sweep(
             controller.name()
         );
         let svg = plots::sweep_frequency_svg(&title, &curves, &ideals, &grid)?;
-        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
-        if plot_to_stdout.is_none() {
-            notes.push(format!("Plot written to {}.", path.display()));
-        }
+        plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     if let Some(svg) = plot_to_stdout {
         return Ok(svg);
@@ -413,10 +410,7 @@ fn time_sweep(
             spec.form.short()
         );
         let svg = plots::sweep_time_svg(&title, &labelled, base.study().actuator.spool_limit)?;
-        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
-        if plot_to_stdout.is_none() {
-            notes.push(format!("Plot written to {}.", path.display()));
-        }
+        plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     if let Some(svg) = plot_to_stdout {
         return Ok(svg);

@@ -801,12 +801,7 @@ pub fn relative_residual(
     r_chol: &nalgebra::Cholesky<f64, nalgebra::Dyn>,
     x: &DMatrix<f64>,
 ) -> f64 {
-    let xa = x * a;
-    let w = r_chol
-        .l()
-        .solve_lower_triangular(&(b.transpose() * x))
-        .unwrap_or_else(|| DMatrix::from_element(b.ncols(), x.ncols(), f64::NAN));
-    let res = &xa + xa.transpose() - w.transpose() * w + q;
+    let res = residual_matrix(a, b, q, r_chol, x);
     let xn = crate::linalg::frobenius_norm(x);
     let rn = crate::linalg::frobenius_norm(&res);
     if xn > 0.0 {
@@ -814,6 +809,23 @@ pub fn relative_residual(
     } else {
         rn
     }
+}
+
+/// The residual R(X) = XA + AᵀX − XBR⁻¹BᵀX + Q, its quadratic term formed as WᵀW with
+/// W = L⁻¹BᵀX (R = LLᵀ), so that it stays symmetric; NaN entries if L is singular.
+fn residual_matrix(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r_chol: &nalgebra::Cholesky<f64, nalgebra::Dyn>,
+    x: &DMatrix<f64>,
+) -> DMatrix<f64> {
+    let xa = x * a;
+    let w = r_chol
+        .l()
+        .solve_lower_triangular(&(b.transpose() * x))
+        .unwrap_or_else(|| DMatrix::from_element(b.ncols(), x.ncols(), f64::NAN));
+    &xa + xa.transpose() - w.transpose() * w + q
 }
 
 /// ‖R(X)‖_F / (2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F² + ‖Q‖_F), the normwise backward error; the
@@ -828,12 +840,7 @@ fn backward_error(
     x: &DMatrix<f64>,
 ) -> f64 {
     use crate::linalg::frobenius_norm as norm;
-    let xa = x * a;
-    let w = r_chol
-        .l()
-        .solve_lower_triangular(&(b.transpose() * x))
-        .unwrap_or_else(|| DMatrix::from_element(b.ncols(), x.ncols(), f64::NAN));
-    let res = &xa + xa.transpose() - w.transpose() * w + q;
+    let res = residual_matrix(a, b, q, r_chol, x);
     let xn = norm(x);
     let scale = 2.0 * norm(a) * xn + norm(g) * xn * xn + norm(q);
     if scale > 0.0 {
