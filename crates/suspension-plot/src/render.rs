@@ -298,11 +298,19 @@ fn legend_below(entries: &[Entry], width: f64) -> LegendLayout {
     let columns =
         (((avail + LEGEND_COLUMN_GAP) / column_width).floor() as usize).clamp(1, entries.len());
     let rows = entries.len().div_ceil(columns);
+    // Only a label wider than the whole legend is truncated: when the columns are as wide
+    // as the widest entry, every label fits by construction (recomputing its width from
+    // the column's would lose it to rounding and truncate the widest label).
+    let fits = widest <= avail;
     let max_label = column_width - LEGEND_COLUMN_GAP - LEGEND_SWATCH - 6.0;
     let entries = entries
         .iter()
         .map(|e| Entry {
-            label: truncate_to_width(&e.label, FS_LEGEND, max_label),
+            label: if fits {
+                e.label.clone()
+            } else {
+                truncate_to_width(&e.label, FS_LEGEND, max_label)
+            },
             swatch: e.swatch.clone(),
         })
         .collect();

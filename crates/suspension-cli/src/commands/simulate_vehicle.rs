@@ -23,10 +23,12 @@ use suspension::vehicle::VehicleModel;
 use crate::cli::{ActuatorArg, SimulateArgs, VehicleArg};
 use crate::config::Config;
 use crate::error::{analysis_error, budget_error, road_error, CliError};
-use crate::files::{is_stdout, write_csv_number, AtomicFile};
+use crate::files::{is_stdout, write_csv_number, write_plot, AtomicFile};
 use crate::flags::run_settings;
 use crate::output::{fmt_shortest, fmt_sig, json_text};
+use crate::plots::{panels_svg, CurvePanel, Decimator};
 use crate::tables::table;
+use suspension_plot::Axis;
 
 /// The whole vehicle this run is for: `--vehicle`, else the configuration's
 /// `vehicle.model`; `None` for the quarter car (the thesis rig's path, unchanged).
@@ -254,12 +256,6 @@ pub fn run(config: &Config, args: &SimulateArgs, kind: VehicleModel) -> Result<S
         )
         .with_hint("leave --balanced out, or give --vehicle quarter"));
     }
-    if args.plot.is_some() {
-        return Err(
-            CliError::input(format!("{vehicle}: --plot is not available yet"))
-                .with_hint("write the series with --csv FILE and plot it from there"),
-        );
-    }
     let controller = CarController::from_name(&args.controller).ok_or_else(|| {
         CliError::input(format!(
             "unknown controller '{}' for the {kind} car",
@@ -300,6 +296,9 @@ pub fn run(config: &Config, args: &SimulateArgs, kind: VehicleModel) -> Result<S
     let columns = column_names(&model);
     let run_error = |e| analysis_error(config, &e);
     let mut note = None;
+    // The plot's series, decimated as the run streams (display only).
+    let samples = (duration / args.output_step).ceil() as usize + 1;
+    let mut plot = args.plot.as_ref().map(|_| CarPlot::new(&model, samples));
     let run: CarHydraulicRun = match args.csv.as_deref() {
         Some(dest) if is_stdout(dest) => {
             let mut out = columns.join(",");
@@ -310,6 +309,9 @@ pub fn run(config: &Config, args: &SimulateArgs, kind: VehicleModel) -> Result<S
                 args.output_step,
                 &settings,
                 |o| {
+                    if let Some(p) = plot.as_mut() {
+                        p.push(o);
+                    }
                     let mut row = Vec::new();
                     write_row(&mut row, o).ok();
                     out.push_str(&String::from_utf8_lossy(&row));
@@ -317,6 +319,18 @@ pub fn run(config: &Config, args: &SimulateArgs, kind: VehicleModel) -> Result<S
                 },
             )
             .map_err(run_error)?;
+            // --csv - and --plot - are exclusive (check_outputs): a plot goes to its file.
+            if let (Some(p), Some(path)) = (plot, &args.plot) {
+                let mut notes = Vec::new();
+                write_plot(
+                    path,
+                    p.svg(&plot_title(kind, controller, &road_text))?,
+                    &mut notes,
+                )?;
+                for n in notes {
+                    crate::stderr::write_stderr(&format!("{n}\n"));
+                }
+            }
             return Ok(out);
         }
         Some(dest) => {
@@ -334,6 +348,9 @@ pub fn run(config: &Config, args: &SimulateArgs, kind: VehicleModel) -> Result<S
                 args.output_step,
                 &settings,
                 |o| {
+                    if let Some(p) = plot.as_mut() {
+                        p.push(o);
+                    }
                     if io_error.is_none() {
                         if let Err(e) = write_row(file.writer(), o) {
                             io_error = Some(e);
@@ -358,10 +375,25 @@ pub fn run(config: &Config, args: &SimulateArgs, kind: VehicleModel) -> Result<S
             duration,
             args.output_step,
             &settings,
-            |_| Ok(()),
+            |o| {
+                if let Some(p) = plot.as_mut() {
+                    p.push(o);
+                }
+                Ok(())
+            },
         )
         .map_err(run_error)?,
     };
+    let mut notes: Vec<String> = note.into_iter().collect();
+    if let (Some(p), Some(path)) = (plot, &args.plot) {
+        let svg = p.svg(&plot_title(kind, controller, &road_text))?;
+        if let Some(svg) = write_plot(path, svg, &mut notes)? {
+            if let Some(w) = &run.plan.warning {
+                crate::stderr::warn(w);
+            }
+            return Ok(svg);
+        }
+    }
     if let Some(w) = &run.plan.warning {
         crate::stderr::warn(w);
     }
@@ -371,13 +403,139 @@ pub fn run(config: &Config, args: &SimulateArgs, kind: VehicleModel) -> Result<S
         )?));
     }
     let mut out = report_text(config, kind, controller, &road_text, duration, args, &run);
-    if let Some(n) = note {
+    if notes.is_empty() {
+        out.push_str(
+            "\nThe time series: --csv FILE (or --csv -); a plot: --plot FILE.svg; the summary as JSON: --json.\n",
+        );
+    }
+    for n in notes {
         out.push_str(&n);
         out.push('\n');
-    } else {
-        out.push_str("\nThe time series: --csv FILE (or --csv -); the summary as JSON: --json.\n");
     }
     Ok(out)
+}
+
+/// The plot's title.
+fn plot_title(kind: VehicleModel, controller: CarController, road_text: &str) -> String {
+    format!("{kind} car, {controller} law, hydraulic actuator at every corner: {road_text}")
+}
+
+/// The series of `simulate --plot` on the car, decimated as the run streams: the body's
+/// heave, pitch (and roll), the seat acceleration, and per corner the travel, the
+/// actuator force and its error against the law's force.
+struct CarPlot {
+    corners: Vec<&'static str>,
+    full: bool,
+    /// The largest |y_i| of the corners (m): the lever of roll at the wheels.
+    half_track_m: f64,
+    /// max |φ| (rad) and max |travel| (m) over the run.
+    roll_peak_rad: f64,
+    travel_peak_m: f64,
+    heave: Decimator,
+    pitch: Decimator,
+    roll: Decimator,
+    seat: Decimator,
+    travel: Vec<Decimator>,
+    force: Vec<Decimator>,
+    error: Vec<Decimator>,
+}
+
+impl CarPlot {
+    fn new(model: &CarModel, samples: usize) -> Self {
+        let per_corner = || {
+            (0..model.corners.len())
+                .map(|_| Decimator::new(samples))
+                .collect()
+        };
+        Self {
+            corners: model.corners.iter().map(|c| c.name).collect(),
+            full: model.kind == VehicleModel::Full,
+            half_track_m: model
+                .corners
+                .iter()
+                .map(|c| c.y_m.abs())
+                .fold(0.0, f64::max),
+            roll_peak_rad: 0.0,
+            travel_peak_m: 0.0,
+            heave: Decimator::new(samples),
+            pitch: Decimator::new(samples),
+            roll: Decimator::new(samples),
+            seat: Decimator::new(samples),
+            travel: per_corner(),
+            force: per_corner(),
+            error: per_corner(),
+        }
+    }
+
+    fn push(&mut self, o: &CarHydraulicOutputs) {
+        let t = o.time_s;
+        self.heave.push(t, 1e3 * o.heave_m);
+        self.pitch.push(t, 1e3 * o.pitch_rad);
+        self.roll.push(t, 1e3 * o.roll_rad);
+        if o.roll_rad.is_finite() {
+            self.roll_peak_rad = self.roll_peak_rad.max(o.roll_rad.abs());
+        }
+        self.seat.push(t, o.seat_acceleration_m_per_s2);
+        for (i, c) in o.corners[..o.corner_count.min(self.travel.len())]
+            .iter()
+            .enumerate()
+        {
+            self.travel[i].push(t, 1e3 * c.travel_m);
+            if c.travel_m.is_finite() {
+                self.travel_peak_m = self.travel_peak_m.max(c.travel_m.abs());
+            }
+            self.force[i].push(t, 1e-3 * c.force_n);
+            self.error[i].push(t, c.desired_force_n - c.force_n);
+        }
+    }
+
+    fn svg(self, title: &str) -> Result<String, CliError> {
+        let one = |title: &str, label: &str, d: Decimator| CurvePanel {
+            title: title.to_string(),
+            y_label: label.to_string(),
+            // An empty legend label: the panel's title says what the curve is.
+            series: vec![(String::new(), d.finish())],
+        };
+        let corners = |title: &str, label: &str, d: Vec<Decimator>| CurvePanel {
+            title: title.to_string(),
+            y_label: label.to_string(),
+            series: self
+                .corners
+                .iter()
+                .zip(d)
+                .map(|(c, d)| ((*c).to_string(), d.finish()))
+                .collect(),
+        };
+        let mut panels = vec![
+            one("body heave at the CG", "heave (mm)", self.heave),
+            one("body pitch (front up)", "pitch (mrad)", self.pitch),
+        ];
+        // A symmetric input leaves the roll at rounding level (≈1e−16 of the motion): a
+        // panel of that noise would read as a response, so it is left out and the title
+        // says why.
+        let roll_at_rounding = self.roll_peak_rad * self.half_track_m <= 1e-9 * self.travel_peak_m;
+        let title = if self.full && roll_at_rounding {
+            format!("{title} (roll zero to rounding: not drawn)")
+        } else {
+            title.to_string()
+        };
+        if self.full && !roll_at_rounding {
+            panels.push(one("body roll (left up)", "roll (mrad)", self.roll));
+        }
+        panels.push(one(
+            "vertical acceleration at the seat",
+            "acceleration (m/s²)",
+            self.seat,
+        ));
+        panels.push(corners("suspension travel", "travel (mm)", self.travel));
+        panels.push(corners("actuator force F", "force (kN)", self.force));
+        panels.push(corners(
+            "force error u − F (law's force minus actuator's)",
+            "error (N)",
+            self.error,
+        ));
+        panels_svg(&title, Axis::linear("time (s)"), panels, true)
+    }
 }
 
 fn column_names(model: &CarModel) -> Vec<String> {

@@ -17,7 +17,8 @@ use suspension::vehicle::VehicleModel;
 use crate::cli::SizeValveArgs;
 use crate::config::Config;
 use crate::error::{analysis_error, design_error, road_error, CliError};
-use crate::output::{fmt_shortest, fmt_sig};
+use crate::model::car::car_size_valve_json;
+use crate::output::{fmt_shortest, fmt_sig, json_text};
 use crate::tables::table;
 
 /// The design road's default class and speed (m/s): the benchmark road.
@@ -26,14 +27,6 @@ const DEFAULT_SPEED_M_PER_S: f64 = 20.0;
 
 /// Run `size-valve` on the half or full car.
 pub fn run(config: &Config, args: &SizeValveArgs, kind: VehicleModel) -> Result<String, CliError> {
-    if args.json {
-        return Err(CliError::input(
-            "size-valve --json is not available yet for the half and full car",
-        )
-        .with_hint(
-            "leave --json out (the report prints every value), or --set vehicle.model=quarter",
-        ));
-    }
     let controller = CarController::from_name(&args.controller).ok_or_else(|| {
         CliError::input(format!(
             "unknown controller '{}' for the {kind} car",
@@ -77,23 +70,33 @@ pub fn run(config: &Config, args: &SizeValveArgs, kind: VehicleModel) -> Result<
     };
     let sizing =
         size_car_actuator(study, &model, &law, &request).map_err(|e| analysis_error(config, &e))?;
+    let check = CarCheckRequest::of(&request);
     let checks = if args.no_check {
         None
     } else {
-        let check = CarCheckRequest::of(&request);
         let run = |a| {
             check_car_actuator(study, &model, &law, a, &check)
                 .map_err(|e| analysis_error(config, &e))
         };
         Some((run(&sizing.sized)?, run(&sizing.configured)?))
     };
+    if args.json {
+        return Ok(json_text(&car_size_valve_json(
+            config,
+            kind,
+            controller,
+            class,
+            &sizing,
+            checks.as_ref().map(|(s, c)| (&check, s, c)),
+        )?));
+    }
     Ok(report_text(
         config,
         kind,
         controller,
         class,
         &sizing,
-        checks.as_ref(),
+        checks.as_ref().map(|(s, c)| (&check, s, c)),
     ))
 }
 
@@ -176,7 +179,7 @@ fn report_text(
     controller: CarController,
     class: RoadClass,
     s: &CarValveSizing,
-    checks: Option<&(CarActuatorCheck, CarActuatorCheck)>,
+    checks: Option<(&CarCheckRequest, &CarActuatorCheck, &CarActuatorCheck)>,
 ) -> String {
     let r = &s.request;
     let a = &s.sized;
@@ -290,17 +293,17 @@ fn report_text(
         fmt_sig(a.chamber_volume_z, 6),
         fmt_sig(a.flow_coefficient, 6)
     ));
-    let Some((sized, configured)) = checks else {
+    let Some((check, sized, configured)) = checks else {
         out.push_str("\nSimulated check skipped (--no-check).\n");
         return out;
     };
     out.push_str(&format!(
         "\nSimulated check: the nonlinear actuator at every corner for {} s on a seeded class {} road at {} m/s (seed {}, one track on both sides, sampled every {} s): RMS force error ≤ {} % of the RMS force, spool clamped ≤ {} % of the samples, no cavitation.\n",
-        fmt_shortest(10.0),
+        fmt_shortest(check.duration_s),
         class.letter(),
-        fmt_shortest(r.speed_m_per_s),
-        1,
-        fmt_shortest(1e-3),
+        fmt_shortest(check.speed_m_per_s),
+        check.seed,
+        fmt_shortest(check.output_step_s),
         fmt_shortest(100.0 * sized.criterion.max_relative_rms_force_error),
         fmt_shortest(100.0 * sized.criterion.max_spool_saturation_fraction)
     ));

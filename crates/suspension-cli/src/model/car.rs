@@ -1,5 +1,6 @@
 //! The JSON documents of the half and full car (`vehicle.model = half | full`): the body of
-//! `design --json`, `freq --json` and `step --json` for the whole vehicle. Each command's
+//! `design --json`, `freq --json`, `step --json` and `size-valve --json` for the whole
+//! vehicle. Each command's
 //! schema is the union of its quarter-car document and this one (an untagged `anyOf`); the
 //! whole vehicle's documents are told apart by their `model` key.
 
@@ -9,7 +10,9 @@ use schemars::JsonSchema;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 use serde_json::Value;
+use suspension::analysis::car_valve_sizing::{CarActuatorCheck, CarCheckRequest, CarValveSizing};
 use suspension::analysis::frequency::{magnitude_db, phase_deg};
+use suspension::road::RoadClass;
 use suspension::vehicle::design::{CarController, CarDesign};
 use suspension::vehicle::model::CarModel;
 use suspension::vehicle::response::{CarInput, CarOutput};
@@ -396,5 +399,72 @@ pub fn car_compare_json(
                 .collect(),
         },
         "comparison",
+    )
+}
+
+// -------------------------------------------------------------------------- size-valve
+
+/// The simulated check of both actuators, and how it ran.
+#[derive(Serialize, JsonSchema)]
+struct CarSizeValveChecksJson<'a> {
+    /// Seed of the synthesised road track.
+    seed: u64,
+    /// Duration of each run (s).
+    duration_s: f64,
+    /// Output and road-sample step (s).
+    output_step_s: f64,
+    /// The actuator sized here, at every corner.
+    sized: &'a CarActuatorCheck,
+    /// The configured actuator, at every corner.
+    configured: &'a CarActuatorCheck,
+}
+
+/// The document of `size-valve --json` on the half and full car.
+#[derive(Serialize, JsonSchema)]
+pub struct CarSizeValveJson<'a> {
+    /// The version of the document's shape ([`SCHEMA_VERSION`]).
+    schema_version: u32,
+    /// `half` or `full`.
+    model: VehicleModel,
+    /// `preset NAME`, `+ file PATH`, `+ N --set`.
+    sources: String,
+    /// The law whose demand the actuator is sized for.
+    controller: CarController,
+    /// The design road's ISO 8608 class.
+    road_class: RoadClass,
+    /// The sizing: the request, every corner's demand, the sized and the configured
+    /// actuator.
+    sizing: &'a CarValveSizing,
+    /// The nonlinear check of both actuators; null with `--no-check`.
+    checks: Option<CarSizeValveChecksJson<'a>>,
+}
+
+/// The document of the whole vehicle's actuator sizing `sizing` for `controller` on a
+/// class `road_class` road, with the checks `checks` (sized, configured) run as `request`.
+pub fn car_size_valve_json(
+    config: &Config,
+    kind: VehicleModel,
+    controller: CarController,
+    road_class: RoadClass,
+    sizing: &CarValveSizing,
+    checks: Option<(&CarCheckRequest, &CarActuatorCheck, &CarActuatorCheck)>,
+) -> Result<Value, CliError> {
+    to_value(
+        &CarSizeValveJson {
+            schema_version: SCHEMA_VERSION,
+            model: kind,
+            sources: config.describe_sources(),
+            controller,
+            road_class,
+            sizing,
+            checks: checks.map(|(request, sized, configured)| CarSizeValveChecksJson {
+                seed: request.seed,
+                duration_s: request.duration_s,
+                output_step_s: request.output_step_s,
+                sized,
+                configured,
+            }),
+        },
+        "actuator sizing",
     )
 }

@@ -18,9 +18,21 @@ use suspension::analysis::Controller;
 use crate::error::CliError;
 use crate::output::SCHEMA_VERSION;
 
-/// The schema of the document.
+/// The schema of the document: the quarter car's, or the half or full car's
+/// ([`super::car::CarSizeValveJson`], which has the key `model`).
 pub fn schema() -> Schema {
-    super::schema_for::<SizeValveJson>()
+    super::schema_for::<SizeValveDocument>()
+}
+
+/// The document of `size-valve --json`, whichever vehicle (for the schema).
+#[derive(JsonSchema)]
+#[serde(untagged)]
+#[allow(dead_code, clippy::large_enum_variant)] // only its schema is used, never built
+enum SizeValveDocument<'a> {
+    /// The quarter car.
+    Quarter(SizeValveJson<'a>),
+    /// The half or full car.
+    Car(super::car::CarSizeValveJson<'a>),
 }
 
 /// The simulated check of both valves.

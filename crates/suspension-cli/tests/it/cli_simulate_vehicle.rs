@@ -1,7 +1,9 @@
 //! `simulate --vehicle half|full`: the hydraulic actuator at every corner, through the
 //! binary.
 
-use crate::support::{arg, assert_input_error, ok, run, temp_file};
+use crate::support::{
+    arg, assert_input_error, assert_well_formed_svg, ok, run, temp_file, temp_path,
+};
 use serde_json::Value;
 
 #[test]
@@ -96,4 +98,83 @@ fn bad_whole_vehicle_inputs_exit_2_with_a_hint() {
         "bump:0.01:0:10",
     ]);
     assert_input_error(&r, &["bump length"]);
+}
+
+/// `simulate --plot` on the car: one panel per body motion and per corner quantity, the
+/// corners in the legend; a symmetric bump leaves the roll (rounding noise) out and says
+/// so, an anti-phase two-track road draws it; the text run says where the plot went, and
+/// `--plot -` with `--csv -` is refused.
+#[test]
+fn the_car_run_plots_every_corner() {
+    let path = temp_path("car-bump.svg");
+    let out = ok(&[
+        "simulate",
+        "--preset",
+        "passenger-car",
+        "--input",
+        "bump:0.03:1:10",
+        "--duration",
+        "1",
+        "--plot",
+        arg(&path),
+    ]);
+    assert!(
+        out.contains(&format!("Plot written to {}.", path.display())),
+        "{out}"
+    );
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert_well_formed_svg(&svg);
+    for panel in [
+        "body heave at the CG",
+        "body pitch (front up)",
+        "vertical acceleration at the seat",
+        "suspension travel",
+        "actuator force F",
+        "force error u − F",
+    ] {
+        assert!(svg.contains(panel), "{panel}");
+    }
+    assert!(svg.contains("roll zero to rounding: not drawn"));
+    assert!(!svg.contains("body roll (left up)"));
+    for corner in ["fl", "fr", "rl", "rr"] {
+        assert!(
+            svg.contains(&format!(">{corner}</text>")),
+            "legend {corner}"
+        );
+    }
+
+    let mut csv = String::from("time_s,left_m,right_m\n");
+    for k in 0..201 {
+        let t = k as f64 * 1e-3;
+        let z = 0.01 * (20.0 * t).sin();
+        csv.push_str(&format!("{t},{z},{}\n", -z));
+    }
+    let road = temp_file("anti_phase_plot.csv", &csv);
+    let svg = ok(&[
+        "simulate",
+        "--preset",
+        "passenger-car",
+        "--road-csv",
+        arg(&road),
+        "--speed",
+        "15",
+        "--plot",
+        "-",
+    ]);
+    assert_well_formed_svg(&svg);
+    assert!(svg.contains("body roll (left up)"));
+    assert!(!svg.contains("not drawn"));
+
+    let r = run(&[
+        "simulate",
+        "--preset",
+        "passenger-car",
+        "--input",
+        "bump:0.03:1:10",
+        "--plot",
+        "-",
+        "--csv",
+        "-",
+    ]);
+    assert_input_error(&r, &["--plot - and --csv -"]);
 }

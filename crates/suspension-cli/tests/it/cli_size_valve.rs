@@ -393,15 +393,10 @@ fn the_passenger_car_preset_is_sized_by_size_valve() {
 
 #[test]
 fn car_sizing_flags_and_errors() {
-    // The quarter car refuses the design-road flags; the car refuses --json for now and
-    // a bad speed.
+    // The quarter car refuses the design-road flags; the car refuses a bad speed.
     assert_input_error(
         &run(&["size-valve", "--speed", "20", "--no-check"]),
         &["--road-class and --speed"],
-    );
-    assert_input_error(
-        &run(&["size-valve", "--preset", "passenger-car", "--json"]),
-        &["not available yet"],
     );
     assert_input_error(
         &run(&["size-valve", "--preset", "passenger-car", "--speed", "-1"]),
@@ -417,4 +412,65 @@ fn car_sizing_flags_and_errors() {
         ]),
         &["nothing to size"],
     );
+}
+
+/// `size-valve --json` on the car carries the numbers the text prints (the sized actuator's
+/// `--set` line, each corner's RMS force, each check's verdict), matches the schema, and
+/// has `checks: null` with `--no-check`. The half car keeps the nonlinear check short.
+#[test]
+fn car_sizing_json_matches_the_text_and_the_schema() {
+    let args = [
+        "size-valve",
+        "--preset",
+        "passenger-car",
+        "--set",
+        "vehicle.model=half",
+    ];
+    let text = ok(&args);
+    let with_json: Vec<&str> = args.iter().copied().chain(["--json"]).collect();
+    let v = json(&ok(&with_json));
+    assert_eq!(v["model"], "half");
+    assert_eq!(v["controller"], "sub-optimal");
+    assert_eq!(v["road_class"], "C");
+    let sized = &v["sizing"]["sized"];
+    // The text prints 6 significant digits of the same f64.
+    for (key, field) in [
+        ("hydraulic.piston_area_y", "piston_area_y"),
+        ("hydraulic.flow_coefficient", "flow_coefficient"),
+    ] {
+        let printed: f64 = text
+            .split(&format!("--set {key}="))
+            .nth(1)
+            .and_then(|r| r.split_whitespace().next())
+            .and_then(|x| x.parse().ok())
+            .unwrap_or_else(|| panic!("{key} missing:\n{text}"));
+        let value = sized[field].as_f64().expect(field);
+        assert!(
+            (printed / value - 1.0).abs() < 5e-6,
+            "{key}: {printed} vs {value}"
+        );
+    }
+    let corners = v["sizing"]["corners"].as_array().expect("corners");
+    assert_eq!(corners.len(), 2, "half car: front and rear");
+    for c in corners {
+        let name = c["corner"].as_str().expect("corner");
+        let rms = c["rms_force_n"].as_f64().expect("rms force");
+        assert!(rms > 0.0 && rms.is_finite(), "{name}: {rms}");
+    }
+    let checks = &v["checks"];
+    assert_eq!(checks["seed"], 1);
+    assert_eq!(checks["duration_s"], 10.0);
+    for (which, line) in [
+        ("sized", "The sized actuator tracks"),
+        ("configured", "the configured one does too"),
+    ] {
+        let tracks = checks[which]["tracks"].as_bool().expect("tracks");
+        assert_eq!(tracks, text.contains(line), "{which}: {text}");
+        assert_eq!(checks[which]["corners"].as_array().map(Vec::len), Some(2));
+    }
+    let mut no_check: Vec<&str> = with_json.clone();
+    no_check.push("--no-check");
+    assert!(json(&ok(&no_check))["checks"].is_null());
+    assert_valid("size-valve", &no_check);
+    assert_valid("size-valve", &with_json);
 }

@@ -876,3 +876,33 @@ fn long_titles_are_shortened_to_fit() {
     let title = texts_with_class(&root, "title").pop().unwrap();
     assert!(title.ends_with('…') && title.len() < 300);
 }
+
+/// A legend below the plot whose labels all fit prints them whole: the widest label is
+/// not cut to "…" by rounding in the column width (once "fl fr rl …" for four corners).
+#[test]
+fn the_widest_legend_label_below_is_not_truncated() {
+    let mut chart = simple_chart(vec![(0.0, 0.0), (1.0, 1.0)]);
+    chart.legend = LegendPosition::Below;
+    let base = chart.series[0].clone();
+    chart.series = ["fl", "fr", "rl", "rr", "wheel hop (mm)"]
+        .iter()
+        .map(|l| {
+            let mut s = base.clone();
+            s.label = (*l).into();
+            s
+        })
+        .collect();
+    let (_, root) = render_ok(&chart);
+    assert_eq!(
+        texts_with_class(&root, "legend-label"),
+        ["fl", "fr", "rl", "rr", "wheel hop (mm)"]
+    );
+    // Alone, each label is the widest: none is cut.
+    for label in ["rr", "wheel hop (mm)", "m"] {
+        let mut one = chart.clone();
+        one.series.truncate(1);
+        one.series[0].label = label.into();
+        let (_, root) = render_ok(&one);
+        assert_eq!(texts_with_class(&root, "legend-label"), [label]);
+    }
+}
