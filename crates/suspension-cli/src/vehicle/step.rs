@@ -1,7 +1,8 @@
 //! `suspension step` on a half or full car: the exact response of the whole vehicle's laws
 //! to a road step met by the front wheels at t = 0 and by the rear ones L/V later
 //! ([`suspension::vehicle::response::car_step_response_into`]), streamed sample by sample
-//! to the CSV, the plot's decimators and the step characteristics, so the memory does not
+//! to the CSV, the plot's decimators and the step characteristics
+//! ([`suspension::vehicle::step`]), so the memory does not
 //! grow with the duration.
 
 use std::io::Write;
@@ -11,10 +12,8 @@ use suspension::analysis::AnalysisError;
 use suspension::budget::{Budget, Estimate};
 use suspension::vehicle::design::CarController;
 use suspension::vehicle::model::CarModel;
-use suspension::vehicle::response::{
-    car_step_response_into, CarClosedLoop, CarInput, CarOutput, CarStep,
-};
-use suspension::DVector;
+use suspension::vehicle::response::{car_step_response_into, CarInput, CarOutput, CarStep};
+use suspension::vehicle::step::{car_step_final_values, CarStepMetrics, CarStepMetricsAccumulator};
 use suspension_plot::Axis;
 
 use super::{
@@ -55,21 +54,6 @@ pub fn plan(args: &StepArgs, model: CarModel) -> Result<CarStepPlan, CliError> {
     })
 }
 
-/// The step characteristics of one output.
-pub struct CarStepMetrics {
-    /// The output.
-    pub output: CarOutput,
-    /// The exact final value (static gain times the step); `None` for a loop that is not
-    /// asymptotically stable.
-    pub final_value: Option<f64>,
-    /// The sample of largest magnitude.
-    pub peak_value: f64,
-    /// Its time (s).
-    pub peak_time_s: f64,
-    /// The time after the last sample outside ±2 % around the final value (s).
-    pub settling_time_s: Option<f64>,
-}
-
 /// One law's step response.
 pub struct CarStepResult {
     /// The law.
@@ -82,137 +66,6 @@ pub struct CarStepResult {
     pub metrics: Vec<CarStepMetrics>,
     /// The plotted points of every output (empty without --plot).
     pub curves: Vec<Vec<(f64, f64)>>,
-}
-
-/// The settling band's fraction (2 %, as the quarter car's step).
-const SETTLING_FRACTION: f64 = suspension::analysis::time::SETTLING_FRACTION;
-
-/// Peak and settling time of one output, online in bounded memory. With a non-zero final
-/// value the band (2 % of |final|) is known in advance and only the last time outside it
-/// is kept. With a zero final value the band is 2 % of the peak, known only at the end:
-/// the candidates are the samples larger in deviation than every later one (a decreasing
-/// stack); one below 2 % of the peak so far can never count and is not kept.
-struct Settling {
-    final_value: Option<f64>,
-    band: Option<f64>,
-    peak_value: f64,
-    peak_time_s: f64,
-    /// Fixed band: the time after the last sample outside (`Some(None)`: the last sample
-    /// was outside).
-    last_outside: Option<Option<f64>>,
-    /// Zero final value: (|deviation|, time of the next sample), decreasing deviation.
-    candidates: Vec<(f64, Option<f64>)>,
-}
-
-impl Settling {
-    fn new(final_value: Option<f64>) -> Self {
-        let band = final_value
-            .filter(|v| *v != 0.0)
-            .map(|v| SETTLING_FRACTION * v.abs());
-        Self {
-            final_value,
-            band,
-            peak_value: 0.0,
-            peak_time_s: 0.0,
-            last_outside: None,
-            candidates: Vec::new(),
-        }
-    }
-
-    fn push(&mut self, t: f64, v: f64) {
-        if v.abs() > self.peak_value.abs() {
-            self.peak_value = v;
-            self.peak_time_s = t;
-        }
-        let Some(final_value) = self.final_value else {
-            return;
-        };
-        let deviation = (v - final_value).abs();
-        if let Some(band) = self.band {
-            if let Some(None) = self.last_outside {
-                self.last_outside = Some(Some(t));
-            }
-            if !(deviation <= band) {
-                self.last_outside = Some(None);
-            }
-            return;
-        }
-        if let Some(top) = self.candidates.last_mut() {
-            if top.1.is_none() {
-                top.1 = Some(t);
-            }
-        }
-        while self.candidates.last().is_some_and(|c| c.0 <= deviation) {
-            self.candidates.pop();
-        }
-        if deviation > SETTLING_FRACTION * self.peak_value.abs() || deviation.is_nan() {
-            self.candidates.push((deviation, None));
-        }
-    }
-
-    fn finish(self, output: CarOutput) -> CarStepMetrics {
-        let settling_time_s = match (self.final_value, self.band) {
-            (None, _) => None,
-            (Some(_), Some(_)) => match self.last_outside {
-                None => Some(0.0),
-                Some(t) => t,
-            },
-            (Some(_), None) => {
-                let band = SETTLING_FRACTION * self.peak_value.abs();
-                match self.candidates.iter().rev().find(|c| !(c.0 <= band)) {
-                    None => Some(0.0),
-                    Some(c) => c.1,
-                }
-            }
-        };
-        CarStepMetrics {
-            output,
-            final_value: self.final_value,
-            peak_value: self.peak_value,
-            peak_time_s: self.peak_time_s,
-            settling_time_s,
-        }
-    }
-}
-
-/// The exact final values of `outputs` after the whole step: the loop's equilibrium
-/// x_ss = −A⁻¹ B u for the wheels' final heights u (one LU solve), read through each
-/// output's map, y = c x_ss + d u. A value at the rounding level of the solve,
-/// 1e-10 (Σ|c_i| ‖x_ss‖_∞ + Σ|d_j| ‖u‖_∞), is written 0: the outputs that return to 0 by
-/// symmetry or, as the accelerations, always. `None` when the loop is not asymptotically
-/// stable (it does not settle).
-fn final_values(
-    closed_loop: &CarClosedLoop,
-    outputs: &[CarOutput],
-    plan: &CarStepPlan,
-    amplitude_m: f64,
-) -> Result<Vec<Option<f64>>, AnalysisError> {
-    if !closed_loop.is_stable() {
-        return Ok(vec![None; outputs.len()]);
-    }
-    let wheels = plan.input.wheels(&plan.model, plan.speed);
-    let u = DVector::from_iterator(wheels.len(), wheels.iter().map(|&(a, _)| a * amplitude_m));
-    let x = (-&closed_loop.a)
-        .lu()
-        .solve(&(&closed_loop.b * &u))
-        .ok_or(AnalysisError::SingularAt { frequency_hz: 0.0 })?;
-    let (x_max, u_max) = (x.amax(), u.amax());
-    Ok(outputs
-        .iter()
-        .map(|&o| {
-            let (c, d) = closed_loop.output_map(o);
-            let value = (&c * &x)[0] + (&d * &u)[0];
-            // 1e-10 of the terms' size: far above the rounding of the LU solve of the
-            // order-14 loop (about 1e-13 relative for its condition), far below any
-            // physical static deflection.
-            let scale = c.abs().sum() * x_max + d.abs().sum() * u_max;
-            Some(if value.abs() <= 1e-10 * scale {
-                0.0
-            } else {
-                value
-            })
-        })
-        .collect())
 }
 
 /// Where the CSV rows go: a temporary file renamed when whole, or a buffer for standard
@@ -304,9 +157,13 @@ pub fn run(
     let mut results = Vec::with_capacity(laws);
     for (&controller, closed_loop) in plan.controllers.iter().zip(&loops) {
         let error = |e| analysis_error(config, &e);
-        let finals =
-            final_values(closed_loop, &plan.outputs, &plan, args.amplitude).map_err(error)?;
-        let mut online: Vec<Settling> = finals.into_iter().map(Settling::new).collect();
+        let finals = car_step_final_values(closed_loop, &plan.outputs, &step).map_err(error)?;
+        let mut online: Vec<CarStepMetricsAccumulator> = plan
+            .outputs
+            .iter()
+            .zip(finals)
+            .map(|(&o, f)| CarStepMetricsAccumulator::new(o, f))
+            .collect();
         let mut curves: Vec<Decimator> = if args.plot.is_some() {
             plan.outputs
                 .iter()
@@ -350,8 +207,7 @@ pub fn run(
             duration_s: last_t,
             metrics: online
                 .into_iter()
-                .zip(&plan.outputs)
-                .map(|(m, &o)| m.finish(o))
+                .map(CarStepMetricsAccumulator::finish)
                 .collect(),
             curves: curves.into_iter().map(Decimator::finish).collect(),
         });

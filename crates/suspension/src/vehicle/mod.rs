@@ -36,6 +36,7 @@ pub mod model;
 pub mod modes;
 pub mod response;
 pub mod ride;
+pub mod step;
 
 use crate::params::{require_non_negative, require_positive, ParameterError};
 
