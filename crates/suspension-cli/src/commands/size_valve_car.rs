@@ -80,23 +80,13 @@ pub fn run(config: &Config, args: &SizeValveArgs, kind: VehicleModel) -> Result<
         };
         Some((run(&sizing.sized)?, run(&sizing.configured)?))
     };
+    let checks = checks.as_ref().map(|(s, c)| (&check, s, c));
     if args.json {
-        return Ok(json_text(&car_size_valve_json(
-            config,
-            kind,
-            controller,
-            class,
-            &sizing,
-            checks.as_ref().map(|(s, c)| (&check, s, c)),
-        )?));
+        let document = car_size_valve_json(config, kind, controller, class, &sizing, checks)?;
+        return Ok(json_text(&document));
     }
     Ok(report_text(
-        config,
-        kind,
-        controller,
-        class,
-        &sizing,
-        checks.as_ref().map(|(s, c)| (&check, s, c)),
+        config, kind, controller, class, &sizing, checks,
     ))
 }
 

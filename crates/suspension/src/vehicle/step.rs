@@ -297,7 +297,10 @@ mod tests {
             let finals = car_step_final_values(&closed_loop, &outputs, &step).expect("finals");
             // The LU solve of the order-14 loop: rounding of a few ulps of h.
             let heave = finals[0].expect("stable");
-            assert!((heave - h).abs() <= 1e-12 * h, "{controller:?} heave {heave}");
+            assert!(
+                (heave - h).abs() <= 1e-12 * h,
+                "{controller:?} heave {heave}"
+            );
             for f in &finals[1..] {
                 assert_eq!(*f, Some(0.0), "{controller:?}");
             }
