@@ -271,6 +271,17 @@ impl CarRoad {
     pub fn jumps_s(&self) -> &[f64] {
         &self.jumps_s
     }
+
+    /// The first time strictly after `t_s` (s) where any wheel's road or its rate is
+    /// not smooth (a step, the ends of a bump, a sample of a sampled road:
+    /// [`RoadInput::next_breakpoint_after`]), so that a driver can stop and restart its
+    /// integrator there; `None` if there is none.
+    pub fn next_breakpoint_after(&self, t_s: f64) -> Option<f64> {
+        self.wheels
+            .iter()
+            .filter_map(|w| w.next_breakpoint_after(t_s))
+            .min_by(f64::total_cmp)
+    }
 }
 
 fn check_speed(speed_m_per_s: Option<f64>) -> Result<(), HydraulicError> {

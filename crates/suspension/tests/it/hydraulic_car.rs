@@ -308,3 +308,100 @@ fn bad_inputs_are_typed_errors() {
         "{e}"
     );
 }
+
+#[test]
+fn a_sampled_road_run_stops_at_every_sample_and_agrees_with_fine_rk4() {
+    // A class C track at 20 m/s, one sample per ms: the road is linear between samples,
+    // so its slope jumps at every sample, the front wheels' on the ms and the rear
+    // wheels' L/V = 0.1407 s later, between them. The run stops at each of those
+    // breakpoints, so no RODAS4 step crosses a kink: the error control accepts almost
+    // every step, and the steps are the breakpoints' intervals.
+    use suspension::road::{synthesize, IsoRoad, RoadClass, SynthesisMethod, SynthesisSettings};
+    let (study, model, law) = car(VehicleModel::Full, CarController::Centralised);
+    let (duration, step, speed) = (0.4, 1e-3, 20.0);
+    let settings = SynthesisSettings {
+        speed_m_per_s: speed,
+        duration_s: duration,
+        time_step_s: step,
+        seed: 1,
+    };
+    let track = synthesize(
+        &IsoRoad::from_class(RoadClass::C),
+        &SynthesisMethod::sines(),
+        &settings,
+    )
+    .unwrap()
+    .displacement_m;
+    let road = CarRoad::sampled(&model, step, &track, &track, speed).unwrap();
+    let mut breakpoints = 0usize;
+    let mut t = 0.0;
+    while let Some(b) = road.next_breakpoint_after(t) {
+        if b > duration {
+            break;
+        }
+        breakpoints += 1;
+        t = b;
+    }
+    // 400 front samples (1 ms to 0.4 s) and 260 rear ones (0.1407 s to 0.3997 s).
+    assert_eq!(breakpoints, 400 + 260);
+    let run = |integrator| {
+        let mut m = car_hydraulic_model(&study, &model, &law, road.clone()).unwrap();
+        let mut series = Vec::new();
+        let settings = RunSettings {
+            integrator,
+            ..RunSettings::DEFAULT
+        };
+        let run = simulate_car_hydraulic_into(&mut m, duration, step, &settings, |o| {
+            series.push([
+                o.heave_m,
+                o.pitch_rad,
+                o.corners[0].travel_m,
+                o.corners[2].travel_m,
+                o.corners[0].force_n,
+                o.corners[2].force_n,
+            ]);
+            Ok(())
+        })
+        .unwrap();
+        (run, series)
+    };
+    let (stiff, implicit) = run(IntegratorRequest::Auto);
+    assert_eq!(stiff.plan.kind, IntegratorKind::Stiff);
+    let stats = stiff.summary.statistics;
+    // Every breakpoint ends a step; between them the error control needs no more, and
+    // rejects few (measured: 675 accepted, 3 rejected; before the run stopped at the
+    // breakpoints, the 10 s run of this road took 10 attempts per ms, 36 % rejected).
+    assert!(stats.accepted_steps >= breakpoints, "{stats:?}");
+    assert!(
+        stats.accepted_steps <= breakpoints + breakpoints / 10,
+        "{stats:?}"
+    );
+    assert!(stats.rejected_steps <= breakpoints / 20, "{stats:?}");
+    // The independent route: RK4 at a fixed 10 µs (a third of the linearised stability
+    // limit, 32 µs; its error, O(h⁴), is far below RODAS4's at rtol 1e-6).
+    let (_, explicit) = run(IntegratorRequest::Rk4 { step_s: Some(1e-5) });
+    assert_eq!(implicit.len(), explicit.len());
+    let mut worst = [0.0_f64; 6];
+    let mut peak = [0.0_f64; 6];
+    for (a, b) in implicit.iter().zip(&explicit) {
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            worst[k] = worst[k].max((x - y).abs());
+            peak[k] = peak[k].max(y.abs());
+        }
+    }
+    // The motion to the relative tolerance, 1e-6 of its peak (measured: 3e-8 at most).
+    for (k, (w, p)) in worst.iter().zip(&peak).enumerate().take(4) {
+        assert!(w < &(1e-6 * p), "output {k}: {w} of {p}");
+    }
+    // The force F = Ay Py − Az Pz is the difference of two pressures near Ps/2, each
+    // held to rtol·P ≈ 1e-6 · Ps per step: its error scale is rtol · Ps · A (2.4 mN
+    // here); allow 10 of them for what the steps accumulate (measured: 8.0 mN, 3.4 scales).
+    let a = &study.actuator;
+    let force_scale = RunSettings::DEFAULT.relative_tolerance * a.supply_pressure * a.piston_area_y;
+    for (k, w) in worst.iter().enumerate().skip(4) {
+        assert!(
+            *w < 10.0 * force_scale,
+            "force {k}: {w} N against a scale of {force_scale} N"
+        );
+    }
+}
