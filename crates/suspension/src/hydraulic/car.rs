@@ -409,6 +409,54 @@ pub struct CarHydraulicModel {
     seat: [f64; 3],
     /// The last (t, z_r(t)) evaluated (NaN time = none).
     road_cache: (f64, [f64; MAX_CORNERS]),
+    /// The block factorisation of the last iteration matrix of a stiff integrator.
+    factors: Box<IterationFactors>,
+}
+
+/// The iteration matrix E = d·I − J of a Rosenbrock step, factorised by the model's
+/// structure ([`CarHydraulicModel::factor_iteration_matrix`]). With b the body's 2 n_q
+/// states (q, then v = q̇) and c the corner blocks:
+///
+/// ```text
+///   E = [ E_bb  E_bc ]    E_bc: only the v rows (q' = v has no corner term)
+///       [ E_cb  E_cc ]    E_cc: block diagonal, one n_c × n_c block D_i per corner
+///   W = E_cc⁻¹ E_cb,  S = E_bb − E_bc W                (the body's Schur complement)
+///   S = [ d I   −I   ]    (the rows of q' = v)
+///       [ S_vq  S_vv ]    R = S_vv + S_vq / d           (n_q × n_q, LU with pivoting)
+/// ```
+///
+/// Each D_i (at most 6 × 6, diagonally dominant: d plus the chambers' own damping) is
+/// inverted once per factorisation. Solving E y = r: z_c = E_cc⁻¹ r_c,
+/// r_v ← r_v − E_vc z_c; R y_v = r_v − S_vq r_q / d,
+/// y_q = (r_q + y_v) / d; y_c = z_c − W y_b.
+#[derive(Debug, Clone)]
+struct IterationFactors {
+    diagonal: f64,
+    /// Each corner's D_i⁻¹ (per_corner², row-major).
+    corner_inverse: [f64; MAX_CORNERS * MAX_CORNER_STATES * MAX_CORNER_STATES],
+    /// W (corner states × 2 n_q, stride 2 n_q).
+    w: [f64; MAX_CORNERS * MAX_CORNER_STATES * 2 * MAX_COORDINATES],
+    /// E_vc (n_q × corner states, stride corner states).
+    e_vc: [f64; MAX_COORDINATES * MAX_CORNERS * MAX_CORNER_STATES],
+    /// S_vq (n_q × n_q).
+    s_vq: [f64; MAX_COORDINATES * MAX_COORDINATES],
+    /// LU factors of R (n_q × n_q) and their pivots.
+    reduced_lu: [f64; MAX_COORDINATES * MAX_COORDINATES],
+    reduced_pivots: [usize; MAX_COORDINATES],
+}
+
+impl IterationFactors {
+    fn new() -> Self {
+        Self {
+            diagonal: 0.0,
+            corner_inverse: [0.0; MAX_CORNERS * MAX_CORNER_STATES * MAX_CORNER_STATES],
+            w: [0.0; MAX_CORNERS * MAX_CORNER_STATES * 2 * MAX_COORDINATES],
+            e_vc: [0.0; MAX_COORDINATES * MAX_CORNERS * MAX_CORNER_STATES],
+            s_vq: [0.0; MAX_COORDINATES * MAX_COORDINATES],
+            reduced_lu: [0.0; MAX_COORDINATES * MAX_COORDINATES],
+            reduced_pivots: [0; MAX_COORDINATES],
+        }
+    }
 }
 
 impl CarHydraulicModel {
@@ -496,6 +544,7 @@ impl CarHydraulicModel {
             road_gain: [0.0; MAX_CORNERS * MAX_CORNERS],
             seat: [1.0, model.seat_m.0, model.seat_m.1],
             road_cache: (f64::NAN, [0.0; MAX_CORNERS]),
+            factors: Box::new(IterationFactors::new()),
         };
         for k in 0..nq {
             for j in 0..nq {
@@ -932,6 +981,179 @@ impl CarHydraulicModel {
         Ok(())
     }
 
+    /// Whether `jacobian` (row-major n × n) has the model's structure: the rows of
+    /// q' = q̇ are exactly those of the identity on q̇, and no corner's rows depend on
+    /// another corner's states. Everything [`Self::factor_iteration_matrix`] leaves out.
+    fn has_block_structure(&self, jacobian: &[f64]) -> bool {
+        let l = &self.layout;
+        let (n, nq, pc) = (l.dimension, l.coordinates, l.per_corner);
+        if jacobian.len() != n * n {
+            return false;
+        }
+        for k in 0..nq {
+            let row = &jacobian[k * n..(k + 1) * n];
+            let identity = |j: usize| if j == nq + k { 1.0 } else { 0.0 };
+            if row.iter().enumerate().any(|(j, v)| *v != identity(j)) {
+                return false;
+            }
+        }
+        for i in 0..l.corners {
+            let own = l.corner_block(i);
+            for r in own..own + pc {
+                let row = &jacobian[r * n + 2 * nq..(r + 1) * n];
+                let other = |j: usize| j + 2 * nq < own || j + 2 * nq >= own + pc;
+                if row.iter().enumerate().any(|(j, v)| other(j) && *v != 0.0) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// Factorise E = `diagonal`·I − J by blocks (the corner blocks, the body's Schur
+    /// complement, the rows of q' = q̇; [`IterationFactors`]); false when J lacks the
+    /// structure, `diagonal` is not finite and > 0, or a pivot is zero or not finite.
+    fn factor_blocks(&mut self, diagonal: f64, jacobian: &[f64]) -> bool {
+        use crate::ode::rosenbrock::{lu_factor, lu_solve};
+        if !(diagonal.is_finite() && diagonal > 0.0 && self.has_block_structure(jacobian)) {
+            return false;
+        }
+        let l = self.layout;
+        let (n, nq, nc, pc) = (l.dimension, l.coordinates, l.corners, l.per_corner);
+        let (nb, m) = (2 * nq, nc * pc);
+        let f = &mut *self.factors;
+        f.diagonal = diagonal;
+        for i in 0..nc {
+            // D_i by LU with partial pivoting, then its inverse column by column: a
+            // block of at most 6 × 6, diagonally dominant (d plus the chambers' own
+            // damping), applied below as a plain product.
+            let base = l.corner_block(i);
+            let mut lu = [0.0; MAX_CORNER_STATES * MAX_CORNER_STATES];
+            let mut pivots = [0usize; MAX_CORNER_STATES];
+            for a in 0..pc {
+                for b in 0..pc {
+                    let identity = if a == b { diagonal } else { 0.0 };
+                    lu[a * pc + b] = identity - jacobian[(base + a) * n + base + b];
+                }
+            }
+            if !lu_factor(&mut lu[..pc * pc], pc, &mut pivots[..pc]) {
+                return false;
+            }
+            let inverse = &mut f.corner_inverse[i * pc * pc..(i + 1) * pc * pc];
+            for b in 0..pc {
+                let mut column = [0.0; MAX_CORNER_STATES];
+                column[b] = 1.0;
+                lu_solve(&lu[..pc * pc], pc, &pivots[..pc], &mut column[..pc]);
+                for a in 0..pc {
+                    inverse[a * pc + b] = column[a];
+                }
+            }
+            // W_i = D_i⁻¹ E_cb with E_cb = −J[c_i, b].
+            for a in 0..pc {
+                let w_row = &mut f.w[(i * pc + a) * nb..(i * pc + a + 1) * nb];
+                w_row.fill(0.0);
+                for b in 0..pc {
+                    let g = inverse[a * pc + b];
+                    let j_row = &jacobian[(base + b) * n..(base + b) * n + nb];
+                    for c in 0..nb {
+                        w_row[c] -= g * j_row[c];
+                    }
+                }
+            }
+        }
+        if f.w[..m * nb].iter().any(|v| !v.is_finite()) {
+            return false;
+        }
+        for k in 0..nq {
+            let row = (nq + k) * n;
+            let mut schur = [0.0; 2 * MAX_COORDINATES];
+            for c in 0..nb {
+                let identity = if c == nq + k { diagonal } else { 0.0 };
+                schur[c] = identity - jacobian[row + c];
+            }
+            for a in 0..m {
+                let e = -jacobian[row + nb + a];
+                f.e_vc[k * m + a] = e;
+                if e != 0.0 {
+                    let w_row = &f.w[a * nb..(a + 1) * nb];
+                    for c in 0..nb {
+                        schur[c] -= e * w_row[c];
+                    }
+                }
+            }
+            for j in 0..nq {
+                f.s_vq[k * nq + j] = schur[j];
+                f.reduced_lu[k * nq + j] = schur[nq + j] + schur[j] / diagonal;
+            }
+        }
+        lu_factor(
+            &mut f.reduced_lu[..nq * nq],
+            nq,
+            &mut f.reduced_pivots[..nq],
+        )
+    }
+
+    /// Solve E y = `rhs` in place with the factors of [`Self::factor_blocks`].
+    fn solve_blocks(&self, rhs: &mut [f64]) {
+        use crate::ode::rosenbrock::lu_solve;
+        let l = &self.layout;
+        let (nq, nc, pc) = (l.coordinates, l.corners, l.per_corner);
+        let (nb, m) = (2 * nq, nc * pc);
+        if rhs.len() != l.dimension {
+            rhs.fill(f64::NAN);
+            return;
+        }
+        let f = &*self.factors;
+        let d = f.diagonal;
+        let (body, corners) = rhs.split_at_mut(nb);
+        // z_c = E_cc⁻¹ r_c, corner by corner.
+        for i in 0..nc {
+            let inverse = &f.corner_inverse[i * pc * pc..(i + 1) * pc * pc];
+            let r = &mut corners[i * pc..(i + 1) * pc];
+            let mut z = [0.0; MAX_CORNER_STATES];
+            for a in 0..pc {
+                let mut sum = 0.0;
+                for b in 0..pc {
+                    sum += inverse[a * pc + b] * r[b];
+                }
+                z[a] = sum;
+            }
+            r.copy_from_slice(&z[..pc]);
+        }
+        // R y_v = r_v − E_vc z_c − S_vq r_q / d.
+        let mut v = [0.0; MAX_COORDINATES];
+        for k in 0..nq {
+            let mut sum = body[nq + k];
+            for a in 0..m {
+                sum -= f.e_vc[k * m + a] * corners[a];
+            }
+            let mut q_term = 0.0;
+            for j in 0..nq {
+                q_term += f.s_vq[k * nq + j] * body[j];
+            }
+            v[k] = sum - q_term / d;
+        }
+        lu_solve(
+            &f.reduced_lu[..nq * nq],
+            nq,
+            &f.reduced_pivots[..nq],
+            &mut v[..nq],
+        );
+        for k in 0..nq {
+            body[k] = (body[k] + v[k]) / d;
+            body[nq + k] = v[k];
+        }
+        // y_c = z_c − W y_b.
+        for a in 0..m {
+            let w_row = &f.w[a * nb..(a + 1) * nb];
+            let mut sum = 0.0;
+            for c in 0..nb {
+                sum += w_row[c] * body[c];
+            }
+            corners[a] -= sum;
+        }
+    }
+
     /// The linearisation at (t, x) from the analytic Jacobian.
     pub fn linearise(&self, t: f64, x: &[f64]) -> Result<Linearisation, HydraulicError> {
         let n = self.layout.dimension;
@@ -986,5 +1208,17 @@ impl OdeJacobian for CarHydraulicModel {
         if CarHydraulicModel::jacobian(self, t_s, x, jacobian_row_major).is_err() {
             jacobian_row_major.iter_mut().for_each(|v| *v = f64::NAN);
         }
+    }
+
+    /// By blocks ([`IterationFactors`]): each corner's block, then the body's Schur
+    /// complement reduced by the rows q' = q̇ to n_q × n_q (7 × 7 on the full car against
+    /// the whole 22 × 22 or more); false (the integrator's dense LU) when J lacks that
+    /// structure or a pivot fails.
+    fn factor_iteration_matrix(&mut self, diagonal: f64, jacobian_row_major: &[f64]) -> bool {
+        self.factor_blocks(diagonal, jacobian_row_major)
+    }
+
+    fn solve_iteration_matrix(&mut self, rhs: &mut [f64]) {
+        self.solve_blocks(rhs);
     }
 }

@@ -20,8 +20,9 @@
 //! # One step (transformed form, one LU per step)
 //!
 //! With J = ∂f/∂x(t, x), f_t = ∂f/∂t(t, x), γ = 1/4 and the iteration matrix
-//! E = I/(hγ) − J, factorised once per attempt (LU with partial pivoting) and used for
-//! all six stages i = 1..6:
+//! E = I/(hγ) − J, factorised once per attempt (LU with partial pivoting, or the
+//! system's own factorisation where it has one:
+//! [`OdeJacobian::factor_iteration_matrix`]) and used for all six stages i = 1..6:
 //!
 //! ```text
 //!     E u_i = f(t + α_i h, x + Σ_{j<i} a_ij u_j) + Σ_{j<i} (c_ij / h) u_j + h γ_i f_t
@@ -228,6 +229,24 @@ pub trait OdeJacobian: OdeSystem {
         let _ = (t_s, x, dfdt);
         false
     }
+
+    /// Factorise the iteration matrix E = `diagonal`·I − J by the system's own structure,
+    /// with J the `jacobian_row_major` last written by [`jacobian`](Self::jacobian), and
+    /// return `true`; [`solve_iteration_matrix`](Self::solve_iteration_matrix) then solves
+    /// with these factors until the next call. Return `false` (the default, and whenever
+    /// the structure is not there or a pivot fails) to let the integrator factorise E
+    /// itself (dense LU with partial pivoting). A system made of a few states coupled to
+    /// many small independent blocks saves most of the O(n³) work of a step here.
+    fn factor_iteration_matrix(&mut self, diagonal: f64, jacobian_row_major: &[f64]) -> bool {
+        let _ = (diagonal, jacobian_row_major);
+        false
+    }
+
+    /// Solve E y = `rhs` in place (`rhs` becomes y) with the factors of the last
+    /// [`factor_iteration_matrix`](Self::factor_iteration_matrix) that returned `true`.
+    fn solve_iteration_matrix(&mut self, rhs: &mut [f64]) {
+        let _ = rhs;
+    }
 }
 
 /// Scratch of the forward-difference Jacobian: typical magnitudes and two vectors.
@@ -406,6 +425,10 @@ trait Linearisation {
         jacobian: &mut [f64],
     ) -> usize;
     fn time_derivative(&mut self, t_s: f64, x: &[f64], dfdt: &mut [f64]) -> bool;
+    /// [`OdeJacobian::factor_iteration_matrix`]; false: the stepper's dense LU.
+    fn factor(&mut self, diagonal: f64, jacobian: &[f64]) -> bool;
+    /// [`OdeJacobian::solve_iteration_matrix`].
+    fn solve(&mut self, rhs: &mut [f64]);
 }
 
 struct Analytic<'a, S: ?Sized>(&'a mut S);
@@ -427,6 +450,12 @@ impl<S: OdeJacobian + ?Sized> Linearisation for Analytic<'_, S> {
     }
     fn time_derivative(&mut self, t_s: f64, x: &[f64], dfdt: &mut [f64]) -> bool {
         self.0.time_derivative(t_s, x, dfdt)
+    }
+    fn factor(&mut self, diagonal: f64, jacobian: &[f64]) -> bool {
+        self.0.factor_iteration_matrix(diagonal, jacobian)
+    }
+    fn solve(&mut self, rhs: &mut [f64]) {
+        self.0.solve_iteration_matrix(rhs);
     }
 }
 
@@ -450,13 +479,17 @@ impl<S: OdeSystem + ?Sized> Linearisation for Differences<'_, S> {
     fn time_derivative(&mut self, _t_s: f64, _x: &[f64], _dfdt: &mut [f64]) -> bool {
         false
     }
+    fn factor(&mut self, _diagonal: f64, _jacobian: &[f64]) -> bool {
+        false
+    }
+    fn solve(&mut self, _rhs: &mut [f64]) {}
 }
 
 /// LU decomposition with partial pivoting of the row-major n × n matrix `a`, in place
 /// (unit lower factor below the diagonal, upper factor on and above it); `pivots[k]` is
 /// the row exchanged with row k at elimination step k. False on a zero or non-finite
 /// pivot.
-fn lu_factor(a: &mut [f64], n: usize, pivots: &mut [usize]) -> bool {
+pub(crate) fn lu_factor(a: &mut [f64], n: usize, pivots: &mut [usize]) -> bool {
     for k in 0..n {
         let mut row = k;
         let mut largest = a[k * n + k].abs();
@@ -493,7 +526,7 @@ fn lu_factor(a: &mut [f64], n: usize, pivots: &mut [usize]) -> bool {
 }
 
 /// Solve A y = b in place (b becomes y) from [`lu_factor`]'s output.
-fn lu_solve(lu: &[f64], n: usize, pivots: &[usize], b: &mut [f64]) {
+pub(crate) fn lu_solve(lu: &[f64], n: usize, pivots: &[usize], b: &mut [f64]) {
     for (k, &p) in pivots.iter().enumerate().take(n) {
         if p != k {
             b.swap(k, p);
@@ -904,15 +937,18 @@ impl Rodas4 {
     fn attempt<L: Linearisation>(&mut self, model: &mut L, h: f64, t_new: f64) -> Option<f64> {
         let n = self.x.len();
         let diagonal = 1.0 / (h * GAMMA);
-        for (e, j) in self.matrix.iter_mut().zip(&self.jacobian) {
-            *e = -j;
-        }
-        for i in 0..n {
-            self.matrix[i * n + i] += diagonal;
-        }
         self.stiff_statistics.lu_decompositions += 1;
-        if !lu_factor(&mut self.matrix, n, &mut self.pivots) {
-            return None;
+        let structured = model.factor(diagonal, &self.jacobian);
+        if !structured {
+            for (e, j) in self.matrix.iter_mut().zip(&self.jacobian) {
+                *e = -j;
+            }
+            for i in 0..n {
+                self.matrix[i * n + i] += diagonal;
+            }
+            if !lu_factor(&mut self.matrix, n, &mut self.pivots) {
+                return None;
+            }
         }
         let x = &self.x;
         let stage = &mut self.stage;
@@ -940,7 +976,11 @@ impl Rodas4 {
                     *r += h * GAMMA_SUM[s] * d;
                 }
             }
-            lu_solve(&self.matrix, n, &self.pivots, rhs);
+            if structured {
+                model.solve(rhs);
+            } else {
+                lu_solve(&self.matrix, n, &self.pivots, rhs);
+            }
         }
         self.statistics.function_evaluations += 5;
         for ((x_new, stage), u6) in self.x_new.iter_mut().zip(stage.iter()).zip(&self.u[5]) {

@@ -1,13 +1,14 @@
 //! The hydraulic actuator at every corner of the half and full car
 //! (`hydraulic::CarHydraulicModel`, `analysis::car_hydraulic`), by independent routes:
 //! rest stays at rest, the analytic Jacobian against central differences, the fluid
-//! balance of every chamber pair, mirror symmetry and the half car, and the ideal linear
-//! loop of the same law as the limit of a stiff, fast force loop.
+//! balance of every chamber pair, mirror symmetry and the half car, the ideal linear
+//! loop of the same law as the limit of a stiff, fast force loop, the block solve of
+//! RODAS4's iteration matrix against a dense LU, and a sampled road against fine RK4.
 
 use suspension::analysis::car_hydraulic::{car_hydraulic_model, simulate_car_hydraulic_into};
 use suspension::analysis::hydraulic_runs::{IntegratorKind, IntegratorRequest, RunSettings};
 use suspension::hydraulic::{force_loop_diagnosis, CarHydraulicModel, CarRoad};
-use suspension::ode::OdeSystem;
+use suspension::ode::{OdeJacobian, OdeSystem};
 use suspension::params::Study;
 use suspension::vehicle::design::{car_law, corner_quarter_car, CarController, CarLaw};
 use suspension::vehicle::model::CarModel;
@@ -403,5 +404,84 @@ fn a_sampled_road_run_stops_at_every_sample_and_agrees_with_fine_rk4() {
             *w < 10.0 * force_scale,
             "force {k}: {w} N against a scale of {force_scale} N"
         );
+    }
+}
+
+#[test]
+fn the_block_factorisation_solves_the_iteration_matrix_as_a_dense_lu() {
+    // E = d·I − J at a state away from rest, for d = 1/(h γ) over steps h from 0.1 s to
+    // 1 µs (γ = 1/4), half and full car, with and without the valve lag and the drive
+    // filter (2 and 6 states per corner): the model's block solve against nalgebra's LU
+    // of the whole matrix. E's rows mix Pa/s with m/s, so its normwise condition number
+    // (1e11 to 1e22) bounds nothing useful; the block solve's componentwise backward
+    // error is at rounding level, 100 ε allowed (measured: 12 ε at most, where the dense
+    // LU's reaches 2e-5 on the badly scaled rows), and the two solutions agree to 1e-11
+    // (measured: 2e-13).
+    use suspension::nalgebra::{DMatrix, DVector};
+    for kind in [VehicleModel::Half, VehicleModel::Full] {
+        for extra_states in [false, true] {
+            let (mut study, model, law) = car(kind, CarController::Centralised);
+            if extra_states {
+                study.hydraulic_options.valve_time_constant_s = 2e-3;
+                study.hydraulic_options.drive_filter_cutoff_hz = Some(60.0);
+            }
+            let road = CarRoad::step(&model, CarInput::InPhase, 0.01, Some(10.0)).unwrap();
+            let mut m = car_hydraulic_model(&study, &model, &law, road).unwrap();
+            let x = perturbed(&m);
+            let n = x.len();
+            let mut jac = vec![0.0; n * n];
+            m.jacobian(0.05, &x, &mut jac).unwrap();
+            for h in [1e-1, 1e-3, 1e-6] {
+                let d = 1.0 / (0.25 * h);
+                assert!(m.factor_iteration_matrix(d, &jac), "{kind:?} h = {h}");
+                let e = DMatrix::from_fn(n, n, |i, j| {
+                    if i == j {
+                        d - jac[i * n + j]
+                    } else {
+                        -jac[i * n + j]
+                    }
+                });
+                // A right-hand side with every state's scale: RODAS4's stages are
+                // increments of the state over a step.
+                let r = DVector::from_fn(n, |i, _| {
+                    let scale = if i < 2 * m.state_layout().coordinates {
+                        1e-3
+                    } else {
+                        1e3
+                    };
+                    scale * ((i as f64 + 1.0) * 0.618_034).sin()
+                });
+                let mut y = r.as_slice().to_vec();
+                m.solve_iteration_matrix(&mut y);
+                let y = DVector::from_vec(y);
+                let dense = e.clone().lu().solve(&r).unwrap();
+                let difference = (&y - &dense).norm() / dense.norm();
+                // The componentwise backward error (Oettli–Prager) of each solution:
+                // max_i |E y − r|_i / (|E| |y| + |r|)_i, free of the units' scales.
+                let backward = |y: &DVector<f64>| {
+                    let residual = &e * y - &r;
+                    let bound = e.abs() * y.abs() + r.abs();
+                    (0..n).fold(0.0_f64, |w, i| w.max(residual[i].abs() / bound[i]))
+                };
+                let (ours, theirs) = (backward(&y), backward(&dense));
+                assert!(
+                    ours < 1e2 * f64::EPSILON,
+                    "{kind:?} h = {h}: backward error {ours:e} (dense LU: {theirs:e})"
+                );
+                assert!(
+                    difference < 1e-11,
+                    "{kind:?} h = {h}: {difference:e} from the dense LU"
+                );
+            }
+            // A Jacobian without the structure (a corner's row depending on another
+            // corner's pressure) is left to the integrator's dense LU.
+            let l = m.state_layout();
+            let mut other = jac.clone();
+            other[l.pressure_y(0) * n + l.pressure_y(1)] = 1.0;
+            assert!(!m.factor_iteration_matrix(4e3, &other));
+            let mut rows = jac.clone();
+            rows[1] = 1.0; // q0' depending on q1
+            assert!(!m.factor_iteration_matrix(4e3, &rows));
+        }
     }
 }
