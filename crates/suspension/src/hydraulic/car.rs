@@ -1210,7 +1210,7 @@ impl OdeJacobian for CarHydraulicModel {
         }
     }
 
-    /// By blocks ([`IterationFactors`]): each corner's block, then the body's Schur
+    /// By blocks: each corner's block, then the body's Schur
     /// complement reduced by the rows q' = q̇ to n_q × n_q (7 × 7 on the full car against
     /// the whole 22 × 22 or more); false (the integrator's dense LU) when J lacks that
     /// structure or a pivot fails.
