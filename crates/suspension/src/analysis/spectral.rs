@@ -527,12 +527,16 @@ where
         let mut err = vec![0.0; m];
         for p in &panels {
             let i = (p.root - root_lo) as usize;
+            // Slices of the known length m, so the loop runs without bounds checks.
+            let (rv, ra) = (&mut root_value[i * m..][..m], &mut root_abs[i * m..][..m]);
+            let (pv, pa, pe) = (&p.value[..m], &p.abs[..m], &p.err[..m]);
+            let (tv, ta, te) = (&mut value[..m], &mut abs[..m], &mut err[..m]);
             for k in 0..m {
-                root_value[i * m + k] += p.value[k];
-                root_abs[i * m + k] += p.abs[k];
-                value[k] += p.value[k];
-                abs[k] += p.abs[k];
-                err[k] += p.err[k];
+                rv[k] += pv[k];
+                ra[k] += pa[k];
+                tv[k] += pv[k];
+                ta[k] += pa[k];
+                te[k] += pe[k];
             }
         }
         let three = |first: usize, step: isize, data: &[f64], k: usize| -> [f64; 3] {
@@ -607,11 +611,13 @@ where
             }
             // Halve the panel with the worst error relative to its output's tolerance.
             let key = |p: &Panel| {
-                (0..m)
-                    .map(|k| {
-                        if tol[k] > 0.0 {
-                            p.err[k] / tol[k]
-                        } else if p.err[k] > 0.0 {
+                p.err[..m]
+                    .iter()
+                    .zip(&tol[..m])
+                    .map(|(&e, &t)| {
+                        if t > 0.0 {
+                            e / t
+                        } else if e > 0.0 {
                             f64::INFINITY
                         } else {
                             0.0
@@ -619,9 +625,17 @@ where
                     })
                     .fold(0.0, f64::max)
             };
-            let worst = (0..panels.len())
-                .max_by(|&i, &j| key(&panels[i]).total_cmp(&key(&panels[j])))
-                .unwrap_or(0);
+            // The last panel of the largest key (as `Iterator::max_by`), each key computed
+            // once.
+            let mut worst = 0;
+            let mut worst_key = f64::NEG_INFINITY;
+            for (i, p) in panels.iter().enumerate() {
+                let k = key(p);
+                if k.total_cmp(&worst_key) != std::cmp::Ordering::Less {
+                    worst = i;
+                    worst_key = k;
+                }
+            }
             let (a, b, root) = (panels[worst].a, panels[worst].b, panels[worst].root);
             let mid = 0.5 * (a + b);
             if !(mid > a && mid < b)

@@ -1,8 +1,10 @@
 //! Dense linear-algebra kernels the solvers share: eigenvalues, symmetric parts,
-//! positive-semidefiniteness tests, and the Lyapunov solver.
+//! positive-semidefiniteness tests, the Lyapunov solver, and frequency responses through
+//! the Hessenberg form.
 
 pub mod dense;
 pub mod expm;
+pub mod hessenberg;
 pub mod lyapunov;
 #[cfg(feature = "serde")]
 pub(crate) mod serialization;

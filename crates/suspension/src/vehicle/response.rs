@@ -402,6 +402,82 @@ pub fn transfer_matrix(
     Ok(h)
 }
 
+/// The transfer matrix of output rows to weighted road inputs through the Hessenberg form
+/// of the loop ([`crate::linalg::hessenberg`], Laub 1981): the loop matrix is reduced
+/// once, and each frequency costs O(n²) per input instead of a dense complex LU. Equal to
+/// [`transfer_matrix`] times the input weights to rounding (tested).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CarTransfer {
+    realisation: crate::linalg::hessenberg::HessenbergRealisation,
+}
+
+impl CarTransfer {
+    /// The outputs `maps` (rows `y = c x + d z_r`) for the road inputs given by the columns
+    /// of `input_weights` (corners × inputs: input j moves corner i's road by weight
+    /// (i, j); the identity gives [`transfer_matrix`]).
+    ///
+    /// # Errors
+    /// [`AnalysisError::NonFinite`] when the loop, an output row or a weight is not finite
+    /// or the shapes disagree.
+    pub fn new(
+        closed_loop: &CarClosedLoop,
+        maps: &[(RowDVector<f64>, RowDVector<f64>)],
+        input_weights: &DMatrix<f64>,
+    ) -> Result<Self, AnalysisError> {
+        let n = closed_loop.a.nrows();
+        let nc = closed_loop.b.ncols();
+        let fail = || AnalysisError::NonFinite {
+            what: "the closed loop's state-space model".into(),
+        };
+        if input_weights.nrows() != nc || maps.iter().any(|(c, d)| c.len() != n || d.len() != nc) {
+            return Err(fail());
+        }
+        let c = DMatrix::from_fn(maps.len(), n, |k, i| maps[k].0[i]);
+        let d = DMatrix::from_fn(maps.len(), nc, |k, i| maps[k].1[i]);
+        let b = &closed_loop.b * input_weights;
+        let d = d * input_weights;
+        let realisation =
+            crate::linalg::hessenberg::HessenbergRealisation::new(&closed_loop.a, &b, &c, &d)
+                .ok_or_else(fail)?;
+        Ok(Self { realisation })
+    }
+
+    /// The number of outputs (rows).
+    pub fn outputs(&self) -> usize {
+        self.realisation.outputs()
+    }
+
+    /// The number of inputs (columns).
+    pub fn inputs(&self) -> usize {
+        self.realisation.inputs()
+    }
+
+    /// H(j2πf) into `out`, row-major outputs × inputs (f in Hz).
+    ///
+    /// # Errors
+    /// [`AnalysisError::SingularAt`] when j2πf I − A is singular to working precision or a
+    /// value is not finite (also for `out` of the wrong length).
+    pub fn evaluate(&mut self, f_hz: f64, out: &mut [Complex<f64>]) -> Result<(), AnalysisError> {
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        if self.realisation.evaluate(w, out) {
+            Ok(())
+        } else {
+            Err(AnalysisError::SingularAt { frequency_hz: f_hz })
+        }
+    }
+
+    /// H(j2πf) as a matrix (outputs × inputs).
+    ///
+    /// # Errors
+    /// As [`CarTransfer::evaluate`].
+    pub fn matrix(&mut self, f_hz: f64) -> Result<DMatrix<Complex<f64>>, AnalysisError> {
+        let (p, q) = (self.outputs(), self.inputs());
+        let mut out = vec![Complex::new(0.0, 0.0); p * q];
+        self.evaluate(f_hz, &mut out)?;
+        Ok(DMatrix::from_row_slice(p, q, &out))
+    }
+}
+
 /// The frequency response of every output in `outputs` to the road input `input` at
 /// `speed_m_per_s` (None: no wheelbase delay), exact (one complex solve per frequency).
 pub fn car_frequency_response(
@@ -534,4 +610,72 @@ where
         x = next;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Study;
+    use crate::vehicle::design::{car_law, CarController};
+
+    /// The Hessenberg route (Laub) against the dense complex LU route, every output of the
+    /// full car, every law, at frequencies from below the body modes to far above the
+    /// wheel hop. Both solve (jωI − A) X = B backward stably: each computed column x̂_j is
+    /// exact for a matrix within c n ε ‖jωI − A‖ of the true one, so
+    /// ‖x̂_j − x_j‖ ≤ c n ε κ ‖x_j‖ with κ the condition number of jωI − A (from its
+    /// singular values), and an output row c_k adds its own rounding n ε ‖c_k‖ ‖x_j‖. With
+    /// c = 10 (the growth of partial pivoting on these matrices is small) the two routes
+    /// agree within 2 · 10 n ε (κ + 1) ‖c_k‖ ‖x_j‖ + 4 ε |d_kj|.
+    #[test]
+    fn the_hessenberg_route_equals_the_lu_route() {
+        let study = Study::PASSENGER_CAR;
+        let model = CarModel::of_kind(&study.car, VehicleModel::Full);
+        let outputs = CarOutput::all(&model);
+        let mut worst: f64 = 0.0;
+        for controller in CarController::ALL {
+            let law = car_law(&study, &model, controller, None).unwrap();
+            let cl = CarClosedLoop::new(&model, &law);
+            let maps: Vec<_> = outputs.iter().map(|&o| cl.output_map(o)).collect();
+            let nc = cl.b.ncols();
+            let n = cl.a.nrows();
+            let mut fast = CarTransfer::new(&cl, &maps, &DMatrix::identity(nc, nc)).unwrap();
+            for f in [0.02, 0.5, 1.1, 3.0, 9.5, 14.0, 60.0, 800.0, 2.0e4] {
+                let lu = transfer_matrix(&cl, &maps, f).unwrap();
+                let h = fast.matrix(f).unwrap();
+                let w = std::f64::consts::TAU * f;
+                let mut m = cl.a.map(|v| Complex::new(-v, 0.0));
+                for k in 0..n {
+                    m[(k, k)] += Complex::new(0.0, w);
+                }
+                let sv = m.clone().singular_values();
+                let kappa = sv.max() / sv.min();
+                let x = m.lu().solve(&cl.b.map(|v| Complex::new(v, 0.0))).unwrap();
+                let eps = f64::EPSILON;
+                for (k, (c, d)) in maps.iter().enumerate() {
+                    for j in 0..nc {
+                        let bound = 2.0
+                            * 10.0
+                            * n as f64
+                            * eps
+                            * (kappa + 1.0)
+                            * c.norm()
+                            * x.column(j).norm()
+                            + 4.0 * eps * d[j].abs();
+                        let diff = (h[(k, j)] - lu[(k, j)]).norm();
+                        if bound > 0.0 {
+                            worst = worst.max(diff / bound);
+                        }
+                        assert!(
+                            diff <= bound,
+                            "{controller:?} {} at {f} Hz, wheel {j}: {} vs {} (κ = {kappa:e})",
+                            outputs[k].key(&model),
+                            h[(k, j)],
+                            lu[(k, j)]
+                        );
+                    }
+                }
+            }
+        }
+        eprintln!("Hessenberg vs LU: largest difference / bound = {worst:e}");
+    }
 }

@@ -24,7 +24,9 @@
 
 use nalgebra::Complex;
 
-use super::response::{transfer_matrix, CarClosedLoop, CarOutput, CarOutputKind};
+#[cfg(test)]
+use super::response::transfer_matrix;
+use super::response::{CarClosedLoop, CarOutput, CarOutputKind, CarTransfer};
 use super::VehicleModel;
 use crate::analysis::spectral::{integrate_spectra, resonance_breakpoints_hz, SpectralOptions};
 use crate::analysis::stochastic::gaussian_mean_abs_product;
@@ -171,17 +173,16 @@ pub fn car_ride_metrics(
             .collect(),
         ..SpectralOptions::default()
     };
-    let mut smooth = vec![Complex::new(0.0, 0.0); outputs.len() * outputs.len()];
-    let mut oscillating = smooth.clone();
     let pairs = quantity_pairs(nc);
+    let mut spectra = RideSpectra::new(closed_loop, &maps, road, pairs.clone())?;
+    let (mut smooth, mut oscillating) = (vec![0.0; m], vec![0.0; m]);
     let integral = integrate_spectra(
         2 * m,
         |f: f64, g: &mut [f64]| -> Result<(), AnalysisError> {
-            output_spectra(closed_loop, &maps, road, f, &mut smooth, &mut oscillating)?;
-            let no = outputs.len();
+            spectra.fill(f, &mut smooth, &mut oscillating)?;
             let wk = comfort::weighting::magnitude(Weighting::Wk, f)?.powi(2);
             let we = comfort::weighting::magnitude(Weighting::We, f)?.powi(2);
-            for (q, &(k, l, weight)) in pairs.iter().enumerate() {
+            for (q, &(k, _, weight)) in pairs.iter().enumerate() {
                 let w = match weight {
                     Weight::None => 1.0,
                     Weight::Wk => wk,
@@ -189,12 +190,8 @@ pub fn car_ride_metrics(
                 };
                 // The half car has no roll: exactly zero, not rounding to integrate.
                 let zero = !full && k == 2;
-                g[q] = if zero { 0.0 } else { w * smooth[k * no + l].re };
-                g[m + q] = if zero {
-                    0.0
-                } else {
-                    w * oscillating[k * no + l].re
-                };
+                g[q] = if zero { 0.0 } else { w * smooth[q] };
+                g[m + q] = if zero { 0.0 } else { w * oscillating[q] };
             }
             Ok(())
         },
@@ -315,6 +312,102 @@ fn quantity_pairs(corners: usize) -> Vec<(usize, usize, Weight)> {
     v
 }
 
+/// The road inputs of [`RideSpectra`] as wheel weights (corners × inputs): per track t,
+/// its front wheels (column 2t) and its rear wheels (column 2t + 1). The full car's tracks
+/// are the sum (Z_L + Z_R)/2 and the difference (Z_L − Z_R)/2 (corners fl, fr, rl, rr),
+/// the half car's the one track (corners f, r).
+fn track_weights(full: bool) -> nalgebra::DMatrix<f64> {
+    if full {
+        nalgebra::DMatrix::from_column_slice(
+            4,
+            4,
+            &[
+                1.0, 1.0, 0.0, 0.0, //
+                0.0, 0.0, 1.0, 1.0, //
+                1.0, -1.0, 0.0, 0.0, //
+                0.0, 0.0, 1.0, -1.0,
+            ],
+        )
+    } else {
+        nalgebra::DMatrix::identity(2, 2)
+    }
+}
+
+/// The real parts of the cross-spectra Φ_kl of chosen output pairs, split as in
+/// [`output_spectra`] into the part without the wheelbase delay and the delay's
+/// oscillating part, from one Hessenberg evaluation per frequency ([`CarTransfer`]) of
+/// the outputs' responses to each track's front and rear wheels.
+struct RideSpectra {
+    transfer: CarTransfer,
+    /// H(j2πf), outputs × (tracks × {front, rear}), row-major.
+    h: Vec<Complex<f64>>,
+    pairs: Vec<(usize, usize, Weight)>,
+    full: bool,
+    road: CarRoad,
+    delay_s: f64,
+}
+
+impl RideSpectra {
+    fn new(
+        closed_loop: &CarClosedLoop,
+        maps: &[(nalgebra::RowDVector<f64>, nalgebra::RowDVector<f64>)],
+        road: &CarRoad,
+        pairs: Vec<(usize, usize, Weight)>,
+    ) -> Result<Self, AnalysisError> {
+        let model = &closed_loop.model;
+        let full = model.kind == VehicleModel::Full;
+        let weights = track_weights(full);
+        let transfer = CarTransfer::new(closed_loop, maps, &weights)?;
+        let h = vec![Complex::new(0.0, 0.0); transfer.outputs() * transfer.inputs()];
+        Ok(Self {
+            transfer,
+            h,
+            pairs,
+            full,
+            road: *road,
+            delay_s: model.wheelbase_m / road.speed_m_per_s,
+        })
+    }
+
+    /// Re Φ_kl at `f_hz` of every pair, its smooth part into `smooth` and its oscillating
+    /// part into `oscillating` (one value per pair).
+    fn fill(
+        &mut self,
+        f_hz: f64,
+        smooth: &mut [f64],
+        oscillating: &mut [f64],
+    ) -> Result<(), AnalysisError> {
+        self.transfer.evaluate(f_hz, &mut self.h)?;
+        let q = self.transfer.inputs();
+        let g = self.road.road.temporal_psd(f_hz, self.road.speed_m_per_s)?;
+        let psd = if self.full {
+            let n = f_hz / self.road.speed_m_per_s;
+            let rho = crate::road::left_right_coherence(
+                n,
+                self.road.track_width_m,
+                self.road.road.waviness,
+            )?;
+            [0.5 * g * (1.0 + rho), 0.5 * g * (1.0 - rho)]
+        } else {
+            [g, 0.0]
+        };
+        let e = Complex::from_polar(1.0, -std::f64::consts::TAU * f_hz * self.delay_s);
+        let h = &self.h;
+        for (p, &(k, l, _)) in self.pairs.iter().enumerate() {
+            let (mut sm, mut os) = (0.0, 0.0);
+            for (t, &s) in psd.iter().enumerate().take(q / 2) {
+                let (ak, bk) = (h[k * q + 2 * t], h[k * q + 2 * t + 1]);
+                let (al, bl) = (h[l * q + 2 * t], h[l * q + 2 * t + 1]);
+                sm += s * (ak.conj() * al + bk.conj() * bl).re;
+                os += s * (ak.conj() * bl * e + bk.conj() * al * e.conj()).re;
+            }
+            smooth[p] = sm;
+            oscillating[p] = os;
+        }
+        Ok(())
+    }
+}
+
 /// The cross-spectra Φ_kl (outputs × outputs, row-major into `smooth` and `oscillating`)
 /// of the outputs `maps` at `f_hz` on `road`, split into the part without the wheelbase
 /// delay and the delay's oscillating part: Φ = smooth + oscillating.
@@ -331,7 +424,9 @@ fn quantity_pairs(corners: usize) -> Vec<(usize, usize, Weight)> {
 ///
 /// the same as Σ_ij conj(H_ki) S_ij H_lj with the wheel-input PSD matrix
 /// ([`crate::road::full_car_input_psd`], tested against it), without its cancellation
-/// when the tracks are nearly equal. The half car has one track, S = G.
+/// when the tracks are nearly equal. The half car has one track, S = G. (The reference
+/// route of the tests; [`RideSpectra`] computes the pairs the ride needs.)
+#[cfg(test)]
 pub(crate) fn output_spectra(
     closed_loop: &CarClosedLoop,
     maps: &[(nalgebra::RowDVector<f64>, nalgebra::RowDVector<f64>)],
@@ -394,6 +489,103 @@ mod tests {
     use crate::road::RoadClass;
     use crate::vehicle::design::{car_law, CarController};
     use crate::vehicle::model::CarModel;
+
+    /// The ride's integrand (Hessenberg route, only the pairs it needs) equals the
+    /// cross-spectra of every output pair from the dense LU route, for every law, half and
+    /// full car, from below the body modes to far above the wheel hop.
+    #[test]
+    fn the_ride_pairs_equal_the_dense_route() {
+        let study = Study::PASSENGER_CAR;
+        for kind in [VehicleModel::Half, VehicleModel::Full] {
+            let model = CarModel::of_kind(&study.car, kind);
+            let nc = model.corner_count();
+            for controller in CarController::ALL {
+                let law = car_law(&study, &model, controller, None).unwrap();
+                let cl = CarClosedLoop::new(&model, &law);
+                let mut outputs: Vec<CarOutput> = [
+                    CarOutputKind::SeatAcceleration,
+                    CarOutputKind::PitchAcceleration,
+                    CarOutputKind::RollAcceleration,
+                ]
+                .iter()
+                .map(|&kind| CarOutput { kind, corner: None })
+                .collect();
+                for i in 0..nc {
+                    outputs.extend(
+                        [
+                            CarOutputKind::Travel,
+                            CarOutputKind::TyreLoadRatio,
+                            CarOutputKind::Force,
+                            CarOutputKind::ExtensionRate,
+                        ]
+                        .iter()
+                        .map(|&kind| CarOutput {
+                            kind,
+                            corner: Some(i),
+                        }),
+                    );
+                }
+                let maps: Vec<_> = outputs.iter().map(|&o| cl.output_map(o)).collect();
+                let road = CarRoad {
+                    road: IsoRoad::from_class(RoadClass::C),
+                    speed_m_per_s: 20.0,
+                    track_width_m: 1.5,
+                };
+                let pairs = quantity_pairs(nc);
+                let mut fast = RideSpectra::new(&cl, &maps, &road, pairs.clone()).unwrap();
+                let no = maps.len();
+                let mut smooth = vec![Complex::new(0.0, 0.0); no * no];
+                let mut osc = smooth.clone();
+                let (mut s, mut o) = (vec![0.0; pairs.len()], vec![0.0; pairs.len()]);
+                for f in [0.03, 0.9, 1.4, 7.0, 12.0, 90.0, 3000.0] {
+                    output_spectra(&cl, &maps, &road, f, &mut smooth, &mut osc).unwrap();
+                    fast.fill(f, &mut s, &mut o).unwrap();
+                    // Rounding scale: both routes solve (jωI − A) X = B W backward stably
+                    // (W the track weights), so each response h_kt is within
+                    // δ_k = 20 n ε (κ + 1) σ_k of the exact one (the bound of
+                    // `the_hessenberg_route_equals_the_lu_route`), with κ the condition
+                    // number of jωI − A and σ_k = ‖c_k‖ max_t ‖x_t‖ + max_t |d_kt|.
+                    // Each Φ_kl is a sum over 2 tracks × 2 products of S ≤ G times two
+                    // responses, so the routes differ by at most 8 G (σ_k δ_l + δ_k σ_l).
+                    let n = cl.a.nrows();
+                    let w = std::f64::consts::TAU * f;
+                    let mut a = cl.a.map(|v| Complex::new(-v, 0.0));
+                    for i in 0..n {
+                        a[(i, i)] += Complex::new(0.0, w);
+                    }
+                    let sv = a.clone().singular_values();
+                    let kappa = sv.max() / sv.min();
+                    let bw = &cl.b * track_weights(kind == VehicleModel::Full);
+                    let x = a.lu().solve(&bw.map(|v| Complex::new(v, 0.0))).unwrap();
+                    let xmax = x.column_iter().map(|c| c.norm()).fold(0.0, f64::max);
+                    let dw: Vec<f64> = maps
+                        .iter()
+                        .map(|(_, d)| (d * track_weights(kind == VehicleModel::Full)).amax())
+                        .collect();
+                    let sigma: Vec<f64> = maps
+                        .iter()
+                        .zip(&dw)
+                        .map(|((c, _), d)| c.norm() * xmax + d)
+                        .collect();
+                    let delta =
+                        |k: usize| 20.0 * n as f64 * f64::EPSILON * (kappa + 1.0) * sigma[k];
+                    let g = road.road.temporal_psd(f, road.speed_m_per_s).unwrap();
+                    for (p, &(k, l, _)) in pairs.iter().enumerate() {
+                        let bound = 8.0 * g * (sigma[k] * delta(l) + delta(k) * sigma[l]);
+                        for (fast, dense) in
+                            [(s[p], smooth[k * no + l].re), (o[p], osc[k * no + l].re)]
+                        {
+                            assert!(
+                                (fast - dense).abs() <= bound,
+                                "{kind} {controller:?} at {f} Hz, ({k}, {l}): {fast} vs {dense}, \
+                                 bound {bound:e}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_track_decomposition_is_the_wheel_input_psd_matrix() {
