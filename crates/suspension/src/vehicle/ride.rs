@@ -17,7 +17,17 @@
 //! Neither the coherence (Bessel functions) nor the delay e^{−jωL/V} is rational, so no
 //! Lyapunov equation applies: the integrals are computed together by the adaptive
 //! Gauss–Kronrod quadrature of [`crate::analysis::spectral`], with its error control,
-//! the loop's resonances as breakpoints. The comfort total is the point vibration total
+//! the loop's resonances as breakpoints. Each frequency costs one solve through the
+//! loop's Hessenberg form ([`super::response::CarTransfer`]) for the responses to each
+//! track's front and rear wheels, and only the cross-spectra the metrics need are formed.
+//!
+//! A law that feeds the measured road (tyre deflections) straight through to its forces
+//! has outputs y = c x + d z_r with d ≠ 0 on both axles: their spectra fall only as the
+//! road's, and the front–rear term d_k S d_l cos(2π f L/V) oscillates to the highest
+//! frequencies. Above 100 Hz that term, a known scalar function of f (the road's PSD, the
+//! coherence, the weighting), is integrated apart without any solve, to a quarter of the
+//! tolerance on each quantity's scale; the solves integrate the rest, which falls faster,
+//! so the band they must resolve ends much lower. The comfort total is the point vibration total
 //! value a_v = √(a_wz² + (0.63 a_wrx)² + (0.40 a_wry)²) (ISO 2631-1 clause 8.2, seat
 //! surface), and its Annex C reaction. The mean absolute power assumes Gaussian signals,
 //! as the quarter car's does.
@@ -107,10 +117,35 @@ pub struct CarRideMetrics {
 /// evaluations.
 pub const RIDE_TOLERANCE: f64 = 1e-6;
 
+/// The frequency (Hz) above which the road feedthrough's oscillating term is integrated
+/// apart from the solves (see `RideSpectra::feedthrough_split_hz`): well above the wheel
+/// hop, where the feedthrough dominates the outputs that have one. A root-panel boundary
+/// of the ride's quadrature (0.01 Hz × 10^(16/4)), so no panel straddles it.
+const FEEDTHROUGH_SPLIT_HZ: f64 = 100.0;
+
+/// The least number of delay periods τ below the split for it to be used: a shorter delay
+/// (a very high speed) barely oscillates, and the whole integrand is left to the solves.
+const FEEDTHROUGH_MIN_PERIODS: f64 = 1.0;
+
+/// The part of the ride tolerance (on each quantity's scale) the feedthrough term's
+/// separate integral may take.
+const FEEDTHROUGH_SHARE: f64 = 0.25;
+
 /// The ride metrics of a closed loop on `road` (exact up to the quadrature's tolerance).
 pub fn car_ride_metrics(
     closed_loop: &CarClosedLoop,
     road: &CarRoad,
+) -> Result<CarRideMetrics, AnalysisError> {
+    ride_metrics(closed_loop, road, true)
+}
+
+/// [`car_ride_metrics`], with the road feedthrough's high-frequency oscillating term
+/// integrated apart (`split`, the default) or left to the solves (the tests' second
+/// route).
+fn ride_metrics(
+    closed_loop: &CarClosedLoop,
+    road: &CarRoad,
+    split: bool,
 ) -> Result<CarRideMetrics, AnalysisError> {
     road.validate()?;
     if !closed_loop.is_stable() {
@@ -155,11 +190,21 @@ pub fn car_ride_metrics(
     // (whose tolerance is set by the smooth part's size).
     let m = 6 + 5 * nc;
     let poles = crate::linalg::eigenvalues(&closed_loop.a).unwrap_or_default();
+    let pairs = quantity_pairs(nc);
+    let mut spectra = RideSpectra::new(closed_loop, &maps, road, pairs.clone())?;
+    let split = if split {
+        spectra.feedthrough_split_hz()
+    } else {
+        None
+    };
+    spectra.split_hz = split;
+    let mut breakpoints_hz = resonance_breakpoints_hz(&poles);
+    breakpoints_hz.extend(split);
     let options = SpectralOptions {
         relative_tolerance: RIDE_TOLERANCE,
         panels_per_decade: 4,
         max_panels: 20_000,
-        breakpoints_hz: resonance_breakpoints_hz(&poles),
+        breakpoints_hz,
         tolerance_reference: (0..2 * m).map(|k| k % m).collect(),
         // The oscillating parts vary as cos(2π f L/V + φ).
         oscillation_rad_per_hz: (0..2 * m)
@@ -173,8 +218,6 @@ pub fn car_ride_metrics(
             .collect(),
         ..SpectralOptions::default()
     };
-    let pairs = quantity_pairs(nc);
-    let mut spectra = RideSpectra::new(closed_loop, &maps, road, pairs.clone())?;
     let (mut smooth, mut oscillating) = (vec![0.0; m], vec![0.0; m]);
     let integral = integrate_spectra(
         2 * m,
@@ -197,11 +240,21 @@ pub fn car_ride_metrics(
         },
         &options,
     )?;
+    // The feedthrough's oscillating part above the split, integrated apart (no solve).
+    let tail = match split {
+        Some(split_hz) => {
+            let scales: Vec<f64> = (0..m)
+                .map(|q| integral.absolute_integrals[q].max(integral.absolute_integrals[m + q]))
+                .collect();
+            spectra.feedthrough_tail(split_hz, &scales)?
+        }
+        None => vec![(0.0, 0.0); m],
+    };
     let sum: Vec<f64> = (0..m)
-        .map(|q| integral.values[q] + integral.values[m + q])
+        .map(|q| integral.values[q] + integral.values[m + q] + tail[q].0)
         .collect();
     let error: Vec<f64> = (0..m)
-        .map(|q| integral.error_estimates[q] + integral.error_estimates[m + q])
+        .map(|q| integral.error_estimates[q] + integral.error_estimates[m + q] + tail[q].1)
         .collect();
     let scale: Vec<f64> = (0..m)
         .map(|q| integral.absolute_integrals[q].max(integral.absolute_integrals[m + q]))
@@ -287,6 +340,15 @@ enum Weight {
     We,
 }
 
+/// The index of a weighting among 1, Wk², We² (the feedthrough tail's basis integrals).
+fn weight_index(weight: Weight) -> usize {
+    match weight {
+        Weight::None => 0,
+        Weight::Wk => 1,
+        Weight::We => 2,
+    }
+}
+
 /// The quantities as (output k, output l, weighting) over the outputs of
 /// [`car_ride_metrics`]: the seat, pitch and roll accelerations (outputs 0–2), then per
 /// corner c the outputs 3 + 4c … (travel, tyre load, force, extension rate).
@@ -345,6 +407,13 @@ struct RideSpectra {
     full: bool,
     road: CarRoad,
     delay_s: f64,
+    /// Per pair and track t, c_t = d_ak d_bl + d_bk d_al: the road feedthrough D's
+    /// product between the track's front (a) and rear (b) wheels, so that the pair's
+    /// oscillating part has the feedthrough term Σ_t S_t c_t cos(2π f τ).
+    feedthrough: Vec<[f64; 2]>,
+    /// Above this frequency (Hz) [`RideSpectra::fill`] leaves the feedthrough term out of
+    /// the oscillating parts ([`RideSpectra::feedthrough_split_hz`]).
+    split_hz: Option<f64>,
 }
 
 impl RideSpectra {
@@ -359,14 +428,177 @@ impl RideSpectra {
         let weights = track_weights(full);
         let transfer = CarTransfer::new(closed_loop, maps, &weights)?;
         let h = vec![Complex::new(0.0, 0.0); transfer.outputs() * transfer.inputs()];
-        Ok(Self {
+        let q = transfer.inputs();
+        let dw: Vec<f64> = maps
+            .iter()
+            .flat_map(|(_, d)| {
+                let row = d * &weights;
+                (0..q).map(move |j| row[j])
+            })
+            .collect();
+        let feedthrough = pairs
+            .iter()
+            .map(|&(k, l, _)| {
+                let mut c = [0.0; 2];
+                for (t, ct) in c.iter_mut().enumerate().take(q / 2) {
+                    let (ak, bk) = (dw[k * q + 2 * t], dw[k * q + 2 * t + 1]);
+                    let (al, bl) = (dw[l * q + 2 * t], dw[l * q + 2 * t + 1]);
+                    *ct = ak * bl + bk * al;
+                }
+                c
+            })
+            .collect();
+        let delay_s = model.wheelbase_m / road.speed_m_per_s;
+        let mut spectra = Self {
             transfer,
             h,
             pairs,
             full,
             road: *road,
-            delay_s: model.wheelbase_m / road.speed_m_per_s,
-        })
+            delay_s,
+            feedthrough,
+            split_hz: None,
+        };
+        spectra.split_hz = spectra.feedthrough_split_hz();
+        Ok(spectra)
+    }
+
+    /// Where the road feedthrough's oscillating term is split off, or `None` where it is
+    /// zero (no pair has a feedthrough on both axles of a track) or the delay is too short
+    /// to oscillate below it (fewer than [`FEEDTHROUGH_MIN_PERIODS`] periods).
+    ///
+    /// The feedthrough D of the road makes an output's spectrum fall only as the road's
+    /// does, and its term between the front and rear wheels oscillates as cos(2π f τ) to
+    /// the highest frequencies, where resolving it took most of the evaluations. Above
+    /// the split, that term is a known scalar function of f (the road's PSD, the
+    /// coherence, the weighting), integrated on its own without any solve
+    /// ([`RideSpectra::feedthrough_tail`]); what the solves integrate there, the
+    /// oscillating part less that term, falls faster.
+    fn feedthrough_split_hz(&self) -> Option<f64> {
+        let any = self.feedthrough.iter().flatten().any(|c| *c != 0.0);
+        (any && FEEDTHROUGH_SPLIT_HZ * self.delay_s >= FEEDTHROUGH_MIN_PERIODS)
+            .then_some(FEEDTHROUGH_SPLIT_HZ)
+    }
+
+    /// Σ_t S_t(f) c_t of every pair at `f_hz` is `psd_sum·(c_0 + c_1)/2 + psd_diff·(c_0 −
+    /// c_1)/2` on the full car (S_0,1 = G (1 ± ρ)/2): G and G ρ; the half car's G c_0.
+    fn feedthrough_term(&self, p: usize, g: f64, g_rho: f64) -> f64 {
+        let c = self.feedthrough[p];
+        if self.full {
+            0.5 * (g * (c[0] + c[1]) + g_rho * (c[0] - c[1]))
+        } else {
+            g * c[0]
+        }
+    }
+
+    /// ∫_split^∞ w(f) Σ_t S_t(f) c_t cos(2π f τ) df of every pair (its weighting w), with
+    /// its error estimate: six scalar integrals (G and G ρ, times 1, Wk² and We²) by the
+    /// same adaptive quadrature with its oscillation bound, combined per pair, each
+    /// pair's error within [`FEEDTHROUGH_SHARE`] of the ride tolerance on its scale
+    /// `scales[p]` (the pair's ∫|g| df from the solves).
+    fn feedthrough_tail(
+        &self,
+        split_hz: f64,
+        scales: &[f64],
+    ) -> Result<Vec<(f64, f64)>, AnalysisError> {
+        let k = std::f64::consts::TAU * self.delay_s;
+        let mut options = SpectralOptions {
+            relative_tolerance: 0.1,
+            // Four zero root panels below the split: no low-frequency tail.
+            lower_hz: split_hz / 10.0,
+            upper_hz: split_hz * 10.0,
+            min_hz: split_hz / 10.0,
+            panels_per_decade: 4,
+            max_panels: 20_000,
+            breakpoints_hz: vec![split_hz],
+            oscillation_rad_per_hz: vec![k; 6],
+            ..SpectralOptions::default()
+        };
+        let road = self.road;
+        let full = self.full;
+        let integrand = |f: f64, out: &mut [f64]| -> Result<(), AnalysisError> {
+            if f < split_hz {
+                return Ok(());
+            }
+            let g = road.road.temporal_psd(f, road.speed_m_per_s)?;
+            let rho = if full {
+                crate::road::left_right_coherence(
+                    f / road.speed_m_per_s,
+                    road.track_width_m,
+                    road.road.waviness,
+                )?
+            } else {
+                0.0
+            };
+            let c = (k * f).cos();
+            let wk = comfort::weighting::magnitude(Weighting::Wk, f)?.powi(2);
+            let we = comfort::weighting::magnitude(Weighting::We, f)?.powi(2);
+            for (i, w) in [1.0, wk, we].into_iter().enumerate() {
+                out[2 * i] = w * g * c;
+                out[2 * i + 1] = w * g * rho * c;
+            }
+            Ok(())
+        };
+        // The error each pair may take: a quarter of the ride's tolerance on its scale
+        // (the pair's ∫|g| from the solves), shared by its two basis integrals. The first,
+        // coarse pass (ε = 0.1) gives each basis integral's magnitude ∫|g|, hence the
+        // relative tolerance that meets every pair's share.
+        let allowed = |basis: usize| -> f64 {
+            (0..self.pairs.len())
+                .filter(|&p| weight_index(self.pairs[p].2) == basis / 2)
+                .map(|p| {
+                    let c = self.feedthrough[p];
+                    let coefficient = if !full {
+                        if basis.is_multiple_of(2) {
+                            c[0].abs()
+                        } else {
+                            0.0
+                        }
+                    } else if basis.is_multiple_of(2) {
+                        0.5 * (c[0] + c[1]).abs()
+                    } else {
+                        0.5 * (c[0] - c[1]).abs()
+                    };
+                    if coefficient > 0.0 {
+                        0.5 * FEEDTHROUGH_SHARE * RIDE_TOLERANCE * scales[p] / coefficient
+                    } else {
+                        f64::INFINITY
+                    }
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        let coarse = integrate_spectra(6, integrand, &options)?;
+        let epsilon = (0..6)
+            .map(|i| {
+                let a = coarse.absolute_integrals[i];
+                if a > 0.0 {
+                    allowed(i) / a
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .fold(0.1f64, f64::min)
+            .max(crate::analysis::spectral::MIN_RELATIVE_TOLERANCE);
+        let basis = if epsilon < options.relative_tolerance {
+            options.relative_tolerance = epsilon;
+            integrate_spectra(6, integrand, &options)?
+        } else {
+            coarse
+        };
+        Ok((0..self.pairs.len())
+            .map(|p| {
+                let i = weight_index(self.pairs[p].2);
+                let value = self.feedthrough_term(p, basis.values[2 * i], basis.values[2 * i + 1]);
+                let c = self.feedthrough[p];
+                let error = if full {
+                    0.5 * ((c[0] + c[1]).abs() * basis.error_estimates[2 * i]
+                        + (c[0] - c[1]).abs() * basis.error_estimates[2 * i + 1])
+                } else {
+                    c[0].abs() * basis.error_estimates[2 * i]
+                };
+                (value, error)
+            })
+            .collect())
     }
 
     /// Re Φ_kl at `f_hz` of every pair, its smooth part into `smooth` and its oscillating
@@ -392,6 +624,9 @@ impl RideSpectra {
             [g, 0.0]
         };
         let e = Complex::from_polar(1.0, -std::f64::consts::TAU * f_hz * self.delay_s);
+        // Above the split the feedthrough's oscillating term is integrated apart.
+        let split = self.split_hz.is_some_and(|s| f_hz >= s);
+        let (g_rho, cos) = (psd[0] - psd[1], e.re);
         let h = &self.h;
         for (p, &(k, l, _)) in self.pairs.iter().enumerate() {
             let (mut sm, mut os) = (0.0, 0.0);
@@ -400,6 +635,9 @@ impl RideSpectra {
                 let (al, bl) = (h[l * q + 2 * t], h[l * q + 2 * t + 1]);
                 sm += s * (ak.conj() * al + bk.conj() * bl).re;
                 os += s * (ak.conj() * bl * e + bk.conj() * al * e.conj()).re;
+            }
+            if split {
+                os -= self.feedthrough_term(p, g, g_rho) * cos;
             }
             smooth[p] = sm;
             oscillating[p] = os;
@@ -490,6 +728,79 @@ mod tests {
     use crate::vehicle::design::{car_law, CarController};
     use crate::vehicle::model::CarModel;
 
+    /// The feedthrough's oscillating term integrated apart above the split gives the
+    /// metrics of the whole integrand left to the solves (the laws whose road feedthrough
+    /// reaches both axles: centralised and decentralised). Each route meets the ride
+    /// tolerance 1e-6 (its estimate is QUADPACK's, usually far above the error), so they
+    /// agree within 4e-6 of each figure's scale (a mean power: of the force and rate RMS
+    /// product); the split route needs far fewer solves.
+    #[test]
+    fn the_split_feedthrough_gives_the_whole_integral() {
+        let study = Study::PASSENGER_CAR;
+        let model = CarModel::of_kind(&study.car, VehicleModel::Full);
+        let road = CarRoad {
+            road: IsoRoad::from_class(RoadClass::C),
+            speed_m_per_s: 20.0,
+            track_width_m: 1.522,
+        };
+        for controller in [CarController::Centralised, CarController::Decentralised] {
+            let law = car_law(&study, &model, controller, None).unwrap();
+            let cl = CarClosedLoop::new(&model, &law);
+            let split = ride_metrics(&cl, &road, true).unwrap();
+            let whole = ride_metrics(&cl, &road, false).unwrap();
+            assert!(split.evaluations < whole.evaluations / 2, "{controller:?}");
+            let close = |a: f64, b: f64, scale: f64, what: &str| {
+                assert!(
+                    (a - b).abs() <= 4e-6 * scale,
+                    "{controller:?} {what}: {a} vs {b}"
+                );
+            };
+            for (a, b, what) in [
+                (
+                    split.seat_acceleration_rms,
+                    whole.seat_acceleration_rms,
+                    "seat",
+                ),
+                (split.seat_weighted_rms, whole.seat_weighted_rms, "a_wz"),
+                (
+                    split.pitch_acceleration_rms,
+                    whole.pitch_acceleration_rms,
+                    "pitch",
+                ),
+                (split.pitch_weighted_rms, whole.pitch_weighted_rms, "a_wry"),
+                (
+                    split.roll_acceleration_rms,
+                    whole.roll_acceleration_rms,
+                    "roll",
+                ),
+                (split.roll_weighted_rms, whole.roll_weighted_rms, "a_wrx"),
+            ] {
+                close(a, b, b, what);
+            }
+            for (a, b) in split.corners.iter().zip(&whole.corners) {
+                close(a.travel_rms_m, b.travel_rms_m, b.travel_rms_m, "travel");
+                close(
+                    a.tyre_load_ratio_rms,
+                    b.tyre_load_ratio_rms,
+                    b.tyre_load_ratio_rms,
+                    "tyre",
+                );
+                close(a.force_rms_n, b.force_rms_n, b.force_rms_n, "force");
+                // |Re Φ_uv| ≤ √(Φ_uu Φ_vv): the cross term's scale is at most σ_u σ_v,
+                // which is at most π/2 E|u v| for Gaussian signals.
+                let power_scale = 2.0 * b.power_abs_mean_w;
+                close(a.power_mean_w, b.power_mean_w, power_scale, "power");
+                close(
+                    a.power_abs_mean_w,
+                    b.power_abs_mean_w,
+                    b.power_abs_mean_w,
+                    "|power|",
+                );
+            }
+            assert!(split.relative_error_estimate <= RIDE_TOLERANCE * 4.0);
+        }
+    }
+
     /// The ride's integrand (Hessenberg route, only the pairs it needs) equals the
     /// cross-spectra of every output pair from the dense LU route, for every law, half and
     /// full car, from below the body modes to far above the wheel hop.
@@ -572,9 +883,24 @@ mod tests {
                     let g = road.road.temporal_psd(f, road.speed_m_per_s).unwrap();
                     for (p, &(k, l, _)) in pairs.iter().enumerate() {
                         let bound = 8.0 * g * (sigma[k] * delta(l) + delta(k) * sigma[l]);
-                        for (fast, dense) in
-                            [(s[p], smooth[k * no + l].re), (o[p], osc[k * no + l].re)]
-                        {
+                        // Above the split the fast route leaves the feedthrough's
+                        // oscillating term out (integrated apart): add it back.
+                        let split = fast.split_hz.is_some_and(|s| f >= s);
+                        let term = if split {
+                            let rho = if kind == VehicleModel::Full {
+                                crate::road::left_right_coherence(f / 20.0, 1.5, 2.0).unwrap()
+                            } else {
+                                0.0
+                            };
+                            let cos = (std::f64::consts::TAU * f * model.wheelbase_m / 20.0).cos();
+                            fast.feedthrough_term(p, g, g * rho) * cos
+                        } else {
+                            0.0
+                        };
+                        for (fast, dense) in [
+                            (s[p], smooth[k * no + l].re),
+                            (o[p] + term, osc[k * no + l].re),
+                        ] {
                             assert!(
                                 (fast - dense).abs() <= bound,
                                 "{kind} {controller:?} at {f} Hz, ({k}, {l}): {fast} vs {dense}, \
