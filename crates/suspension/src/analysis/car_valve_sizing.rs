@@ -523,6 +523,56 @@ pub fn size_car_actuator(
     })
 }
 
+/// What an actuator can deliver at most: the force with the whole drop across the
+/// piston, and the rate with the valve fully open and no load.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+pub struct ActuatorCapacity {
+    /// F_max = A (Ps − Pe), the stall force (N): the load pressure cannot exceed the
+    /// drop, so no force beyond it is produced at any rate. A is the smaller piston area.
+    pub force_n: f64,
+    /// Q_max = Csp Xmax sqrt((Ps − Pe)/2), the load flow of the fully open valve with no
+    /// load pressure (m³/s): half the drop across each metering edge.
+    pub no_load_flow_m3_per_s: f64,
+    /// v_max = Q_max / A, the fastest extension rate (m/s), at no force. A is the larger
+    /// piston area.
+    pub velocity_m_per_s: f64,
+}
+
+impl ActuatorCapacity {
+    /// The capacity of `actuator` (validated first).
+    pub fn of(actuator: &HydraulicActuator) -> Result<Self, AnalysisError> {
+        actuator.validate("hydraulic")?;
+        let drop = actuator.supply_pressure - actuator.return_pressure;
+        let small = actuator.piston_area_y.min(actuator.piston_area_z);
+        let large = actuator.piston_area_y.max(actuator.piston_area_z);
+        let flow = actuator.flow_coefficient * actuator.spool_limit * (0.5 * drop).sqrt();
+        Ok(Self {
+            force_n: finite("the stall force", small * drop)?,
+            no_load_flow_m3_per_s: finite("the no-load flow", flow)?,
+            velocity_m_per_s: finite("the no-load rate", flow / large)?,
+        })
+    }
+
+    /// The fastest extension rate at the force `force_n` (N) along the valve's
+    /// flow–pressure limit: v_max sqrt(1 − |F|/F_max) (m/s; 0 at and beyond the stall
+    /// force). The flow through the metering edges falls with the root of their drop.
+    pub fn velocity_at_force_m_per_s(&self, force_n: f64) -> f64 {
+        let left = 1.0 - force_n.abs() / self.force_n;
+        if left > 0.0 {
+            self.velocity_m_per_s * left.sqrt()
+        } else {
+            0.0
+        }
+    }
+
+    /// True when a peak force `force_n` (N) and a peak rate `rate_m_per_s` (m/s) met at
+    /// once lie within the flow–pressure limit (conservative: peaks are not in phase).
+    pub fn holds(&self, force_n: f64, rate_m_per_s: f64) -> bool {
+        rate_m_per_s.abs() <= self.velocity_at_force_m_per_s(force_n)
+    }
+}
+
 /// What a corner must achieve in the nonlinear check ([`check_car_actuator`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
@@ -709,4 +759,33 @@ pub fn check_car_actuator(
         plan: Some(run.plan),
         steps: stats.accepted_steps + stats.rejected_steps,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The preset's actuator by hand: A = 2.35945e−4 m², Ps − Pe = 9.83 MPa (the sizing
+    /// text's drop), Csp = 0.00225925, Xmax = 1 mm.
+    #[test]
+    fn the_capacity_is_the_stall_force_and_the_no_load_rate() {
+        let a = Study::PASSENGER_CAR.actuator;
+        let c = ActuatorCapacity::of(&a).unwrap();
+        let drop = a.supply_pressure - a.return_pressure;
+        assert_eq!(c.force_n, a.piston_area_y * drop);
+        let q = a.flow_coefficient * a.spool_limit * (drop / 2.0).sqrt();
+        assert!((c.no_load_flow_m3_per_s - q).abs() <= 1e-15 * q);
+        assert!((c.velocity_m_per_s - q / a.piston_area_y).abs() <= 1e-15 * c.velocity_m_per_s);
+        // The limit: full rate at no force, none at the stall force, sqrt(½) at half.
+        assert_eq!(c.velocity_at_force_m_per_s(0.0), c.velocity_m_per_s);
+        assert_eq!(c.velocity_at_force_m_per_s(c.force_n), 0.0);
+        assert_eq!(c.velocity_at_force_m_per_s(-2.0 * c.force_n), 0.0);
+        let half = c.velocity_at_force_m_per_s(0.5 * c.force_n);
+        assert!((half - c.velocity_m_per_s * 0.5_f64.sqrt()).abs() <= 1e-15 * half);
+        assert!(c.holds(0.5 * c.force_n, 0.99 * half));
+        assert!(!c.holds(0.5 * c.force_n, 1.01 * half));
+        let mut bad = a;
+        bad.flow_coefficient = -1.0;
+        assert!(ActuatorCapacity::of(&bad).is_err());
+    }
 }

@@ -32,6 +32,7 @@
 //! force between the masses: setting k_s = c_s = 0 here recovers that convention.
 
 pub mod design;
+pub mod findings;
 pub mod model;
 pub mod modes;
 pub mod response;

@@ -15,6 +15,7 @@ use crate::cli::ReportArgs;
 mod beyond;
 mod figures;
 mod model;
+mod vehicle;
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -174,7 +175,7 @@ fn page(config: &Config, sections: &[Section], elapsed_s: f64) -> String {
 
 type SectionFn = fn(&Context<'_>) -> Result<Section, CliError>;
 
-/// The sections in page order.
+/// The sections in page order, for every vehicle.
 const SECTIONS: [(&str, SectionFn); 6] = [
     ("model and parameters", model::model_section),
     ("controller designs", model::design_section),
@@ -186,6 +187,19 @@ const SECTIONS: [(&str, SectionFn); 6] = [
     ),
     ("provenance", model::provenance_section),
 ];
+
+/// The whole-vehicle section, before the provenance on a half or full car.
+const VEHICLE_SECTION: (&str, SectionFn) = ("the whole vehicle", vehicle::vehicle_section);
+
+/// The sections of the page for `config`: [`SECTIONS`], with the whole-vehicle section
+/// before the provenance when the configuration is a half or full car.
+fn sections_for(config: &Config) -> Vec<(&'static str, SectionFn)> {
+    let mut v = SECTIONS.to_vec();
+    if vehicle::applies(config) {
+        v.insert(v.len() - 1, VEHICLE_SECTION);
+    }
+    v
+}
 
 /// Write `text` to `dir/index.html` through a temporary file in the same directory.
 fn write_page(dir: &Path, text: &str) -> Result<PathBuf, CliError> {
@@ -256,7 +270,8 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
         command,
     };
     let terminal = std::io::stderr().is_terminal();
-    let total = SECTIONS.len();
+    let sections_to_run = sections_for(&config);
+    let total = sections_to_run.len();
     // The count of finished sections, under a lock with the progress line so the line
     // counts up in order whichever section finishes first.
     let done = std::sync::Mutex::new(0usize);
@@ -265,7 +280,7 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
     // sections once ran on six threads of their own, each sweeping on all the cores).
     let results: Vec<Result<Section, CliError>> = with_pool(context.threads, || {
         parallel_map(
-            &SECTIONS,
+            &sections_to_run,
             context.threads,
             |_, (name, f)| {
                 // A section that panics is reported as an internal error instead of

@@ -1141,7 +1141,15 @@ pub fn provenance_section(ctx: &Context<'_>) -> Result<Section, CliError> {
     ));
     Ok(Section {
         id: "provenance",
-        title: "6. How this page was produced".into(),
+        // Section 7 where the whole-vehicle section (6) precedes it.
+        title: format!(
+            "{}. How this page was produced",
+            if super::vehicle::applies(config) {
+                7
+            } else {
+                6
+            }
+        ),
         body,
         figures: 0,
     })
