@@ -94,6 +94,9 @@ fn the_page_is_self_contained_and_complete() {
         );
         assert!(f.contains("<figcaption>"));
     }
+    // The quarter car's page has no whole-vehicle section; the provenance is section 6.
+    assert!(!html.contains("<section id=\"vehicle\">"));
+    assert!(html.contains("<h2>6. How this page was produced</h2>"));
     // The thesis's values beside the computed ones, the configuration as TOML.
     assert!(html.contains("thesis"));
     assert!(html.contains("[hydraulic]"), "the configuration as TOML");
@@ -201,6 +204,174 @@ fn the_page_renders_in_a_headless_browser() {
     colours.sort_unstable();
     colours.dedup();
     assert!(colours.len() > 20, "{} colours", colours.len());
+}
+
+/// The cells of the first table after `marker` in `html`, row by row.
+fn table_after<'a>(html: &'a str, marker: &str) -> Vec<Vec<&'a str>> {
+    let start = html.find(marker).expect("the marker");
+    let rest = &html[start..];
+    let body = &rest[rest.find("<tbody>").expect("a table")..];
+    let body = &body[..body.find("</tbody>").expect("its end")];
+    body.split("<tr>")
+        .skip(1)
+        .map(|row| {
+            row.split("<td class=\"")
+                .skip(1)
+                .map(|cell| {
+                    let cell = &cell[cell.find('>').expect("a cell") + 1..];
+                    &cell[..cell.find("</td>").expect("its end")]
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A number printed to 4 significant digits equals `exact` to half a unit of its last
+/// digit (5e−4 relative at most), plus `slack` relative.
+fn assert_printed(cell: &str, exact: f64, slack: f64, what: &str) {
+    let printed: f64 = cell.parse().unwrap_or_else(|_| panic!("{what}: '{cell}'"));
+    assert!(
+        (printed - exact).abs() <= (5e-4 + slack) * exact.abs(),
+        "{what}: printed {printed}, library {exact}"
+    );
+}
+
+/// The passenger car's page: the whole-vehicle section (6) before the provenance (7),
+/// every chart drawn, the modes table the library's modes, the comfort table's class D
+/// (carried from class C by the class factor) a direct class-D evaluation, and the DOM
+/// as a browser builds it without a console message.
+#[test]
+fn the_passenger_car_page_has_the_whole_vehicle_section() {
+    use suspension::params::Study;
+    use suspension::road::{IsoRoad, RoadClass};
+    use suspension::vehicle::design::{car_law, closed_loop_matrix, CarController};
+    use suspension::vehicle::model::CarModel;
+    use suspension::vehicle::modes::modes;
+    use suspension::vehicle::response::CarClosedLoop;
+    use suspension::vehicle::ride::{car_ride_metrics, CarRoad, RIDE_TOLERANCE};
+
+    let dir = out_dir("passenger-car");
+    let stdout = ok(&["report", "--preset", "passenger-car", "--out", arg(&dir)]);
+    assert!(stdout.contains("7 sections"), "{stdout}");
+    let page = dir.join("index.html");
+    let html = std::fs::read_to_string(&page).expect("the page exists");
+    assert!(!html.contains("<script"), "no script");
+    for attribute in ["src=\"http", "href=\"http", "@import", "url(http"] {
+        assert!(!html.contains(attribute), "nothing fetched: {attribute}");
+    }
+    let order: Vec<usize> = ["model", "figures", "comparison", "vehicle", "provenance"]
+        .iter()
+        .map(|id| {
+            html.find(&format!("<section id=\"{id}\">"))
+                .unwrap_or_else(|| panic!("section {id}"))
+        })
+        .collect();
+    assert!(order.windows(2).all(|w| w[0] < w[1]), "{order:?}");
+    assert!(html.contains("<h2>6. The whole vehicle: the full car</h2>"));
+    assert!(html.contains("<h2>7. How this page was produced</h2>"));
+    assert!(
+        html.contains("<a href=\"#vehicle\">"),
+        "in the table of contents"
+    );
+    let vehicle = &html[order[3]..order[4]];
+    for bad in ["NaN", "inf", "could not be computed"] {
+        assert!(!vehicle.contains(bad), "{bad} in section 6");
+    }
+    let all = figures(&html);
+    for id in ["fig-6-1", "fig-6-2"] {
+        assert!(
+            all.iter().any(|f| f.contains(&format!("id=\"{id}\""))),
+            "figure {id}"
+        );
+    }
+    let mut ids: Vec<&str> = all
+        .iter()
+        .map(|f| {
+            let start = f.find("id=\"").expect("an id") + 4;
+            &f[start..start + f[start..].find('"').expect("its end")]
+        })
+        .collect();
+    let count = ids.len();
+    ids.sort_unstable();
+    ids.dedup();
+    assert_eq!(ids.len(), count, "figure ids are unique");
+    for f in &all {
+        assert!(f.contains("<svg") && f.contains("<figcaption>"));
+        assert!(
+            f.contains("<polyline") || f.contains("<path"),
+            "an empty chart"
+        );
+    }
+
+    // The modes: the library's passive car, in its order, to the printed digits.
+    let study = Study::PASSENGER_CAR;
+    let model = CarModel::new(&study.car).unwrap();
+    let passive = car_law(&study, &model, CarController::Passive, None).unwrap();
+    let library = modes(&model, &closed_loop_matrix(&model, &passive)).unwrap();
+    let rows = table_after(vehicle, "6.1 Modes");
+    assert_eq!(rows.len(), 7, "heave, pitch, roll and four wheel hops");
+    assert_eq!(rows.len(), library.len());
+    for (row, m) in rows.iter().zip(&library) {
+        assert_eq!(row[0], m.name);
+        assert_printed(row[1], m.natural_frequency_hz, 0.0, "natural frequency");
+        assert!(
+            (row[2].parse::<f64>().unwrap() - m.damping_ratio).abs() <= 5e-3 * m.damping_ratio,
+            "damping ratio, 3 digits"
+        );
+    }
+
+    // The comfort table: 4 classes × 3 speeds × 6 laws. Class D was carried from class
+    // C; a direct evaluation on class D agrees to the printed digits (and the integrals'
+    // tolerance: an RMS value is the root of an integral of relative error
+    // ≤ RIDE_TOLERANCE, 10× for two independent evaluations).
+    let comfort = table_after(vehicle, "6.3 Ride comfort");
+    assert_eq!(comfort.len(), 4 * 3 * 6);
+    let law = car_law(&study, &model, CarController::Decentralised, None).unwrap();
+    let direct = car_ride_metrics(
+        &CarClosedLoop::new(&model, &law),
+        &CarRoad {
+            road: IsoRoad::from_class(RoadClass::D),
+            speed_m_per_s: 30.0,
+            track_width_m: 0.5 * (study.car.geometry.front_track + study.car.geometry.rear_track),
+        },
+    )
+    .unwrap();
+    let row = comfort
+        .iter()
+        .find(|r| r[0] == "D" && r[1] == "30" && r[2] == "decentralised")
+        .expect("the row");
+    let slack = 10.0 * RIDE_TOLERANCE;
+    assert_printed(row[3], direct.seat_weighted_rms, slack, "a_wz");
+    assert_printed(row[4], direct.point_vibration_total_value, slack, "a_v");
+    assert_eq!(row[8], direct.comfort);
+    // Each RMS value doubles from one class to the next.
+    let cell = |class: &str, k: usize| -> f64 {
+        comfort
+            .iter()
+            .find(|r| r[0] == class && r[1] == "20" && r[2] == "centralised")
+            .unwrap()[k]
+            .parse()
+            .unwrap()
+    };
+    for (lo, hi) in [("A", "B"), ("B", "C"), ("C", "D")] {
+        let ratio = cell(hi, 3) / cell(lo, 3);
+        assert!((ratio - 2.0).abs() < 2e-3, "{lo}→{hi}: {ratio}");
+    }
+    // The demands (five active laws × four corners) and the invariant points (four
+    // corners, the configured and the decoupled car).
+    assert_eq!(table_after(vehicle, "6.4 The actuators").len(), 5 * 4);
+    assert_eq!(table_after(vehicle, "6.5 The corners").len(), 2 * 4);
+
+    // The page as a browser builds it: no console message, every figure with its SVG.
+    if let Some(browser) = chromium() {
+        let (dom, log) = headless(&browser, &page, &["--dump-dom"]);
+        let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+        assert!(console.is_empty(), "console messages: {console:#?}");
+        let built = figures(&dom);
+        assert_eq!(built.len(), all.len());
+        assert!(built.iter().all(|f| f.contains("<svg")));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -282,8 +282,8 @@ mod tests {
             for s in spread(&decoupled(&study.car)) {
                 assert!(s < 1e-9, "{kind}: decoupled spread {s}");
             }
-            // The coupled car: the point is lost (a finding; the preset's is off by
-            // more than a percent at some corner).
+            // The coupled car: the point is lost (a finding; the preset's value moves
+            // more than a percent off k_t/m_b at some corner).
             let coupled = spread(&study.car);
             assert!(coupled.iter().any(|&s| s > 1e-2), "{kind}: {coupled:?}");
         }

@@ -253,7 +253,7 @@ fn modes_part(config: &Config, model: &CarModel) -> Result<String, CliError> {
         let (bz0, bz1) = range(&body, |m| m.damping_ratio);
         let (wf0, wf1) = range(&wheels, |m| m.natural_frequency_hz);
         out.push_str(&paragraph(&format!(
-            "What it means: the body's modes lie at {}–{} Hz with damping ratios {}–{}, where people are most sensitive to vertical motion (Wk peaks at 4–8 Hz, pitch and roll near 1 Hz) and where comfort is won or lost; the wheel hops lie at {}–{} Hz, an octave and more above, where the tyre load varies and road holding is decided. A law that damps the body's modes moves the first group; one that holds the wheels moves the second.",
+            "What it means: the body floats, pitches and rolls at {}–{} Hz with damping ratios {}–{}, the slow motions a passenger sees and feels (the We weighting of pitch and roll is largest there); the wheels hop at {}–{} Hz, an octave and more above, where the tyre load varies and road holding is decided. Between the two lies the 4–8 Hz band that the Wk weighting of the seat's vertical acceleration weighs most, which neither group damps: a law that damps the body's modes moves the first group, one that holds the wheels the second.",
             fmt_sig(bf0, 3),
             fmt_sig(bf1, 3),
             fmt_sig(bz0, 2),
@@ -673,56 +673,69 @@ fn invariant_part(config: &Config, model: &CarModel) -> Result<String, CliError>
     let a = car.geometry.front_axle_to_cg;
     let b = car.geometry.rear_axle_to_cg;
     let mut out = paragraph(&format!(
-        "In the quarter car any force between the masses leaves one point of the body's acceleration response unchanged: at f₁ = sqrt(k_t/m_u)/2π the axle's equation forces the suspension force to k_t Z_r, so the body's acceleration is k_t/m_b per metre of road whatever the law. In the whole car each corner's force moves the whole body, so the point above a corner also feels the other corners' forces: the point survives only where the body decouples into independent corners, with a pitch inertia I_θ = m_s a b (here {} kg·m² against the configured {}), and the in-phase road (no roll). The table gives the acceleration of the body point above each corner, |z̈_b/Z_r| at its f₁ under the in-phase road at {} m/s, for the configured car and for the same car with I_θ = m_s a b; the decoupled prediction is k_t/m_b with m_b the body mass the corner carries (m_s b/L at the front, m_s a/L at the rear, over the axle's wheels).",
+        "In the quarter car any force between the masses leaves one point of the body's acceleration response unchanged: at f₁ = sqrt(k_t/m_u)/2π the axle's equation forces the suspension force to k_t Z_r, so the body's acceleration is k_t/m_b per metre of road whatever the law. In the whole car each corner's force moves the whole body, so the body point above a corner also feels the other axle's forces, which are not fixed at this corner's f₁ (the front and rear f₁ differ); they enter through the coupling 1/m_s − a b/I_θ of the body's inertia, which vanishes only for a pitch inertia I_θ = m_s a b (here {} kg·m² against the configured {}), with the in-phase road (no roll). The table gives the acceleration of the body point above each corner, |z̈_b/Z_r| at its f₁ under the in-phase road at {} m/s, for the configured car and for the same car with I_θ = m_s a b, beside the quarter car's k_t/m_b (m_b the body mass the corner carries: m_s b/L at the front, m_s a/L at the rear, over the axle's wheels).",
         sig(car.body.mass * a * b),
         sig(car.body.pitch_inertia),
         fmt_shortest(SPEED_M_PER_S)
     ));
     let mut rows = Vec::new();
-    let mut spreads = Vec::new();
+    // Per car: the largest spread across the laws and the largest distance from k_t/m_b,
+    // both relative to k_t/m_b.
+    let mut worst = Vec::new();
     for (label, m) in [("configured", model), ("I_θ = m_s a b", &decoupled_model)] {
         // The laws take the car from the model and the weights from the study.
         let per_law = invariants(config, m)?;
-        let mut worst = 0.0_f64;
+        let (mut spread_max, mut off_max) = (0.0_f64, 0.0_f64);
         for k in 0..m.corner_count() {
             let values: Vec<f64> = per_law
                 .iter()
                 .map(|(_, v)| v[k].body_acceleration)
                 .collect();
             let p = &per_law[0].1[k];
+            let reference = p.decoupled_prediction;
             let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-            let spread = (hi - lo) / p.decoupled_prediction;
-            worst = worst.max(spread);
+            let spread = (hi - lo) / reference;
+            let off = values
+                .iter()
+                .map(|v| (v - reference).abs() / reference)
+                .fold(0.0, f64::max);
+            spread_max = spread_max.max(spread);
+            off_max = off_max.max(off);
             let mut row = vec![
                 label.to_string(),
                 p.corner.to_string(),
                 sig(p.frequency_hz),
-                sig(p.decoupled_prediction),
+                sig(reference),
             ];
             row.extend(values.iter().map(|v| sig(*v)));
             row.push(format!("{} %", fmt_sig(100.0 * spread, 2)));
+            row.push(format!("{} %", fmt_sig(100.0 * off, 2)));
             rows.push(row);
         }
-        spreads.push(worst);
+        worst.push((spread_max, off_max));
     }
-    let mut header = vec![
-        "car",
-        "corner",
-        "f₁ (Hz)",
-        "decoupled prediction k_t/m_b ((m/s²)/m)",
-    ];
+    let mut header = vec!["car", "corner", "f₁ (Hz)", "quarter car k_t/m_b ((m/s²)/m)"];
     let names: Vec<String> = COMPARED
         .iter()
         .map(|c| format!("{} ((m/s²)/m)", c.name()))
         .collect();
     header.extend(names.iter().map(String::as_str));
-    header.push("spread across the laws / prediction");
+    header.push("spread across the laws, of k_t/m_b");
+    header.push("largest distance from k_t/m_b");
     out.push_str(&table_html(&header, &rows, 2));
+    let ((spread_c, off_c), (spread_d, off_d)) = (worst[0], worst[1]);
     out.push_str(&paragraph(&format!(
-        "The finding: with I_θ = m_s a b the three laws give the same value at every corner (largest spread {} % of the prediction, the complex solves' rounding) and it is the quarter car's k_t/m_b; on the configured car the laws part by up to {} % of it. The invariant point, and with it the quarter car's limit on what any law can do at f₁, does not carry over to a coupled car: the centralised law can use the other corners' forces there.",
-        fmt_sig(100.0 * spreads[1], 2),
-        fmt_sig(100.0 * spreads[0], 2)
+        "The finding: with I_θ = m_s a b every law gives the quarter car's k_t/m_b at every corner (spread across the laws at most {} %, distance at most {} %: the complex solves' rounding), so the invariant point, and with it the quarter car's limit on what any law can do at f₁, holds corner by corner. On the configured car it does not: the value moves up to {} % off k_t/m_b, and the laws no longer meet exactly (spread up to {} %, {}); how far they part depends on how much the other axle's forces differ between the laws at this frequency.",
+        fmt_sig(100.0 * spread_d, 2),
+        fmt_sig(100.0 * off_d, 2),
+        fmt_sig(100.0 * off_c, 2),
+        fmt_sig(100.0 * spread_c, 2),
+        if spread_d > 0.0 {
+            format!("{} times the decoupled car's", fmt_sig(spread_c / spread_d, 1))
+        } else {
+            "where the decoupled car has none".to_string()
+        },
     )));
     Ok(out)
 }
@@ -731,7 +744,6 @@ fn invariant_part(config: &Config, model: &CarModel) -> Result<String, CliError>
 mod tests {
     use super::*;
     use crate::controllers::design_report;
-    use suspension::vehicle::ride::RIDE_TOLERANCE;
 
     fn config(preset: &str, sets: &[&str]) -> Config {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -798,88 +810,8 @@ mod tests {
         );
     }
 
-    #[test]
-    fn the_full_car_section_carries_the_librarys_numbers() {
-        let c = config("passenger-car", &[]);
-        let s = section(&c);
-        assert_eq!(s.id, ID);
-        assert_eq!(s.figures, 2, "in-phase and anti-phase");
-        assert_eq!(s.figures, s.body.matches("<figure").count());
-        for bad in ["NaN", "inf", "could not be computed"] {
-            assert!(!s.body.contains(bad), "{bad} in the section");
-        }
-        // The modes table: every mode of the library's passive car, in its order.
-        let study = c.study();
-        let model = CarModel::new(&study.car).unwrap();
-        let passive = car_law(study, &model, CarController::Passive, None).unwrap();
-        let library = modes(&model, &closed_loop_matrix(&model, &passive)).unwrap();
-        let rows = table_after(&s.body, "6.1 Modes");
-        assert_eq!(rows.len(), library.len());
-        assert_eq!(rows.len(), 7, "heave, pitch, roll and four wheel hops");
-        for (row, m) in rows.iter().zip(&library) {
-            assert_eq!(row[0], m.name);
-            assert_eq!(row[1], sig(m.natural_frequency_hz));
-            assert_eq!(row[2], fmt_sig(m.damping_ratio, 3));
-        }
-        // The comfort table: 4 classes × 3 speeds × 6 laws; class D at 30 m/s scaled from
-        // class C equals a direct evaluation on class D to the integrals' tolerance (an
-        // RMS value is the root of an integral of relative error ≤ RIDE_TOLERANCE; 10×
-        // for the two evaluations' independent errors).
-        let comfort = table_after(&s.body, "6.3 Ride comfort");
-        assert_eq!(comfort.len(), 4 * 3 * 6);
-        let law = car_law(study, &model, CarController::Centralised, None).unwrap();
-        let cl = suspension::vehicle::response::CarClosedLoop::new(&model, &law);
-        let on_c = car_ride_metrics(&cl, &road(&model, &c, RoadClass::C, 30.0)).unwrap();
-        let direct = car_ride_metrics(&cl, &road(&model, &c, RoadClass::D, 30.0)).unwrap();
-        let scaled = on_class(
-            &Evaluated {
-                controller: CarController::Centralised,
-                speed_m_per_s: 30.0,
-                metrics: on_c,
-            },
-            RoadClass::D,
-        )
-        .unwrap();
-        for (x, y) in [
-            (scaled.seat_weighted_rms, direct.seat_weighted_rms),
-            (
-                scaled.point_vibration_total_value,
-                direct.point_vibration_total_value,
-            ),
-            (
-                scaled.corners[0].travel_rms_m,
-                direct.corners[0].travel_rms_m,
-            ),
-            (
-                scaled.corners[2].tyre_load_ratio_rms,
-                direct.corners[2].tyre_load_ratio_rms,
-            ),
-        ] {
-            assert!((x - y).abs() <= 10.0 * RIDE_TOLERANCE * y, "{x} vs {y}");
-        }
-        let row = comfort
-            .iter()
-            .find(|r| r[0] == "D" && r[1] == "30" && r[2] == "centralised")
-            .expect("the row");
-        assert_eq!(row[3], sig(scaled.seat_weighted_rms));
-        assert_eq!(row[4], sig(scaled.point_vibration_total_value));
-        // Every RMS cell doubles from one class to the next (same speed and law).
-        let cell = |class: &str, k: usize| -> f64 {
-            comfort
-                .iter()
-                .find(|r| r[0] == class && r[1] == "20" && r[2] == "decentralised")
-                .unwrap()[k]
-                .parse()
-                .unwrap()
-        };
-        let ratio = cell("B", 3) / cell("A", 3);
-        assert!((ratio - 2.0).abs() < 1e-3, "{ratio}: 4 digits each");
-        // The demands and the finding on the invariant point are there.
-        assert!(s.body.contains("peaks together"));
-        let invariant = table_after(&s.body, "6.5 The corners");
-        assert_eq!(invariant.len(), 8, "4 corners, coupled and decoupled");
-    }
-
+    /// The full car's section is checked on the page (tests/it/cli_report.rs), where the
+    /// whole report runs anyway; the half car's here.
     #[test]
     fn the_half_car_section_has_no_roll() {
         let c = config("passenger-car", &["vehicle.model=half"]);
