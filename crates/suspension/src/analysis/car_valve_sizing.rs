@@ -395,8 +395,16 @@ pub fn size_car_actuator(
     configured.validate("hydraulic")?;
     let closed_loop = CarClosedLoop::new(model, law);
     if !closed_loop.is_stable() {
-        return Err(AnalysisError::NonFinite {
-            what: format!("the {} law's closed loop is not stable", law.controller),
+        // Its least stable pole (the spectral integrals of an unstable loop are
+        // infinite).
+        let worst = crate::linalg::eigenvalues(&closed_loop.a)
+            .unwrap_or_default()
+            .into_iter()
+            .max_by(|a, b| a.re.total_cmp(&b.re))
+            .unwrap_or_default();
+        return Err(AnalysisError::Unstable {
+            re: worst.re,
+            im: worst.im,
         });
     }
     let nc = model.corner_count();

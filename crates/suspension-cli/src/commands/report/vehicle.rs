@@ -388,8 +388,12 @@ pub fn road(model: &CarModel, config: &Config, class: RoadClass, speed: f64) -> 
     }
 }
 
-/// Every law at every speed on [`EVALUATED_CLASS`], in parallel.
-pub fn evaluate(ctx: &Context<'_>, model: &CarModel) -> Result<Vec<Evaluated>, CliError> {
+/// Every law at every speed on [`EVALUATED_CLASS`], in parallel: the evaluations, and
+/// each law that could not be evaluated with why (its first failure).
+pub fn evaluate(
+    ctx: &Context<'_>,
+    model: &CarModel,
+) -> Result<(Vec<Evaluated>, Vec<Failed>), CliError> {
     let config = ctx.config;
     let laws = CarController::ALL;
     let loops = closed_loops(config, model, &laws)?;
@@ -402,16 +406,38 @@ pub fn evaluate(ctx: &Context<'_>, model: &CarModel) -> Result<Vec<Evaluated>, C
         |_, &(i, v)| car_ride_metrics(&loops[i], &road(model, config, EVALUATED_CLASS, v)),
         |_, _| {},
     );
-    items
-        .iter()
-        .zip(results)
-        .map(|(&(i, v), r)| {
-            Ok(Evaluated {
+    let mut evaluated = Vec::with_capacity(items.len());
+    let mut failed: Vec<(CarController, CliError)> = Vec::new();
+    for (&(i, v), r) in items.iter().zip(results) {
+        match r {
+            Ok(metrics) => evaluated.push(Evaluated {
                 controller: laws[i],
                 speed_m_per_s: v,
-                metrics: r.map_err(|e| analysis_error(config, &e))?,
-            })
-        })
+                metrics,
+            }),
+            Err(e) => {
+                if !failed.iter().any(|(c, _)| *c == laws[i]) {
+                    failed.push((laws[i], analysis_error(config, &e)));
+                }
+            }
+        }
+    }
+    // A law is shown at every speed or not at all.
+    evaluated.retain(|e| !failed.iter().any(|(c, _)| *c == e.controller));
+    Ok((evaluated, failed))
+}
+
+/// A law that could not be computed, with why.
+pub type Failed = (CarController, CliError);
+
+/// One law's corners at their invariant frequency, or why they have none.
+pub type LawInvariants = Result<Vec<CornerInvariant>, CliError>;
+
+/// One note per law that could not be computed.
+fn law_notes(what: &str, failed: &[(CarController, CliError)]) -> String {
+    failed
+        .iter()
+        .map(|(c, e)| not_computed(&format!("{what} of the {} law", c.name()), e))
         .collect()
 }
 
@@ -437,7 +463,10 @@ fn worst(
 }
 
 fn comfort_part(ctx: &Context<'_>, model: &CarModel) -> Result<String, CliError> {
-    let evaluated = evaluate(ctx, model)?;
+    let (evaluated, failed) = evaluate(ctx, model)?;
+    if evaluated.is_empty() {
+        return Ok(law_notes("The ride metrics", &failed));
+    }
     let worst_error = evaluated
         .iter()
         .map(|e| e.metrics.relative_error_estimate)
@@ -499,6 +528,7 @@ fn comfort_part(ctx: &Context<'_>, model: &CarModel) -> Result<String, CliError>
     out.push_str(&paragraph(
         "a_wz: the Wk-weighted RMS vertical acceleration at the seat; a_v: the point vibration total value at the seat, sqrt(a_wz² + (0.63 a_wrx)² + (0.40 a_wry)²) with the We-weighted roll and pitch accelerations (ISO 2631-1 clause 8.2), whose Annex C reaction is the last column; tyre load: the RMS dynamic tyre load over the static wheel load at the corner where it is largest (road holding: at 100 % the wheel would leave the road about a third of the time); power: the mean |u (ż_b − ż_u)| of each actuator, summed over the corners (0 for the passive car).",
     ));
+    out.push_str(&law_notes("The ride metrics", &failed));
     Ok(out)
 }
 
@@ -518,6 +548,8 @@ pub struct Demands {
     pub road: (RoadClass, f64),
     /// Each active law's demand there.
     pub laws: Vec<(CarController, CarValveSizing)>,
+    /// The active laws whose demand could not be computed, with why.
+    pub failed: Vec<(CarController, CliError)>,
 }
 
 /// The demands of every active law on class D at the table's top speed, and the actuator
@@ -537,20 +569,24 @@ pub fn demands(config: &Config, model: &CarModel) -> Result<Demands, CliError> {
         speed_m_per_s: speed,
         ..CarSizingRequest::DEFAULT
     };
-    let mut laws = Vec::new();
+    let (mut laws, mut failed) = (Vec::new(), Vec::new());
     for c in CarController::ALL {
         if c == CarController::Passive {
             continue;
         }
-        let s = size_car_actuator(study, model, &law(c)?, &request)
-            .map_err(|e| analysis_error(config, &e))?;
-        laws.push((c, s));
+        match law(c).and_then(|l| {
+            size_car_actuator(study, model, &l, &request).map_err(|e| analysis_error(config, &e))
+        }) {
+            Ok(s) => laws.push((c, s)),
+            Err(e) => failed.push((c, e)),
+        }
     }
     Ok(Demands {
         sizing,
         capacity,
         road: (class, speed),
         laws,
+        failed,
     })
 }
 
@@ -642,28 +678,30 @@ fn demands_part(ctx: &Context<'_>, model: &CarModel) -> Result<String, CliError>
         list(&within),
         list(&over),
     )));
+    out.push_str(&law_notes("The demand", &d.failed));
     Ok(out)
 }
 
 // --------------------------------------------------------------------------- invariant
 
-/// Each compared law's corners at the invariant frequency, for `model`.
+/// Each compared law's corners at the invariant frequency, for `model` (a law whose
+/// loop has no response there, e.g. an undamped mode at f₁, with why).
 pub fn invariants(
     config: &Config,
     model: &CarModel,
-) -> Result<Vec<(CarController, Vec<CornerInvariant>)>, CliError> {
+) -> Result<Vec<(CarController, LawInvariants)>, CliError> {
     let loops = closed_loops(config, model, &COMPARED)?;
-    COMPARED
+    Ok(COMPARED
         .iter()
         .zip(&loops)
         .map(|(c, cl)| {
-            Ok((
+            (
                 *c,
                 corner_invariant_points(cl, Some(SPEED_M_PER_S))
-                    .map_err(|e| analysis_error(config, &e))?,
-            ))
+                    .map_err(|e| analysis_error(config, &e)),
+            )
         })
-        .collect()
+        .collect())
 }
 
 fn invariant_part(config: &Config, model: &CarModel) -> Result<String, CliError> {
@@ -682,16 +720,30 @@ fn invariant_part(config: &Config, model: &CarModel) -> Result<String, CliError>
     // Per car: the largest spread across the laws and the largest distance from k_t/m_b,
     // both relative to k_t/m_b.
     let mut worst = Vec::new();
+    let mut failures = String::new();
     for (label, m) in [("configured", model), ("I_θ = m_s a b", &decoupled_model)] {
         // The laws take the car from the model and the weights from the study.
         let per_law = invariants(config, m)?;
+        let mut notes = String::new();
+        for (c, r) in &per_law {
+            if let Err(e) = r {
+                notes.push_str(&not_computed(
+                    &format!("The invariant points of the {} law ({label})", c.name()),
+                    e,
+                ));
+            }
+        }
+        failures.push_str(&notes);
+        let ok: Vec<&Vec<CornerInvariant>> = per_law
+            .iter()
+            .filter_map(|(_, r)| r.as_ref().ok())
+            .collect();
+        let Some(first) = ok.first() else {
+            continue;
+        };
         let (mut spread_max, mut off_max) = (0.0_f64, 0.0_f64);
-        for k in 0..m.corner_count() {
-            let values: Vec<f64> = per_law
-                .iter()
-                .map(|(_, v)| v[k].body_acceleration)
-                .collect();
-            let p = &per_law[0].1[k];
+        for (k, p) in first.iter().enumerate() {
+            let values: Vec<f64> = ok.iter().map(|v| v[k].body_acceleration).collect();
             let reference = p.decoupled_prediction;
             let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
@@ -708,7 +760,10 @@ fn invariant_part(config: &Config, model: &CarModel) -> Result<String, CliError>
                 sig(p.frequency_hz),
                 sig(reference),
             ];
-            row.extend(values.iter().map(|v| sig(*v)));
+            row.extend(per_law.iter().map(|(_, r)| match r {
+                Ok(v) => sig(v[k].body_acceleration),
+                Err(_) => "—".to_string(),
+            }));
             row.push(format!("{} %", fmt_sig(100.0 * spread, 2)));
             row.push(format!("{} %", fmt_sig(100.0 * off, 2)));
             rows.push(row);
@@ -724,8 +779,9 @@ fn invariant_part(config: &Config, model: &CarModel) -> Result<String, CliError>
     header.push("spread across the laws, of k_t/m_b");
     header.push("largest distance from k_t/m_b");
     out.push_str(&table_html(&header, &rows, 2));
-    let ((spread_c, off_c), (spread_d, off_d)) = (worst[0], worst[1]);
-    out.push_str(&paragraph(&format!(
+    out.push_str(&failures);
+    if let [(spread_c, off_c), (spread_d, off_d)] = worst[..] {
+        out.push_str(&paragraph(&format!(
         "The finding: with I_θ = m_s a b every law gives the quarter car's k_t/m_b at every corner (spread across the laws at most {} %, distance at most {} %: the complex solves' rounding), so the invariant point, and with it the quarter car's limit on what any law can do at f₁, holds corner by corner. On the configured car it does not: the value moves up to {} % off k_t/m_b, and the laws no longer meet exactly (spread up to {} %, {}); how far they part depends on how much the other axle's forces differ between the laws at this frequency.",
         fmt_sig(100.0 * spread_d, 2),
         fmt_sig(100.0 * off_d, 2),
@@ -737,6 +793,7 @@ fn invariant_part(config: &Config, model: &CarModel) -> Result<String, CliError>
             "where the decoupled car has none".to_string()
         },
     )));
+    }
     Ok(out)
 }
 
@@ -828,5 +885,29 @@ mod tests {
         for bad in ["NaN", "inf", "could not be computed"] {
             assert!(!s.body.contains(bad), "{bad} in the section");
         }
+    }
+
+    /// A law that cannot be evaluated (no spring and no damper: the passive car's wheels
+    /// hop undamped) becomes a note; the other laws keep their rows.
+    #[test]
+    fn a_law_that_cannot_be_evaluated_is_a_note() {
+        let c = config(
+            "passenger-car",
+            &[
+                "vehicle.model=half",
+                "front.spring_stiffness=0",
+                "front.damping=0",
+                "rear.spring_stiffness=0",
+                "rear.damping=0",
+            ],
+        );
+        let s = section(&c);
+        assert!(s
+            .body
+            .contains("The ride metrics of the passive law could not be computed"));
+        let comfort = table_after(&s.body, "6.3 Ride comfort");
+        assert!(comfort.iter().all(|r| r[2] != "passive"));
+        assert!(comfort.iter().any(|r| r[2] == "centralised"));
+        assert!(!s.body.contains("NaN"));
     }
 }
