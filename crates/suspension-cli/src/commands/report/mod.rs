@@ -275,9 +275,10 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
     // The count of finished sections, under a lock with the progress line so the line
     // counts up in order whichever section finishes first.
     let done = std::sync::Mutex::new(0usize);
-    // One pool of `--threads` threads for the whole page: the six sections run on it and
-    // so does every sweep inside them, so at most that many threads compute at once (the
-    // sections once ran on six threads of their own, each sweeping on all the cores).
+    // One pool of `--threads` threads for the whole page: the sections (six, seven on a
+    // half or full car) run on it and so does every sweep inside them, so at most that
+    // many threads compute at once (the sections once ran on six threads of their own,
+    // each sweeping on all the cores).
     let results: Vec<Result<Section, CliError>> = with_pool(context.threads, || {
         parallel_map(
             &sections_to_run,
