@@ -1,4 +1,5 @@
-//! LU inverse and least squares that switch to faer's blocked, SIMD kernels for large matrices.
+//! LU inverse and least squares that switch to faer's blocked, SIMD kernels for large matrices
+//! (the inverse: an in-place Gauss–Jordan kernel below that size).
 //!
 //! nalgebra's LU is unblocked: fine below a few dozen rows, an order of magnitude
 //! slower than a blocked code at n = 400 (the Hamiltonian of a 200-state CARE).
@@ -10,8 +11,10 @@ use nalgebra::DMatrix;
 const BLOCKED_FROM: usize = 48;
 
 /// Size up to which the in-place Gauss–Jordan kernel below is used: it avoids the
-/// allocations and generic dispatch that dominate nalgebra's LU at these sizes.
-const SMALL_UP_TO: usize = 16;
+/// allocations and generic dispatch that dominate nalgebra's LU at these sizes (n = 28,
+/// the Hamiltonian of the full car's 14-state CARE: 5.5 µs against nalgebra's 20 µs and
+/// faer's 15 µs), and its column updates vectorise.
+const SMALL_UP_TO: usize = BLOCKED_FROM - 1;
 
 /// Gauss–Jordan inversion with partial pivoting, in place on a copy (column-major).
 /// Same numerics as LU with partial pivoting followed by triangular inversion
@@ -111,13 +114,8 @@ pub fn inverse_and_log_abs_det(z: &DMatrix<f64>) -> Option<(DMatrix<f64>, f64)> 
         let log_det = log_abs_product((0..n).map(|i| u[(i, i)]))?;
         let inv = lu.inverse();
         Some((DMatrix::from_fn(n, n, |i, j| inv[(i, j)]), log_det))
-    } else if n <= SMALL_UP_TO {
-        small_gauss_jordan_inverse(z)
     } else {
-        let lu = z.clone().lu();
-        let u = lu.u();
-        let log_det = log_abs_product((0..n).map(|i| u[(i, i)]))?;
-        lu.try_inverse().map(|inv| (inv, log_det))
+        small_gauss_jordan_inverse(z)
     }
 }
 

@@ -742,8 +742,17 @@ impl CareData {
                 advice: K_ADVICE,
             });
         }
-        let relative_residual = relative_residual(&self.a, &self.b, &self.q, &self.r_chol, &x);
-        let backward_error = backward_error(&self.a, &self.b, &self.q, &self.g, &self.r_chol, &x);
+        // Both measures from one residual matrix (it is the costliest part of either).
+        let residual_norm = crate::linalg::frobenius_norm(&residual_matrix(
+            &self.a,
+            &self.b,
+            &self.q,
+            &self.r_chol,
+            &x,
+        ));
+        let x_norm = crate::linalg::frobenius_norm(&x);
+        let relative_residual = relative_to_solution(residual_norm, x_norm);
+        let backward_error = backward_error(&self.a, &self.q, &self.g, residual_norm, x_norm);
         for (quantity, value) in [
             ("relative residual ‖R(X)‖_F/‖X‖_F", relative_residual),
             ("backward error", backward_error),
@@ -802,12 +811,18 @@ pub fn relative_residual(
     x: &DMatrix<f64>,
 ) -> f64 {
     let res = residual_matrix(a, b, q, r_chol, x);
-    let xn = crate::linalg::frobenius_norm(x);
-    let rn = crate::linalg::frobenius_norm(&res);
-    if xn > 0.0 {
-        rn / xn
+    relative_to_solution(
+        crate::linalg::frobenius_norm(&res),
+        crate::linalg::frobenius_norm(x),
+    )
+}
+
+/// ‖R(X)‖_F / ‖X‖_F from the two norms, or ‖R(X)‖_F when X = 0.
+fn relative_to_solution(residual_norm: f64, x_norm: f64) -> f64 {
+    if x_norm > 0.0 {
+        residual_norm / x_norm
     } else {
-        rn
+        residual_norm
     }
 }
 
@@ -828,24 +843,22 @@ fn residual_matrix(
     &xa + xa.transpose() - w.transpose() * w + q
 }
 
-/// ‖R(X)‖_F / (2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F² + ‖Q‖_F), the normwise backward error; the
-/// residual's quadratic term through W = L⁻¹BᵀX as in [`relative_residual`]. Every norm
-/// is overflow-free, and the ratio is the same for the data in any units.
+/// ‖R(X)‖_F / (2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F² + ‖Q‖_F), the normwise backward error, from
+/// ‖R(X)‖_F (its quadratic term through W = L⁻¹BᵀX as in [`relative_residual`]) and
+/// ‖X‖_F. Every norm is overflow-free, and the ratio is the same for the data in any
+/// units.
 fn backward_error(
     a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
     q: &DMatrix<f64>,
     g: &DMatrix<f64>,
-    r_chol: &nalgebra::Cholesky<f64, nalgebra::Dyn>,
-    x: &DMatrix<f64>,
+    residual_norm: f64,
+    xn: f64,
 ) -> f64 {
     use crate::linalg::frobenius_norm as norm;
-    let res = residual_matrix(a, b, q, r_chol, x);
-    let xn = norm(x);
     let scale = 2.0 * norm(a) * xn + norm(g) * xn * xn + norm(q);
     if scale > 0.0 {
-        norm(&res) / scale
+        residual_norm / scale
     } else {
-        norm(&res)
+        residual_norm
     }
 }

@@ -483,9 +483,22 @@ pub fn performance_index(
     model: &CarModel,
     law: &CarLaw,
 ) -> Result<(Vec<ClosedLoopPole>, f64), DesignError> {
-    let name = law.controller.name();
     let a_cl = closed_loop_matrix(model, law);
-    let poles = eigenvalue_poles(&a_cl, name)?;
+    let poles = eigenvalue_poles(&a_cl, law.controller.name())?;
+    let j = index_of_closed_loop(study, model, law, &a_cl, &poles)?;
+    Ok((poles, j))
+}
+
+/// J of a law whose closed loop `a_cl` and its poles are already known: an error naming
+/// the first pole with Re ≥ 0, else the Lyapunov solve.
+fn index_of_closed_loop(
+    study: &Study,
+    model: &CarModel,
+    law: &CarLaw,
+    a_cl: &DMatrix<f64>,
+    poles: &[ClosedLoopPole],
+) -> Result<f64, DesignError> {
+    let name = law.controller.name();
     if let Some(p) = poles.iter().find(|p| !p.is_stable()) {
         return Err(DesignError::UnstableClosedLoop {
             law: format!("{name} law of the {} car", model.kind),
@@ -495,13 +508,12 @@ pub fn performance_index(
     }
     let (q, r) = cost_weights(study, model);
     let weight = q + law.state_gain.transpose() * r * &law.state_gain;
-    let p = solve_lyapunov(&a_cl, &weight).map_err(|source| DesignError::Lyapunov {
+    let p = solve_lyapunov(a_cl, &weight).map_err(|source| DesignError::Lyapunov {
         law: name.to_string(),
         source,
     })?;
     let x0 = step_initial_state(model);
-    let j = (x0.transpose() * p * &x0)[(0, 0)];
-    Ok((poles, j))
+    Ok((x0.transpose() * p * &x0)[(0, 0)])
 }
 
 /// The design of the study's half or full car: the centralised LQR and every law scored.
@@ -528,13 +540,15 @@ pub fn design_model(study: &Study, model: &CarModel) -> Result<CarDesign, Design
         let law = car_law(study, model, controller, Some(&centralised))?;
         let a_cl = closed_loop_matrix(model, &law);
         let closed_loop_poles = eigenvalue_poles(&a_cl, controller.name())?;
-        let (performance_index, note) = match performance_index(study, model, &law) {
-            Ok((_, j)) => (Some(j), None),
-            // The centralised law is stabilising by construction: its failure is the
-            // design's.
-            Err(e) if controller == CarController::Centralised => return Err(e),
-            Err(e) => (None, Some(e.to_string())),
-        };
+        // The poles once, for the summary and the stability test of the index.
+        let (performance_index, note) =
+            match index_of_closed_loop(study, model, &law, &a_cl, &closed_loop_poles) {
+                Ok(j) => (Some(j), None),
+                // The centralised law is stabilising by construction: its failure is the
+                // design's.
+                Err(e) if controller == CarController::Centralised => return Err(e),
+                Err(e) => (None, Some(e.to_string())),
+            };
         if controller == CarController::Centralised {
             optimum = performance_index.unwrap_or(f64::NAN);
         }

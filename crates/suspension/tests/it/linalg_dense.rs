@@ -1,4 +1,4 @@
-//! Dense kernels: the small in-place inverse, nalgebra's LU and faer's blocked LU must
+//! Dense kernels: the small in-place inverse and faer's blocked LU must
 //! agree with the definition of the inverse, and both least-squares routes with the
 //! normal equations.
 
@@ -8,10 +8,10 @@ use suspension::DMatrix;
 
 #[test]
 fn small_and_blocked_inverses_agree_with_the_definition() {
-    // The in-place Gauss–Jordan kernel (n ≤ 16), nalgebra's LU (17..47) and faer (≥ 48)
+    // The in-place Gauss–Jordan kernel (n ≤ 47, e.g. 28 for the full car) and faer (≥ 48)
     // must all give Z Z⁻¹ = I to a backward-error level and the same log|det|.
     let mut rng = Rng::new(99);
-    for n in [1usize, 2, 5, 8, 16, 17, 30, 48, 64] {
+    for n in [1usize, 2, 5, 8, 16, 17, 28, 30, 47, 48, 64] {
         let z = rng.matrix(n, n) + DMatrix::identity(n, n) * 0.5;
         let (inv, log_det) = inverse_and_log_abs_det(&z).unwrap();
         let err = (&z * &inv - DMatrix::identity(n, n)).norm();
