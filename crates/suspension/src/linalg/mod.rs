@@ -3,6 +3,7 @@
 
 pub mod dense;
 pub mod expm;
+pub mod francis;
 pub mod lyapunov;
 #[cfg(feature = "serde")]
 pub(crate) mod serialization;

@@ -763,7 +763,7 @@ impl CareData {
         }
         let ac = &self.a - &self.b * &gain;
         let closed_loop_poles =
-            crate::linalg::eigenvalues(&ac).ok_or_else(|| CareError::NoConvergence {
+            closed_loop_eigenvalues(&ac).ok_or_else(|| CareError::NoConvergence {
                 method: "CARE solver",
                 detail: "eigenvalues of the closed loop could not be computed".into(),
             })?;
@@ -798,6 +798,29 @@ impl CareData {
             },
         })
     }
+}
+
+/// Order from which the closed loop's eigenvalues come from the eigenvalue-only Francis
+/// QR iteration of [`crate::linalg::francis`] (the full car's 14 states: 23 µs against
+/// 46 µs for faer's routine). Below it (the quarter car's 4 and 5 states) the general
+/// routine keeps every printed pole bit for bit.
+const FRANCIS_FROM: usize = 9;
+/// Order up to which the Francis iteration is used: beyond about 100 faer's blocked,
+/// multishift routine is the faster (n = 200: 41 ms against 69 ms).
+const FRANCIS_UP_TO: usize = 64;
+
+/// The eigenvalues of the closed loop A − BK, sorted ([`crate::linalg::sort_eigenvalues`]):
+/// by the eigenvalue-only Francis iteration for orders [`FRANCIS_FROM`] to
+/// [`FRANCIS_UP_TO`], falling back on [`crate::linalg::eigenvalues`] if it stalls. Both
+/// are backward stable, so the stability verdict is the same test on the same matrix.
+fn closed_loop_eigenvalues(ac: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    if (FRANCIS_FROM..=FRANCIS_UP_TO).contains(&ac.nrows()) {
+        if let Some(mut ev) = crate::linalg::francis::eigenvalues(ac) {
+            crate::linalg::sort_eigenvalues(&mut ev);
+            return Some(ev);
+        }
+    }
+    crate::linalg::eigenvalues(ac)
 }
 
 /// ‖Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q‖_F / ‖X‖_F, with the quadratic term formed as WᵀW,

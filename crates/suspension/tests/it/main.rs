@@ -30,6 +30,7 @@ mod identify_least_squares;
 mod linalg_balance;
 mod linalg_dense;
 mod linalg_expm;
+mod linalg_francis;
 mod linalg_lyapunov;
 mod lqr_design;
 mod lqr_five_signal;
