@@ -80,11 +80,30 @@ fn report_text(config: &Config, model: &CarModel, d: &CarDesign) -> String {
         out.push_str("The half car carries half the body mass and half the pitch inertia.\n");
     }
     let w = &study.weights;
+    let aw = &car.acceleration_weights;
+    // The body-acceleration terms only when weighted (the text is otherwise unchanged).
+    let accelerations = if aw.is_none() {
+        String::new()
+    } else {
+        let full = d.model == suspension::vehicle::VehicleModel::Full;
+        format!(
+            " + ∫ (w_z z̈² + w_θ θ̈²{}) dt with w_z = {} s⁴/m², w_θ = {} s⁴/rad²{} (body accelerations: a cross term between state and force)",
+            if full { " + w_φ φ̈²" } else { "" },
+            fmt_shortest(aw.heave),
+            fmt_shortest(aw.pitch),
+            if full {
+                format!(", w_φ = {} s⁴/rad²", fmt_shortest(aw.roll))
+            } else {
+                String::new()
+            },
+        )
+    };
     out.push_str(&format!(
-        "Cost: J = ∫ Σ_i (q1 d_ti² + q2 d_si² + r u_i²) dt with q1 = {}, q2 = {}, r = {} 1/N²; scored for a 1 m road step under every wheel.\n\n",
+        "Cost: J = ∫ Σ_i (q1 d_ti² + q2 d_si² + r u_i²) dt with q1 = {}, q2 = {}, r = {} 1/N²{}; scored for a 1 m road step under every wheel.\n\n",
         fmt_shortest(w.road_holding),
         fmt_shortest(w.suspension_travel),
-        fmt_shortest(w.control)
+        fmt_shortest(w.control),
+        accelerations
     ));
     let header = vec![
         vec![

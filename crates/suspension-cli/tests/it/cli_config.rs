@@ -73,6 +73,22 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
         ("weights", "q1", s.weights.road_holding),
         ("weights", "q2", s.weights.suspension_travel),
         ("weights", "r", s.weights.control),
+        // The half and full car's optional body-acceleration weights (0: none).
+        (
+            "weights",
+            "heave_acceleration",
+            car.acceleration_weights.heave,
+        ),
+        (
+            "weights",
+            "pitch_acceleration",
+            car.acceleration_weights.pitch,
+        ),
+        (
+            "weights",
+            "roll_acceleration",
+            car.acceleration_weights.roll,
+        ),
         (
             "sub_optimal",
             "spring_stiffness",
@@ -225,7 +241,9 @@ fn effective_configuration_of_the_preset_is_the_preset() {
     let out = ok(&["config"]);
     let table: toml::Table = out.parse().expect("`config` prints TOML");
     for (section, key, expected) in study_keys(&Study::THESIS_RIG) {
-        if matches!(section, "body" | "geometry" | "front" | "rear") {
+        if matches!(section, "body" | "geometry" | "front" | "rear")
+            || key.ends_with("_acceleration")
+        {
             // The half and full car's keys are written commented out for the quarter car
             // (a key of the other vehicle is refused when given), with their values.
             let line = format!("# {key} = {}", toml::Value::Float(expected));
@@ -709,7 +727,11 @@ fn config_json_lists_every_key_with_its_value_and_origin() {
     // out, each with its value, so that the document read back is this configuration.
     let unused: Vec<&serde_json::Value> = keys.iter().filter(|k| k["applies"] == false).collect();
     assert_eq!(count + unused.len(), keys.len());
-    assert_eq!(unused.len(), 19, "body.*, geometry.*, front.*, rear.*");
+    assert_eq!(
+        unused.len(),
+        22,
+        "body.*, geometry.*, front.*, rear.*, weights.*_acceleration"
+    );
     for k in unused {
         let name = k["name"].as_str().unwrap();
         assert!(

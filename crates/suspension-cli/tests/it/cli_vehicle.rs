@@ -812,3 +812,71 @@ fn bad_compare_values_of_the_whole_vehicle_exit_2_naming_the_flag() {
         assert!(!out.exists(), "{args:?}: an output file was written");
     }
 }
+
+#[test]
+fn body_acceleration_weights_reach_the_car_design_and_are_refused_elsewhere() {
+    // 0 at the preset: the design is the one without the keys (text and JSON).
+    let plain = ok(&["design", "--preset", "passenger-car", "--json"]);
+    let zero = ok(&[
+        "design",
+        "--preset",
+        "passenger-car",
+        "--json",
+        "--set",
+        "weights.heave_acceleration=0",
+    ]);
+    // The same document but for the sources line (a --set was given).
+    let (mut plain_doc, mut zero_doc) = (json(&plain), json(&zero));
+    plain_doc["sources"] = Value::Null;
+    zero_doc["sources"] = Value::Null;
+    assert_eq!(plain_doc, zero_doc);
+    // Weighted: the cost line names them and the centralised law still scores best under
+    // the whole cost (every law is scored under it).
+    let args = [
+        "design",
+        "--preset",
+        "passenger-car",
+        "--set",
+        "weights.heave_acceleration=0.1",
+        "--set",
+        "weights.roll_acceleration=0.05",
+    ];
+    let text = ok(&args);
+    assert!(
+        text.contains("w_z = 0.1 s⁴/m²") && text.contains("w_φ = 0.05 s⁴/rad²"),
+        "{text}"
+    );
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let doc = json(&ok(&with_json));
+    let laws = doc["laws"].as_array().unwrap();
+    let optimum = laws[0]["performance_index"].as_f64().unwrap();
+    assert_ne!(
+        doc["centralised"]["state_gain"],
+        plain_doc["centralised"]["state_gain"]
+    );
+    for l in &laws[1..] {
+        let j = l["performance_index"].as_f64().unwrap();
+        assert!(
+            j >= optimum * (1.0 - 1e-9),
+            "{}: {j} < {optimum}",
+            l["controller"]
+        );
+    }
+    // The quarter car has no body rotation: the key is refused by name; a negative
+    // weight is refused with its unit.
+    assert_input_error(
+        &run(&["design", "--set", "weights.pitch_acceleration=1"]),
+        &["weights.pitch_acceleration", "half and full car"],
+    );
+    assert_input_error(
+        &run(&[
+            "design",
+            "--preset",
+            "passenger-car",
+            "--set",
+            "weights.heave_acceleration=-1",
+        ]),
+        &["weights.heave_acceleration", "s⁴/m²"],
+    );
+}

@@ -505,6 +505,27 @@ pub static KEYS: &[Key] = &[
         weights.control
     ),
     key!(
+        "weights.heave_acceleration",
+        "s⁴/m²",
+        "w_z, centralised LQR weight on the body's heave acceleration z̈² (0: none; half and full car)",
+        "toolkit default: none (0)",
+        car.acceleration_weights.heave
+    ),
+    key!(
+        "weights.pitch_acceleration",
+        "s⁴/rad²",
+        "w_θ, centralised LQR weight on the body's pitch acceleration θ̈² (0: none; half and full car)",
+        "toolkit default: none (0)",
+        car.acceleration_weights.pitch
+    ),
+    key!(
+        "weights.roll_acceleration",
+        "s⁴/rad²",
+        "w_φ, centralised LQR weight on the body's roll acceleration φ̈² (0: none; full car)",
+        "toolkit default: none (0)",
+        car.acceleration_weights.roll
+    ),
+    key!(
         "sub_optimal.spring_stiffness",
         "N/m",
         "ks chosen for the sub-optimal realisation",

@@ -608,15 +608,22 @@ pub fn key_source(preset: &str, key: &Key) -> &'static str {
 /// True when the key `dotted` describes the vehicle `model` or is shared: the quarter
 /// car's own keys (`vehicle.*` but `vehicle.model`, the sub-optimal realisation's spring,
 /// the frequency-shaped design, the quarter car's passive baseline damper) apply to the
-/// quarter car only; `body.*`, `geometry.*`, `front.*` and `rear.*` to the half and full
-/// car only. Every other key is shared.
+/// quarter car only; `body.*`, `geometry.*`, `front.*`, `rear.*` and the body-acceleration
+/// weights (`weights.*_acceleration`) to the half and full car only. Every other key is
+/// shared.
 pub fn key_applies(dotted: &str, model: crate::vehicle::VehicleModel) -> bool {
     let section = dotted.split_once('.').map_or(dotted, |(s, _)| s);
     let quarter_only = (section == "vehicle" && dotted != "vehicle.model")
         || section == "frequency_shaped"
         || dotted == "sub_optimal.spring_stiffness"
         || dotted == "baseline.passive_damping";
-    let whole_only = matches!(section, "body" | "geometry" | "front" | "rear");
+    let whole_only = matches!(section, "body" | "geometry" | "front" | "rear")
+        || matches!(
+            dotted,
+            "weights.heave_acceleration"
+                | "weights.pitch_acceleration"
+                | "weights.roll_acceleration"
+        );
     if model.is_whole_vehicle() {
         !quarter_only
     } else {

@@ -11,6 +11,19 @@
 //!   full column rank and its left null space is the warp combination ŵ, so G ŵ = 0: the
 //!   law does not react to the road's warp. On the half car [E; V] is square and
 //!   invertible.
+//!
+//!   Optional body-acceleration weights (`weights.heave_acceleration`,
+//!   `weights.pitch_acceleration`, `weights.roll_acceleration`; W = diag(w_z, w_θ, w_φ))
+//!   add ∫ aᵀ W a dt with a = [z̈, θ̈, φ̈] = C_a x + D_a u, the body rows of
+//!   q̈ = M⁻¹(−C q̇ − K q + B_u u). Because a depends on u, the cost becomes
+//!   xᵀQx + 2xᵀNu + uᵀRu with Q + C_aᵀWC_a, N = C_aᵀWD_a and R + D_aᵀWD_a
+//!   ([`cost_matrices`]). The CARE solver has no cross term, so the input is changed to
+//!   v = u + R⁻¹Nᵀx (Anderson & Moore 1990, "Optimal Control: Linear Quadratic Methods",
+//!   section 3.4): the CARE of A − BR⁻¹Nᵀ, Q − NR⁻¹Nᵀ (the Schur complement of the
+//!   positive semidefinite cost, so itself semidefinite) and R has the same stabilising P,
+//!   and F = −R⁻¹(BᵀP + Nᵀ). With every weight 0 (the default) the design is exactly the
+//!   one without them. Every law is then scored under this whole cost; the decentralised
+//!   corners keep their own quarter-car cost (a corner has no body rotation).
 //! - **Decentralised** (`decentralised`): an LQR for each corner alone, under the same
 //!   cost as the centralised law: the corner's quarter car (body mass m_s b/(2L) at a
 //!   front wheel, m_s a/(2L) at a rear one, by the lever rule; the half car the same
@@ -142,7 +155,8 @@ pub struct CentralisedLqr {
     pub states: Vec<String>,
     /// Names of the actuator forces (`u_fl`, …).
     pub inputs: Vec<String>,
-    /// F = −R⁻¹BᵀP (inputs × states; u = F x, N per state unit).
+    /// F = −R⁻¹(BᵀP + Nᵀ) (inputs × states; u = F x, N per state unit; N = 0 without
+    /// body-acceleration weights).
     #[cfg_attr(
         feature = "serde",
         serde(serialize_with = "crate::linalg::serialization::matrix"),
@@ -231,6 +245,56 @@ pub fn cost_weights(study: &Study, model: &CarModel) -> (DMatrix<f64>, DMatrix<f
     (q, r)
 }
 
+/// The centralised cost as matrices, J = ∫ (xᵀQx + 2xᵀNu + uᵀRu) dt on x = [q, q̇]: Q and
+/// R of [`cost_weights`], plus, with body-acceleration weights W (`weights.*_acceleration`),
+/// the accelerations a = C_a x + D_a u (the body rows of q̈): Q + C_aᵀWC_a, N = C_aᵀWD_a,
+/// R + D_aᵀWD_a.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CarCost {
+    /// Q (states × states), in the units of J per state unit squared.
+    pub state: DMatrix<f64>,
+    /// N (states × inputs), J per state unit per N; `None` without acceleration weights.
+    pub cross: Option<DMatrix<f64>>,
+    /// R (inputs × inputs), 1/N².
+    pub control: DMatrix<f64>,
+}
+
+/// The body accelerations [z̈, θ̈(, φ̈)] as C_a x + D_a u with the road at rest: the body
+/// rows of the state and input matrices' acceleration half (m/s² or rad/s² per state unit
+/// and per N).
+pub fn body_acceleration_map(model: &CarModel) -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = model.coordinates();
+    let body = n - model.corner_count();
+    let a = model.state_matrix();
+    let b = model.input_matrix();
+    (a.rows(n, body).into_owned(), b.rows(n, body).into_owned())
+}
+
+/// The centralised cost of a study, with its body-acceleration weights (none: N = `None`
+/// and Q, R exactly those of [`cost_weights`]). The half car has no roll, so its roll
+/// weight is not used.
+pub fn cost_matrices(study: &Study, model: &CarModel) -> CarCost {
+    let (q, r) = cost_weights(study, model);
+    let w = study.car.acceleration_weights;
+    if w.is_none() {
+        return CarCost {
+            state: q,
+            cross: None,
+            control: r,
+        };
+    }
+    let (ca, da) = body_acceleration_map(model);
+    let weights = [w.heave, w.pitch, w.roll];
+    let w = DMatrix::from_diagonal(&DVector::from_fn(ca.nrows(), |k, _| weights[k]));
+    let wc = &w * &ca;
+    let wd = &w * &da;
+    CarCost {
+        state: crate::linalg::symmetric_part(&(q + ca.transpose() * &wc)),
+        cross: Some(ca.transpose() * &wd),
+        control: crate::linalg::symmetric_part(&(r + da.transpose() * &wd)),
+    }
+}
+
 /// The initial state of the step score: x(0) = −[1 m heave, 0, 0, 1 m every axle; 0].
 pub fn step_initial_state(model: &CarModel) -> DVector<f64> {
     let n = model.coordinates();
@@ -246,21 +310,54 @@ const DESIGN: &str = "centralised LQR of the whole vehicle";
 const HINT: &str = "check weights.q1, weights.q2 and weights.r (all > 0)";
 
 /// The centralised LQR of `model` under the study's weights.
+///
+/// With body-acceleration weights the cost has a cross term N, which the CARE solver
+/// does not take: the standard change of input u = v − R⁻¹Nᵀx (Anderson & Moore 1990,
+/// "Optimal Control: Linear Quadratic Methods", section 3.4) gives the CARE of
+/// A − BR⁻¹Nᵀ, Q − NR⁻¹Nᵀ and R, whose stabilising P is that of the original cost, and
+/// u = −R⁻¹(BᵀP + Nᵀ)x.
 pub fn centralised_lqr(study: &Study, model: &CarModel) -> Result<CentralisedLqr, DesignError> {
     study.weights.validate("weights")?;
-    let (q, r) = cost_weights(study, model);
-    check_weight_positive_semidefinite(DESIGN, &q)?;
+    study.car.acceleration_weights.validate()?;
+    let cost = cost_matrices(study, model);
+    check_weight_positive_semidefinite(DESIGN, &cost.state)?;
     let a = model.state_matrix();
     let b = model.input_matrix();
-    let solution = solve_care(&a, &b, &q, &r, &CareOptions::default()).map_err(|source| {
-        DesignError::Riccati {
-            design: DESIGN,
-            hint: HINT.to_string(),
-            source,
+    let riccati = |a: &DMatrix<f64>, q: &DMatrix<f64>| {
+        solve_care(a, &b, q, &cost.control, &CareOptions::default()).map_err(|source| {
+            DesignError::Riccati {
+                design: DESIGN,
+                hint: HINT.to_string(),
+                source,
+            }
+        })
+    };
+    let (solution, state_gain) = match &cost.cross {
+        None => {
+            let solution = riccati(&a, &cost.state)?;
+            // u = F x with F = −R⁻¹BᵀP (R = r I), from P so the sign does not depend on
+            // the solver.
+            let state_gain = -(b.transpose() * &solution.x) / study.weights.control;
+            (solution, state_gain)
         }
-    })?;
-    // u = F x with F = −R⁻¹BᵀP (R = r I), from P so the sign does not depend on the solver.
-    let state_gain = -(b.transpose() * &solution.x) / study.weights.control;
+        Some(cross) => {
+            // R = r I + D_aᵀWD_a is positive definite (r > 0).
+            let r_chol = cost.control.clone().cholesky().ok_or_else(|| {
+                DesignError::Parameter(ParameterError::new(
+                    "weights.r",
+                    study.weights.control,
+                    "1/N²",
+                    "a finite number > 0",
+                ))
+            })?;
+            let rinv_nt = r_chol.solve(&cross.transpose());
+            let a_v = &a - &b * &rinv_nt;
+            let q_v = crate::linalg::symmetric_part(&(&cost.state - cross * &rinv_nt));
+            let solution = riccati(&a_v, &q_v)?;
+            let state_gain = -r_chol.solve(&(b.transpose() * &solution.x + cross.transpose()));
+            (solution, state_gain)
+        }
+    };
     let n = model.coordinates();
     let nc = model.corner_count();
     let position = state_gain.columns(0, n).into_owned();
@@ -506,8 +603,14 @@ fn index_of_closed_loop(
             im: p.im,
         });
     }
-    let (q, r) = cost_weights(study, model);
-    let weight = q + law.state_gain.transpose() * r * &law.state_gain;
+    // The integrand xᵀ(Q + NF + FᵀNᵀ + FᵀRF)x of u = F x.
+    let cost = cost_matrices(study, model);
+    let f = &law.state_gain;
+    let mut weight = cost.state + f.transpose() * cost.control * f;
+    if let Some(cross) = &cost.cross {
+        let nf = cross * f;
+        weight += &nf + nf.transpose();
+    }
     let p = solve_lyapunov(a_cl, &weight).map_err(|source| DesignError::Lyapunov {
         law: name.to_string(),
         source,

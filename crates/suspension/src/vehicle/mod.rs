@@ -136,6 +136,46 @@ pub struct AxleCorner {
     pub anti_roll_stiffness: f64,
 }
 
+/// Optional weights of the centralised LQR cost on the body's accelerations (docs/model.md
+/// section 4.3): J gains ∫ (w_z z̈² + w_θ θ̈² + w_φ φ̈²) dt. Each term is dimensionless per
+/// second like the cost's other terms, so a weight is in s⁴/m² (heave) or s⁴/rad² (pitch,
+/// roll). The accelerations depend on the actuator forces directly, so the weights add a
+/// cross term N between state and input to the cost (and a term to its control weight).
+/// 0 (the default) leaves the law as without them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
+pub struct BodyAccelerationWeights {
+    /// w_z, weight on the heave acceleration z̈² (s⁴/m²), ≥ 0.
+    pub heave: f64,
+    /// w_θ, weight on the pitch acceleration θ̈² (s⁴/rad²), ≥ 0.
+    pub pitch: f64,
+    /// w_φ, weight on the roll acceleration φ̈² (s⁴/rad²), ≥ 0; the full car only (the
+    /// half car has no roll).
+    pub roll: f64,
+}
+
+impl BodyAccelerationWeights {
+    /// No weight on the body's accelerations.
+    pub const NONE: Self = Self {
+        heave: 0.0,
+        pitch: 0.0,
+        roll: 0.0,
+    };
+
+    /// True when every weight is 0.
+    pub fn is_none(&self) -> bool {
+        self.heave == 0.0 && self.pitch == 0.0 && self.roll == 0.0
+    }
+
+    /// Check every weight (finite, ≥ 0), named by its configuration key.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        require_non_negative("weights.heave_acceleration", self.heave, "s⁴/m²")?;
+        require_non_negative("weights.pitch_acceleration", self.pitch, "s⁴/rad²")?;
+        require_non_negative("weights.roll_acceleration", self.roll, "s⁴/rad²")?;
+        Ok(())
+    }
+}
+
 /// The half or full car of a study: which model, the body, the geometry and the axles.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, schemars::JsonSchema))]
@@ -150,6 +190,8 @@ pub struct CarParameters {
     pub front: AxleCorner,
     /// Each rear wheel's corner.
     pub rear: AxleCorner,
+    /// The centralised LQR's optional weights on the body's accelerations.
+    pub acceleration_weights: BodyAccelerationWeights,
 }
 
 impl CarParameters {
@@ -187,6 +229,7 @@ impl CarParameters {
             damping: 1_620.0,
             anti_roll_stiffness: 0.0,
         },
+        acceleration_weights: BodyAccelerationWeights::NONE,
     };
 
     /// Check every value, whichever model is chosen (the preset sets them all). The CG
@@ -255,6 +298,6 @@ impl CarParameters {
                 "N·m/rad",
             )?;
         }
-        Ok(())
+        self.acceleration_weights.validate()
     }
 }

@@ -55,3 +55,4 @@ mod road_two_track;
 #[cfg(feature = "serde")]
 mod serialization;
 mod vehicle;
+mod vehicle_acceleration_weights;
