@@ -4,6 +4,7 @@
 
 pub mod dense;
 pub mod expm;
+pub mod francis;
 pub mod hessenberg;
 pub mod lyapunov;
 #[cfg(feature = "serde")]

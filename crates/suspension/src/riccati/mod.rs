@@ -742,8 +742,17 @@ impl CareData {
                 advice: K_ADVICE,
             });
         }
-        let relative_residual = relative_residual(&self.a, &self.b, &self.q, &self.r_chol, &x);
-        let backward_error = backward_error(&self.a, &self.b, &self.q, &self.g, &self.r_chol, &x);
+        // Both measures from one residual matrix (it is the costliest part of either).
+        let residual_norm = crate::linalg::frobenius_norm(&residual_matrix(
+            &self.a,
+            &self.b,
+            &self.q,
+            &self.r_chol,
+            &x,
+        ));
+        let x_norm = crate::linalg::frobenius_norm(&x);
+        let relative_residual = relative_to_solution(residual_norm, x_norm);
+        let backward_error = backward_error(&self.a, &self.q, &self.g, residual_norm, x_norm);
         for (quantity, value) in [
             ("relative residual ‖R(X)‖_F/‖X‖_F", relative_residual),
             ("backward error", backward_error),
@@ -754,7 +763,7 @@ impl CareData {
         }
         let ac = &self.a - &self.b * &gain;
         let closed_loop_poles =
-            crate::linalg::eigenvalues(&ac).ok_or_else(|| CareError::NoConvergence {
+            closed_loop_eigenvalues(&ac).ok_or_else(|| CareError::NoConvergence {
                 method: "CARE solver",
                 detail: "eigenvalues of the closed loop could not be computed".into(),
             })?;
@@ -791,6 +800,29 @@ impl CareData {
     }
 }
 
+/// Order from which the closed loop's eigenvalues come from the eigenvalue-only Francis
+/// QR iteration of [`crate::linalg::francis`] (the full car's 14 states: 23 µs against
+/// 46 µs for faer's routine). Below it (the quarter car's 4 and 5 states) the general
+/// routine keeps every printed pole bit for bit.
+const FRANCIS_FROM: usize = 9;
+/// Order up to which the Francis iteration is used: beyond about 100 faer's blocked,
+/// multishift routine is the faster (n = 200: 41 ms against 69 ms).
+const FRANCIS_UP_TO: usize = 64;
+
+/// The eigenvalues of the closed loop A − BK, sorted ([`crate::linalg::sort_eigenvalues`]):
+/// by the eigenvalue-only Francis iteration for orders [`FRANCIS_FROM`] to
+/// [`FRANCIS_UP_TO`], falling back on [`crate::linalg::eigenvalues`] if it stalls. Both
+/// are backward stable, so the stability verdict is the same test on the same matrix.
+fn closed_loop_eigenvalues(ac: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    if (FRANCIS_FROM..=FRANCIS_UP_TO).contains(&ac.nrows()) {
+        if let Some(mut ev) = crate::linalg::francis::eigenvalues(ac) {
+            crate::linalg::sort_eigenvalues(&mut ev);
+            return Some(ev);
+        }
+    }
+    crate::linalg::eigenvalues(ac)
+}
+
 /// ‖Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q‖_F / ‖X‖_F, with the quadratic term formed as WᵀW,
 /// W = L⁻¹ Bᵀ X (R = L Lᵀ), which keeps it symmetric and accurate. When X = 0 the
 /// absolute residual ‖Q‖_F is returned.
@@ -802,12 +834,18 @@ pub fn relative_residual(
     x: &DMatrix<f64>,
 ) -> f64 {
     let res = residual_matrix(a, b, q, r_chol, x);
-    let xn = crate::linalg::frobenius_norm(x);
-    let rn = crate::linalg::frobenius_norm(&res);
-    if xn > 0.0 {
-        rn / xn
+    relative_to_solution(
+        crate::linalg::frobenius_norm(&res),
+        crate::linalg::frobenius_norm(x),
+    )
+}
+
+/// ‖R(X)‖_F / ‖X‖_F from the two norms, or ‖R(X)‖_F when X = 0.
+fn relative_to_solution(residual_norm: f64, x_norm: f64) -> f64 {
+    if x_norm > 0.0 {
+        residual_norm / x_norm
     } else {
-        rn
+        residual_norm
     }
 }
 
@@ -828,24 +866,22 @@ fn residual_matrix(
     &xa + xa.transpose() - w.transpose() * w + q
 }
 
-/// ‖R(X)‖_F / (2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F² + ‖Q‖_F), the normwise backward error; the
-/// residual's quadratic term through W = L⁻¹BᵀX as in [`relative_residual`]. Every norm
-/// is overflow-free, and the ratio is the same for the data in any units.
+/// ‖R(X)‖_F / (2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F² + ‖Q‖_F), the normwise backward error, from
+/// ‖R(X)‖_F (its quadratic term through W = L⁻¹BᵀX as in [`relative_residual`]) and
+/// ‖X‖_F. Every norm is overflow-free, and the ratio is the same for the data in any
+/// units.
 fn backward_error(
     a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
     q: &DMatrix<f64>,
     g: &DMatrix<f64>,
-    r_chol: &nalgebra::Cholesky<f64, nalgebra::Dyn>,
-    x: &DMatrix<f64>,
+    residual_norm: f64,
+    xn: f64,
 ) -> f64 {
     use crate::linalg::frobenius_norm as norm;
-    let res = residual_matrix(a, b, q, r_chol, x);
-    let xn = norm(x);
     let scale = 2.0 * norm(a) * xn + norm(g) * xn * xn + norm(q);
     if scale > 0.0 {
-        norm(&res) / scale
+        residual_norm / scale
     } else {
-        norm(&res)
+        residual_norm
     }
 }

@@ -30,6 +30,7 @@ mod identify_least_squares;
 mod linalg_balance;
 mod linalg_dense;
 mod linalg_expm;
+mod linalg_francis;
 mod linalg_lyapunov;
 mod lqr_design;
 mod lqr_five_signal;
@@ -54,3 +55,4 @@ mod road_two_track;
 #[cfg(feature = "serde")]
 mod serialization;
 mod vehicle;
+mod vehicle_acceleration_weights;
