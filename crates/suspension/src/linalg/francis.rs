@@ -3,6 +3,8 @@
 //! (Wilkinson & Reinsch 1971, Handbook for Automatic Computation II, contributions II/13
 //! and II/14; Golub & Van Loan 2013, Algorithms 7.4.2 and 7.5.1).
 //!
+//! The reduction is [`crate::linalg::hessenberg`]'s, shared with the frequency responses.
+//!
 //! Neither the Schur vectors nor the parts of the quasi-triangular form outside the
 //! active window are updated, which is what makes it cheaper than a Schur decomposition
 //! (the 14 × 14 closed loop of the full car's CARE: half the time of faer's eigenvalue
@@ -20,7 +22,7 @@ const ITERATIONS_PER_EIGENVALUE: usize = 30;
 pub fn eigenvalues(a: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
     let n = a.nrows();
     let mut h = row_major(a)?;
-    hessenberg(&mut h, n);
+    crate::linalg::hessenberg::reduce_in_place(&mut h, n, |_, _| {});
     let ev = hessenberg_qr(&mut h, n)?;
     ev.iter()
         .all(|z| z.re.is_finite() && z.im.is_finite())
@@ -41,51 +43,6 @@ fn row_major(a: &DMatrix<f64>) -> Option<Vec<f64>> {
         }
     }
     Some(h)
-}
-
-/// In place: H = Pᵀ A P upper Hessenberg (Householder reflections, P not formed).
-fn hessenberg(h: &mut [f64], n: usize) {
-    let mut v = vec![0.0; n];
-    for k in 0..n.saturating_sub(2) {
-        // The reflection I − 2 v vᵀ/(vᵀv) that maps h[k+1.., k] onto a multiple of e1.
-        let scale: f64 = (k + 1..n).map(|i| h[i * n + k].abs()).sum();
-        if scale == 0.0 {
-            continue;
-        }
-        let mut sigma = 0.0;
-        for i in k + 1..n {
-            v[i] = h[i * n + k] / scale;
-            sigma += v[i] * v[i];
-        }
-        let alpha = sigma.sqrt().copysign(v[k + 1]);
-        v[k + 1] += alpha;
-        // vᵀv = 2 α (α + x1) after the update, in scaled units.
-        let vtv = alpha * v[k + 1];
-        if vtv == 0.0 {
-            continue;
-        }
-        // From the left, on rows k+1.. (columns k..): h ← h − v (vᵀ h)/vtv.
-        for j in k..n {
-            let dot: f64 = (k + 1..n).map(|i| v[i] * h[i * n + j]).sum();
-            let f = dot / vtv;
-            for i in k + 1..n {
-                h[i * n + j] -= f * v[i];
-            }
-        }
-        // From the right, on columns k+1.. (all rows): h ← h − (h v) vᵀ/vtv.
-        for i in 0..n {
-            let row = &mut h[i * n..(i + 1) * n];
-            let dot: f64 = (k + 1..n).map(|j| row[j] * v[j]).sum();
-            let f = dot / vtv;
-            for j in k + 1..n {
-                row[j] -= f * v[j];
-            }
-        }
-        // The column below the subdiagonal is zero by construction.
-        for i in k + 2..n {
-            h[i * n + k] = 0.0;
-        }
-    }
 }
 
 /// The eigenvalues of the upper Hessenberg `h` (row-major, destroyed) by the implicit

@@ -65,57 +65,6 @@ impl HessenbergRealisation {
         if !(shapes && finite) {
             return None;
         }
-        let mut h = a.clone();
-        let mut bt = b.clone();
-        let mut ct = c.clone();
-        let mut v = vec![0.0; n];
-        // Reflection k, P = I − 2 v vᵀ on rows/columns k+1 … n−1, zeroes column k below
-        // the subdiagonal: H ← P H P, B̃ ← P B̃, C̃ ← C̃ P (so H = Qᵀ A Q with
-        // Q = P_0 P_1 ⋯, B̃ = Qᵀ B, C̃ = C Q).
-        for k in 0..n.saturating_sub(2) {
-            let norm = (k + 1..n).map(|i| h[(i, k)].powi(2)).sum::<f64>().sqrt();
-            if norm == 0.0 {
-                continue;
-            }
-            let x0 = h[(k + 1, k)];
-            let alpha = if x0 >= 0.0 { -norm } else { norm };
-            for i in k + 1..n {
-                v[i] = h[(i, k)];
-            }
-            v[k + 1] -= alpha;
-            let vnorm = (k + 1..n).map(|i| v[i] * v[i]).sum::<f64>().sqrt();
-            if vnorm == 0.0 {
-                continue;
-            }
-            for vi in &mut v[k + 1..n] {
-                *vi /= vnorm;
-            }
-            let left = |m: &mut DMatrix<f64>, v: &[f64]| {
-                for j in 0..m.ncols() {
-                    let s: f64 = (k + 1..n).map(|i| v[i] * m[(i, j)]).sum();
-                    for i in k + 1..n {
-                        m[(i, j)] -= 2.0 * s * v[i];
-                    }
-                }
-            };
-            let right = |m: &mut DMatrix<f64>, v: &[f64]| {
-                for i in 0..m.nrows() {
-                    let s: f64 = (k + 1..n).map(|j| m[(i, j)] * v[j]).sum();
-                    for j in k + 1..n {
-                        m[(i, j)] -= 2.0 * s * v[j];
-                    }
-                }
-            };
-            left(&mut h, &v);
-            right(&mut h, &v);
-            left(&mut bt, &v);
-            right(&mut ct, &v);
-            // The reflection maps column k onto alpha e_{k+1}: store it exactly.
-            h[(k + 1, k)] = alpha;
-            for i in k + 2..n {
-                h[(i, k)] = 0.0;
-            }
-        }
         let row_major = |m: &DMatrix<f64>| -> Vec<f64> {
             let mut out = Vec::with_capacity(m.len());
             for i in 0..m.nrows() {
@@ -123,13 +72,33 @@ impl HessenbergRealisation {
             }
             out
         };
+        let mut h = row_major(a);
+        let mut bt = row_major(b);
+        let mut ct = row_major(c);
+        // Each reflection P = I − v vᵀ acts on H from both sides (in `reduce_in_place`),
+        // and here on B̃ ← P B̃ and C̃ ← C̃ P, so H = Qᵀ A Q with Q = P_0 P_1 ⋯, B̃ = Qᵀ B,
+        // C̃ = C Q.
+        reduce_in_place(&mut h, n, |k, v| {
+            for j in 0..inputs {
+                let s: f64 = (k + 1..n).map(|i| v[i] * bt[i * inputs + j]).sum();
+                for i in k + 1..n {
+                    bt[i * inputs + j] -= s * v[i];
+                }
+            }
+            for row in ct.chunks_exact_mut(n) {
+                let s: f64 = (k + 1..n).map(|j| row[j] * v[j]).sum();
+                for j in k + 1..n {
+                    row[j] -= s * v[j];
+                }
+            }
+        });
         Some(Self {
             n,
             inputs,
             outputs,
-            h: row_major(&h),
-            b: row_major(&bt),
-            c: row_major(&ct),
+            h,
+            b: bt,
+            c: ct,
             d: row_major(d),
             work: vec![Complex::new(0.0, 0.0); n * n],
             rhs: vec![Complex::new(0.0, 0.0); n * inputs],
@@ -293,6 +262,62 @@ fn output_product<const W: usize>(
         for (j, o) in orow.iter_mut().enumerate() {
             *o = Complex::new(acc[2 * j], acc[2 * j + 1]);
         }
+    }
+}
+
+/// In place: the row-major n × n `h` becomes H = Pᵀ A P, upper Hessenberg, by n − 2
+/// Householder reflections (Golub & Van Loan 2013, Algorithm 7.4.2). Reflection k is
+/// P_k = I − v vᵀ with ‖v‖² = 2 and v zero outside rows k+1 … n−1; it maps column k below
+/// the diagonal onto a multiple of e_{k+1}, which is stored exactly (the entries below it
+/// are set to 0). `reflect(k, v)` is called after each one, so a caller can apply it to
+/// other matrices (B̃ ← P B̃, C̃ ← C̃ P). The column is scaled by its 1-norm before the
+/// norm is taken, so no square overflows or underflows. Backward stable: H is exactly
+/// similar to A + E with ‖E‖ a small multiple of n ε ‖A‖.
+pub(crate) fn reduce_in_place(h: &mut [f64], n: usize, mut reflect: impl FnMut(usize, &[f64])) {
+    debug_assert_eq!(h.len(), n * n);
+    let mut v = vec![0.0; n];
+    for k in 0..n.saturating_sub(2) {
+        let scale: f64 = (k + 1..n).map(|i| h[i * n + k].abs()).sum();
+        if scale == 0.0 {
+            continue;
+        }
+        let mut sigma = 0.0;
+        for i in k + 1..n {
+            v[i] = h[i * n + k] / scale;
+            sigma += v[i] * v[i];
+        }
+        let alpha = sigma.sqrt().copysign(v[k + 1]);
+        v[k + 1] += alpha;
+        // vᵀv = 2 α (α + x₁) = 2 α v[k+1] in scaled units: v/sqrt(α v[k+1]) has ‖v‖² = 2.
+        let half_norm = alpha * v[k + 1];
+        if !(half_norm > 0.0) {
+            continue;
+        }
+        let r = half_norm.sqrt().recip();
+        for vi in &mut v[k + 1..n] {
+            *vi *= r;
+        }
+        // From the left, on rows k+1.. (columns k..; the columns before k are already
+        // zero there): h ← h − v (vᵀ h).
+        for j in k..n {
+            let dot: f64 = (k + 1..n).map(|i| v[i] * h[i * n + j]).sum();
+            for i in k + 1..n {
+                h[i * n + j] -= dot * v[i];
+            }
+        }
+        // From the right, on columns k+1.. (every row): h ← h − (h v) vᵀ.
+        for row in h.chunks_exact_mut(n) {
+            let dot: f64 = (k + 1..n).map(|j| row[j] * v[j]).sum();
+            for j in k + 1..n {
+                row[j] -= dot * v[j];
+            }
+        }
+        // P x = −α e₁ (scaled): store it exactly, and the zeros below it.
+        h[(k + 1) * n + k] = -alpha * scale;
+        for i in k + 2..n {
+            h[i * n + k] = 0.0;
+        }
+        reflect(k, &v);
     }
 }
 
