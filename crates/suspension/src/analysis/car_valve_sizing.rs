@@ -394,19 +394,7 @@ pub fn size_car_actuator(
     let configured = study.actuator;
     configured.validate("hydraulic")?;
     let closed_loop = CarClosedLoop::new(model, law);
-    if !closed_loop.is_stable() {
-        // Its least stable pole (the spectral integrals of an unstable loop are
-        // infinite).
-        let worst = crate::linalg::eigenvalues(&closed_loop.a)
-            .unwrap_or_default()
-            .into_iter()
-            .max_by(|a, b| a.re.total_cmp(&b.re))
-            .unwrap_or_default();
-        return Err(AnalysisError::Unstable {
-            re: worst.re,
-            im: worst.im,
-        });
-    }
+    closed_loop.require_stable()?;
     let nc = model.corner_count();
     let drop = configured.supply_pressure - configured.return_pressure;
     let k_p = request.peak_factor;

@@ -292,6 +292,27 @@ impl CarClosedLoop {
         crate::linalg::eigenvalues(&self.a).is_some_and(|e| e.iter().all(|l| l.re < 0.0))
     }
 
+    /// `Ok` when the loop is asymptotically stable; else [`AnalysisError::Unstable`] with
+    /// its least stable pole (rad/s), since a spectral integral of an unstable loop is
+    /// infinite.
+    ///
+    /// # Errors
+    /// [`AnalysisError::Unstable`].
+    pub fn require_stable(&self) -> Result<(), AnalysisError> {
+        if self.is_stable() {
+            return Ok(());
+        }
+        let worst = crate::linalg::eigenvalues(&self.a)
+            .unwrap_or_default()
+            .into_iter()
+            .max_by(|a, b| a.re.total_cmp(&b.re))
+            .unwrap_or_default();
+        Err(AnalysisError::Unstable {
+            re: worst.re,
+            im: worst.im,
+        })
+    }
+
     /// `y = c x + d z_r` of an output: (c, d) with c of length states and d of length
     /// corners.
     pub fn output_map(&self, output: CarOutput) -> (RowDVector<f64>, RowDVector<f64>) {

@@ -148,17 +148,7 @@ fn ride_metrics(
     split: bool,
 ) -> Result<CarRideMetrics, AnalysisError> {
     road.validate()?;
-    if !closed_loop.is_stable() {
-        let worst = crate::linalg::eigenvalues(&closed_loop.a)
-            .unwrap_or_default()
-            .into_iter()
-            .max_by(|a, b| a.re.total_cmp(&b.re))
-            .unwrap_or_default();
-        return Err(AnalysisError::Unstable {
-            re: worst.re,
-            im: worst.im,
-        });
-    }
+    closed_loop.require_stable()?;
     let model = &closed_loop.model;
     let full = model.kind == VehicleModel::Full;
     let nc = model.corner_count();

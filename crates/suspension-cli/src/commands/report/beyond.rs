@@ -31,7 +31,10 @@ use suspension_plot::{
     PALETTE, STYLE_CYCLE,
 };
 
-use super::{aligned_table, escape, figure_html, paragraph, table_html, Context, Section};
+use super::{
+    aligned_table, escape, figure_html, heading, not_computed, paragraph, table_html, Context,
+    Section,
+};
 use crate::config::Config;
 use crate::error::CliError;
 use crate::error::{analysis_error, hydraulic_error, road_error};
@@ -41,20 +44,6 @@ use crate::tables::{mode_rows, MODE_COLUMNS, MODE_UNITS};
 use suspension::lqr::thesis::SERVO_GAIN_INCREASE_FACTOR as THESIS_GAIN_FACTOR;
 
 // ------------------------------------------------------------------------ shared helpers
-
-/// A `note` box saying what could not be computed and why (message and hint escaped).
-fn not_computed(what: &str, e: &CliError) -> String {
-    let mut text = format!("{what} could not be computed: {}", e.message);
-    if let Some(hint) = &e.hint {
-        text.push_str(&format!(" ({hint})"));
-    }
-    format!("<p class=\"note\">{}</p>\n", escape(&text))
-}
-
-/// A sub-heading.
-fn heading(text: &str) -> String {
-    format!("<h3>{}</h3>\n", escape(text))
-}
 
 /// A paragraph whose `lead` is bold.
 fn lead_paragraph(lead: &str, text: &str) -> String {

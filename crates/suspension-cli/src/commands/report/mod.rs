@@ -57,6 +57,20 @@ pub struct Section {
     pub figures: usize,
 }
 
+/// A `note` box saying what could not be computed and why (message and hint escaped).
+pub fn not_computed(what: &str, e: &CliError) -> String {
+    let mut text = format!("{what} could not be computed: {}", e.message);
+    if let Some(hint) = &e.hint {
+        text.push_str(&format!(" ({hint})"));
+    }
+    format!("<p class=\"note\">{}</p>\n", escape(&text))
+}
+
+/// A sub-heading.
+pub fn heading(text: &str) -> String {
+    format!("<h3>{}</h3>\n", escape(text))
+}
+
 /// Escape text for HTML content and attribute values.
 pub fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());

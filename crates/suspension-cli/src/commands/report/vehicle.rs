@@ -28,7 +28,7 @@ use suspension::vehicle::ride::{car_ride_metrics, CarRideMetrics, CarRoad};
 use suspension::vehicle::VehicleModel;
 use suspension_plot::Axis;
 
-use super::{escape, figure_html, paragraph, table_html, Context, Section};
+use super::{figure_html, heading, not_computed, paragraph, table_html, Context, Section};
 use crate::config::Config;
 use crate::error::{analysis_error, design_error, CliError};
 use crate::output::{fmt_shortest, fmt_sig};
@@ -59,19 +59,6 @@ pub const ID: &str = "vehicle";
 /// True when the page has this section: the configuration is a half or full car.
 pub fn applies(config: &Config) -> bool {
     config.study().car.model.is_whole_vehicle()
-}
-
-/// A `note` box saying what could not be computed and why.
-fn not_computed(what: &str, e: &CliError) -> String {
-    let mut text = format!("{what} could not be computed: {}", e.message);
-    if let Some(hint) = &e.hint {
-        text.push_str(&format!(" ({hint})"));
-    }
-    format!("<p class=\"note\">{}</p>\n", escape(&text))
-}
-
-fn heading(text: &str) -> String {
-    format!("<h3>{}</h3>\n", escape(text))
 }
 
 fn sig(x: f64) -> String {
