@@ -271,7 +271,28 @@ impl Config {
 
     /// Check the settings ([`suspension::config::validate`]).
     pub fn validate(&self) -> Result<(), CliError> {
-        self.0.validate().map_err(|e| self.parameter_error(&e))
+        self.0.validate().map_err(|e| {
+            let model = self.study().car.model;
+            if key_applies(&e.key, model) {
+                return self.parameter_error(&e);
+            }
+            // A key of the other vehicle: the fix is to drop it or to change the vehicle,
+            // not another value.
+            let drop = match self.origin(&e.key) {
+                Some(Origin::Set(arg)) => format!("leave out --set {arg}"),
+                Some(Origin::Vary(arg)) => format!("leave out --vary {arg}"),
+                Some(Origin::File(path)) => format!("remove {} from {path}", e.key),
+                _ => format!("leave {} at the preset's value", e.key),
+            };
+            let vehicle = if model.is_whole_vehicle() {
+                "--set vehicle.model=quarter"
+            } else {
+                "--set vehicle.model=full (or half)"
+            };
+            CliError::input(parameter_message(&e)).with_hint(format!(
+                "{drop}, or give {vehicle} to study the vehicle it describes"
+            ))
+        })
     }
 
     /// The keys as an aligned plain-text table: key, unit, effective value, description,

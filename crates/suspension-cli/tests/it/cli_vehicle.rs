@@ -880,3 +880,43 @@ fn body_acceleration_weights_reach_the_car_design_and_are_refused_elsewhere() {
         &["weights.heave_acceleration", "s⁴/m²"],
     );
 }
+
+/// A key of the other vehicle is fixed by leaving it out or changing the vehicle, and the
+/// hint says exactly that (it once told the user to "give the key belongs to …, in kg").
+#[test]
+fn the_hint_for_a_key_of_the_other_vehicle_names_both_fixes() {
+    let cases: [(&[&str], &str, &str); 2] = [
+        (
+            &[
+                "--preset",
+                "passenger-car",
+                "--set",
+                "vehicle.body_mass=300",
+            ],
+            "hint: leave out --set vehicle.body_mass=300",
+            "--set vehicle.model=quarter",
+        ),
+        (
+            &["--set", "front.damping=1000"],
+            "hint: leave out --set front.damping=1000",
+            "--set vehicle.model=full",
+        ),
+    ];
+    for (config, drop, vehicle) in cases {
+        let mut args = vec!["design"];
+        args.extend(config.iter());
+        let r = run(&args);
+        assert_input_error(&r, &[]);
+        let hint = r.stderr.lines().nth(1).unwrap_or_default();
+        assert!(hint.starts_with(drop) && hint.contains(vehicle), "{hint}");
+        assert!(!hint.contains("give the key"), "{hint}");
+    }
+    // The vehicle the hint names takes the key.
+    ok(&[
+        "design",
+        "--set",
+        "front.damping=1000",
+        "--set",
+        "vehicle.model=full",
+    ]);
+}
