@@ -25,35 +25,46 @@ thesis \"A model analysis of an active vehicle suspension system using hydraulic
 their analysis beside passive, skyhook, groundhook, hybrid and semi-active baselines, and a
 continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnostics.
 
-  design      the LQR designs (gains, poles, performance index) beside the thesis's values
-  freq        frequency responses 20 log10 |Y/X0| (dB) to the road, with the invariant
-              points; --actuator hydraulic through the nonlinear actuator model
-  step        responses to a road step: time series and step characteristics
-  simulate    one run of a controller through the hydraulic actuator (or an ideal one):
-              the thesis's step test, a road step, a sine or an ISO road
-  sweep       repeat a hydraulic run for several values of any configuration key
-  force-loop  the linearised force loop: flow gain, equivalent damping, lock-up
-  size-valve  the servo valve the actuator needs (no lock-up, bandwidth, flow), checked
-              by simulation on the 1–15 Hz sweep
-  compare     RMS ride metrics of every controller on an ISO 8608 random road
-  road        a seeded ISO 8608 road profile as a time series, and its spectrum
-  riccati     solve any CARE given as JSON
-  config      the effective configuration, or the list of keys with their units
+  report       the whole analysis in one self-contained HTML page (start here)
+  design       the LQR designs (gains, poles, performance index) beside the thesis's values
+  freq         frequency responses 20 log10 |Y/X0| (dB) to the road, with the invariant
+               points; --actuator hydraulic through the nonlinear actuator model
+  step         responses to a road step: time series and step characteristics
+  compare      RMS ride metrics of every controller on an ISO 8608 random road
+  road         a seeded ISO 8608 road profile as a time series, and its spectrum
+  riccati      solve any CARE given as JSON
+  simulate     one run of a controller through the hydraulic actuator (or an ideal one):
+               the thesis's step test, a road step, a sine or an ISO road
+  sweep        repeat a hydraulic run for several values of any configuration key
+  force-loop   the linearised force loop: flow gain, equivalent damping, lock-up
+  size-valve   the servo valve the actuator needs (no lock-up, bandwidth, flow), checked
+               by simulation on the 1–15 Hz sweep
+  fit          estimate parameters from a measured frequency response or step test, with
+               standard errors and identifiability warnings
+  synthesize   synthetic measured data from the hydraulic model, in the format fit reads
+  config       the effective configuration, or the list of keys with their units
+  schema       the JSON Schema of a command's --json document
+  completions  a completion script for bash, zsh, fish, elvish or powershell
+  man          the manual page (roff), or one page per command with --out DIR
 
 Every quantity is SI: masses in kg, stiffnesses in N/m, forces in N, poles in rad/s,
 frequencies in Hz, speeds in m/s.
 
-Configuration (design, freq, step, compare, simulate, sweep, force-loop, size-valve,
-config): the preset `thesis-rig` (the thesis's quarter car) sets every key, or
-`--preset passenger-car` (a full car); a TOML file given with --config overrides it key by
-key; each --set KEY=VALUE overrides both, in order. The key vehicle.model (quarter, half,
-full) chooses the vehicle: design, freq, step and config work on the half and full car
-too. `suspension config --list` lists every key with its unit.
+Configuration (report, design, freq, step, compare, simulate, sweep, force-loop,
+size-valve, fit, synthesize, config): the preset `thesis-rig` (the thesis's quarter car)
+sets every key, or `--preset passenger-car` (a full car); a TOML file given with --config
+overrides it key by key; each --set KEY=VALUE overrides both, in order. The key
+vehicle.model (quarter, half, full) chooses the vehicle: report, design, freq, step,
+compare, simulate, size-valve and config work on the half and full car too; sweep,
+force-loop, fit and synthesize take the quarter car (the vehicle.* keys).
+`suspension config --list` lists every key with its unit.
 
 Exit status: 0 success, 2 bad input (unknown key, command-line value out of range, unknown
 controller or road class, unreadable or malformed file, unwritable output file, a Riccati
 equation without a stabilising solution, an RK4 step beyond the stability limit without
---force, a hydraulic run that leaves the model's range), 1 internal failure.";
+--force, a hydraulic run that leaves the model's range), 3 a fit that did not converge
+(fit only: its result is still printed, with a warning), 1 internal failure, 130
+interrupted (the partly written output files are removed).";
 
 const MAIN_EXAMPLES: &str = "\
 Examples:
@@ -171,6 +182,15 @@ pub enum Command {
     /// Print the JSON Schema of a command's --json document
     #[command(long_about = SCHEMA_LONG_ABOUT, after_help = SCHEMA_EXAMPLES)]
     Schema(SchemaArgs),
+
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell) on standard
+    /// output.
+    #[command(long_about = COMPLETIONS_LONG_ABOUT, after_help = COMPLETIONS_EXAMPLES)]
+    Completions(CompletionsArgs),
+
+    /// Print the manual page (roff) on standard output, or write one page per command.
+    #[command(long_about = MAN_LONG_ABOUT, after_help = MAN_EXAMPLES)]
+    Man(ManArgs),
 }
 
 /// Which actuator produces the controller's force.
@@ -1807,4 +1827,51 @@ pub struct SchemaArgs {
     /// The command whose --json document to describe (design, riccati, freq, ...).
     #[arg(value_name = "COMMAND")]
     pub command: Option<String>,
+}
+
+const COMPLETIONS_LONG_ABOUT: &str = "\
+Print a completion script for SHELL on standard output: the subcommands, their flags and
+the values of the flags that take a fixed set of choices, generated from the same
+definition as this help, so they never fall behind it. Load it in the shell's start-up
+file or install it where the shell looks for completions (see the examples).";
+
+const COMPLETIONS_EXAMPLES: &str = "\
+Examples:
+  suspension completions bash > ~/.local/share/bash-completion/completions/suspension
+                                             bash (bash-completion 2 loads it on demand)
+  suspension completions zsh > ~/.zfunc/_suspension
+                                             zsh, with fpath=(~/.zfunc $fpath) before compinit
+  suspension completions fish > ~/.config/fish/completions/suspension.fish
+                                             fish
+  source <(suspension completions bash)      this bash session only";
+
+/// Arguments of `suspension completions`.
+#[derive(Debug, Args)]
+pub struct CompletionsArgs {
+    /// The shell: bash, zsh, fish, elvish or powershell.
+    #[arg(value_name = "SHELL")]
+    pub shell: String,
+}
+
+const MAN_LONG_ABOUT: &str = "\
+Print the manual page of suspension (roff, section 1) on standard output: the overview,
+every option and the list of subcommands, generated from the same definition as this
+help. With --out DIR, write instead one page per command into DIR: suspension.1 and
+suspension-COMMAND.1 for each subcommand (each file whole or untouched).";
+
+const MAN_EXAMPLES: &str = "\
+Examples:
+  suspension man | man -l -                  read it now
+  suspension man > ~/.local/share/man/man1/suspension.1
+                                             install the main page for `man suspension`
+  suspension man --out ~/.local/share/man/man1
+                                             every page, for `man suspension-design` too";
+
+/// Arguments of `suspension man`.
+#[derive(Debug, Args)]
+pub struct ManArgs {
+    /// Write one page per command (suspension.1, suspension-COMMAND.1) into this existing
+    /// directory instead of printing the main page.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }

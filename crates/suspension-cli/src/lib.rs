@@ -53,5 +53,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Riccati(args) => commands::riccati::run(args),
         Command::Config(args) => commands::config::run(args),
         Command::Schema(args) => commands::schema::run(args),
+        Command::Completions(args) => commands::completions::run(args),
+        Command::Man(args) => commands::man::run(args),
     }
 }

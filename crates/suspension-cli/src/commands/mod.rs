@@ -3,11 +3,13 @@
 //! `flags`, `stderr`, `plots`, `output`, `error`, `vehicle`) and the library, never another command.
 
 pub mod compare;
+pub mod completions;
 pub mod config;
 pub mod design;
 pub mod fit;
 pub mod force_loop;
 pub mod freq;
+pub mod man;
 pub mod report;
 pub mod riccati;
 pub mod road;

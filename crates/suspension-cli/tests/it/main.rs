@@ -8,6 +8,7 @@
 mod support;
 
 mod cli_compare;
+mod cli_completions;
 mod cli_config;
 mod cli_design;
 mod cli_environment;

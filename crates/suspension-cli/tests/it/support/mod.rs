@@ -67,7 +67,7 @@ impl Run {
 }
 
 /// The subcommands of the binary.
-pub const COMMANDS: [&str; 15] = [
+pub const COMMANDS: [&str; 17] = [
     "report",
     "design",
     "freq",
@@ -83,6 +83,8 @@ pub const COMMANDS: [&str; 15] = [
     "synthesize",
     "config",
     "schema",
+    "completions",
+    "man",
 ];
 
 /// The long flags `suspension COMMAND --help` lists (every option line's `--name`).
