@@ -26,17 +26,57 @@ fn pages() -> Result<Vec<(String, String)>, CliError> {
     // its page; clap's `help` subcommand gets none.
     let mut command = Cli::command().disable_help_subcommand(true);
     command.build();
-    let mut pages = vec![render(command.clone())?];
+    let (file, main) = render(command.clone())?;
+    let mut pages = vec![(file, tagged_command_list(&main))];
     for sub in command.get_subcommands() {
         pages.push(render(sub.clone())?);
     }
     Ok(pages)
 }
 
+/// The main page with the overview's command list (the DESCRIPTION's lines indented by
+/// two spaces, continued by deeper ones) as tagged paragraphs (`.TP`), so that `man`
+/// fills each description under its command at any width instead of breaking the
+/// columns of the `--help` text.
+fn tagged_command_list(page: &str) -> String {
+    let mut out = String::with_capacity(page.len() + 512);
+    let mut in_description = false;
+    // Inside the list: its items are set without blank lines between them (`.PD 0`).
+    let mut in_list = false;
+    for line in page.lines() {
+        if line.starts_with(".SH") {
+            in_description = line == ".SH DESCRIPTION";
+        }
+        let item = line
+            .strip_prefix("  ")
+            .filter(|rest| in_description && rest.starts_with(|c: char| !c.is_whitespace()));
+        let continued = in_list && line.starts_with("   ");
+        if in_list && item.is_none() && !continued {
+            out.push_str(".PD\n");
+            in_list = false;
+        }
+        if let Some(rest) = item {
+            if !in_list {
+                out.push_str(".PD 0\n");
+                in_list = true;
+            }
+            let (name, text) = rest.split_once(char::is_whitespace).unwrap_or((rest, ""));
+            out.push_str(&format!(".TP 14\n\\fB{name}\\fR\n{}\n", text.trim()));
+        } else if continued {
+            out.push_str(line.trim_start());
+            out.push('\n');
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
 /// Run `suspension man` and return the text to print.
 pub fn run(args: &ManArgs) -> Result<String, CliError> {
     let Some(directory) = &args.out else {
-        return Ok(render(Cli::command())?.1);
+        return Ok(tagged_command_list(&render(Cli::command())?.1));
     };
     check_directory(directory)?;
     let pages = pages()?;

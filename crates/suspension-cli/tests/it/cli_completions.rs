@@ -189,8 +189,36 @@ fn the_man_page_is_roff_and_names_every_subcommand() {
             "{command} missing from SUBCOMMANDS"
         );
     }
-    // The overview and exit statuses reach the page too.
+    // The overview and exit statuses reach the page too; the overview's command list is
+    // one tagged paragraph per command, so that `man` fills it at any width.
     assert!(text.contains("3 a fit that did not converge"));
+    let description = text
+        .split_once(".SH DESCRIPTION")
+        .expect("a description")
+        .1
+        .split_once(".SH ")
+        .expect("a section after it")
+        .0;
+    for command in clap_commands() {
+        assert!(
+            description.contains(&format!(".TP 14\n\\fB{command}\\fR\n")),
+            "{command} is not an item of the overview's list"
+        );
+    }
+}
+
+/// Warnings of groff (-ww: all of them; -k: UTF-8 input) on a page, when groff is here.
+fn groff_warnings(page: &std::path::Path) -> Option<String> {
+    let out = std::process::Command::new("groff")
+        .args(["-k", "-man", "-Tutf8", "-ww", "-z"])
+        .arg(page)
+        .output();
+    match out {
+        Ok(out) => Some(String::from_utf8_lossy(&out.stderr).into_owned()),
+        // No groff on this machine: nothing to check the pages with.
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => panic!("cannot run groff: {e}"),
+    }
 }
 
 #[test]
@@ -210,6 +238,9 @@ fn man_out_writes_one_page_per_command() {
             page.lines().any(|l| l.starts_with(&title)),
             "{name}.1 has no {title}"
         );
+        if let Some(warnings) = groff_warnings(&dir.join(format!("{name}.1"))) {
+            assert!(warnings.is_empty(), "groff on {name}.1:\n{warnings}");
+        }
     }
     // Nothing but the pages: no temporary file is left behind.
     let count = std::fs::read_dir(&dir).expect("the directory").count();
