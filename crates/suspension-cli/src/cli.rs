@@ -56,8 +56,9 @@ sets every key, or `--preset passenger-car` (a full car); a TOML file given with
 overrides it key by key; each --set KEY=VALUE overrides both, in order. The key
 vehicle.model (quarter, half, full) chooses the vehicle: report, design, freq, step,
 compare, simulate, size-valve and config work on the half and full car too; sweep,
-force-loop, fit and synthesize take the quarter car (the vehicle.* keys).
-`suspension config --list` lists every key with its unit.
+force-loop, fit and synthesize take the quarter car of the vehicle.* keys (for
+passenger-car, its front-left corner). `suspension config --list` lists every key with
+its unit.
 
 Exit status: 0 success, 2 bad input (unknown key, command-line value out of range, unknown
 controller or road class, unreadable or malformed file, unwritable output file, a Riccati
