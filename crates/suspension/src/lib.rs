@@ -39,6 +39,8 @@
 //! * [`hydraulic`]: the nonlinear electro-hydraulic rig model, its linearisation and
 //!   stability at rest.
 //! * [`baseline`]: passive, skyhook, groundhook, hybrid and semi-active reference laws.
+//! * [`batch`]: batch studies: keys varied as a grid or a seeded sample, one typed row
+//!   per run (inputs, outputs or error), shards that concatenate to the whole.
 //! * [`budget`]: the one budget of a run's work (samples, steps, matrix order, runs,
 //!   memory), estimated and checked before the run starts.
 //! * [`road`]: ISO 8608 road classes and spectra, seeded road synthesis, Welch PSD.
@@ -124,6 +126,7 @@
 
 pub mod analysis;
 pub mod baseline;
+pub mod batch;
 pub mod budget;
 pub mod comfort;
 pub mod config;
