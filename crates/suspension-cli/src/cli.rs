@@ -142,6 +142,11 @@ pub enum Command {
     #[command(long_about = SWEEP_LONG_ABOUT, after_help = SWEEP_EXAMPLES)]
     Sweep(SweepArgs),
 
+    /// A batch study: one job per run over a grid of key values or a seeded random
+    /// sample, one JSON line per run, in shards that concatenate to the whole.
+    #[command(long_about = BATCH_LONG_ABOUT, after_help = BATCH_EXAMPLES)]
+    Batch(BatchArgs),
+
     /// The linearised force loop of the hydraulic actuator: flow gain, equivalent series
     /// damping against the body's critical damping, and the gain that avoids lock-up.
     #[command(name = "force-loop", long_about = FORCE_LOOP_LONG_ABOUT, after_help = FORCE_LOOP_EXAMPLES)]
@@ -1303,6 +1308,130 @@ pub struct SweepArgs {
     /// Write an SVG plot overlaying the values to FILE (`-`: standard output).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+}
+
+// ----------------------------------------------------------------------------- batch
+
+const BATCH_LONG_ABOUT: &str = "\
+Run one job for many values of one or more configuration keys and write one JSON line per
+run: {\"schema_version\", \"index\", \"inputs\": {KEY: value, ..}, \"outputs\": {..} or null,
+\"error\": null or the message}. A run whose values the study refuses (a mass below zero,
+say) or whose job fails is a line with its error: no run is lost, and the command still
+exits 0.
+
+--vary KEY=VALUES (repeatable; number keys only, in the key's SI unit):
+  a,b,c                     a list of values
+  lo:hi:count               count evenly spaced values from lo to hi, both included
+  normal(mean,sd)           normal, sd >= 0
+  uniform(lo,hi)            uniform on [lo, hi), lo < hi
+  lognormal(mu_log,sigma_log)  exp(mu_log + sigma_log z), z standard normal: mu_log and
+                            sigma_log are the mean and standard deviation of ln(value)
+
+The rule: when every key is a list or a range the runs are their grid (the Cartesian
+product, the last --vary varying fastest) and --n is refused; when every key is a
+distribution the runs are a seeded sample of --n runs, run i drawing its values (key by key,
+in the order of --vary) from a generator seeded by (--seed, i) only. Lists and
+distributions together are refused. A distribution that can give a value the key does not
+accept (normal for a mass) is allowed: those runs are lines with their error.
+
+--shard I/N runs slice I of 0..N-1: the runs floor(total*I/N) .. floor(total*(I+1)/N).
+The shards' outputs concatenated in order are the unsharded output byte for byte, whatever
+the threads, so a job array (Slurm, PBS, GNU parallel) can run one study on many machines.
+
+Jobs (the quarter car only):
+  freq            the ideal actuator's exact responses of --controller [optimal]: outputs
+                  {controller, freq_hz: [..], body_db: [..], axle_db: [..], ..} (every
+                  output of `freq`, the magnitudes of `freq --json`'s points)
+  freq:hydraulic  the nonlinear responses through the rig's actuator of --controller
+                  [sub-optimal]: outputs {controller, points: [{freq_hz, body_db, axle_db,
+                  spool_saturated_fraction, peak_spool_m, periods, integrator}, ..]}, as
+                  `freq --actuator hydraulic --json` gives them
+
+The grid is --from, --to, --points (default 15 points over 1-15 Hz) as in `freq`. Progress
+goes to stderr when it is a terminal.";
+
+const BATCH_EXAMPLES: &str = "\
+Examples:
+  suspension batch --vary vehicle.body_mass=70,72.3,75 --vary vehicle.axle_mass=10:14:3
+  suspension batch --vary 'vehicle.body_mass=normal(72.3,5)' --n 1000 --seed 1 --out rows.jsonl
+  suspension batch --vary 'hydraulic.spool_gain=lognormal(-9.2,0.2)' --n 100 \\
+      --job freq:hydraulic --shard 3/8 --out part3.jsonl";
+
+/// Arguments of `suspension batch`.
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    /// Configuration (the base that every run changes).
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// A key and its values: KEY=a,b,c | KEY=lo:hi:count | KEY=normal(mean,sd) |
+    /// KEY=uniform(lo,hi) | KEY=lognormal(mu_log,sigma_log) (repeatable).
+    #[arg(long, value_name = "KEY=VALUES", required = true)]
+    pub vary: Vec<String>,
+
+    /// Number of runs of a sample (every --vary a distribution; refused for a grid).
+    #[arg(long, value_name = "N")]
+    pub n: Option<u64>,
+
+    /// Seed of a sample's draws.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+
+    /// The job of each run: freq or freq:hydraulic.
+    #[arg(long, value_name = "JOB", default_value = "freq")]
+    pub job: String,
+
+    /// Controller [default: optimal for freq, sub-optimal for freq:hydraulic].
+    #[arg(long, value_name = "NAME")]
+    pub controller: Option<String>,
+
+    /// First frequency of the grid (Hz, > 0).
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
+    pub from: f64,
+
+    /// Last frequency of the grid (Hz, > --from).
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 15.0,
+        allow_hyphen_values = true
+    )]
+    pub to: f64,
+
+    /// Number of grid points, from 2.
+    #[arg(long, value_name = "N", default_value_t = 15)]
+    pub points: usize,
+
+    /// Space the grid logarithmically.
+    #[arg(long)]
+    pub log: bool,
+
+    /// Run slice I of 0..N-1 of the runs (I/N).
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+
+    /// Threads over the runs [default: the available parallelism].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub threads: Option<u32>,
+
+    /// freq:hydraulic: the integrator.
+    #[command(flatten)]
+    pub integrator: IntegratorArgs,
+
+    /// Raise the work limits (runs, integration steps, memory) from the default budget to
+    /// the large one.
+    #[arg(long)]
+    pub allow_large: bool,
+
+    /// Write the JSON lines to FILE (written whole or not at all) instead of standard
+    /// output (`-`: standard output).
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub out: Option<PathBuf>,
 }
 
 // ------------------------------------------------------------------------ force-loop

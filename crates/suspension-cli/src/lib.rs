@@ -45,6 +45,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Road(args) => commands::road::run(args),
         Command::Simulate(args) => commands::simulate::run(args),
         Command::Sweep(args) => commands::sweep::run(args),
+        Command::Batch(args) => commands::batch::run(args),
         Command::ForceLoop(args) => commands::force_loop::run(args),
         Command::SizeValve(args) => commands::size_valve::run(args),
         Command::Fit(args) => commands::fit::run(args),

@@ -31,8 +31,8 @@ use crate::analysis::hydraulic_runs::{hydraulic_frequency_response, HydraulicPoi
 use crate::analysis::parallel::parallel_map;
 use crate::analysis::periodic::PeriodicOptions;
 use crate::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
-use crate::config::{find_key, Key};
 use crate::config::ConfigError;
+use crate::config::{find_key, Key};
 use crate::lqr::{design, DesignError};
 use crate::params::Study;
 use crate::random::Rng;

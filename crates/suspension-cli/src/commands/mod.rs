@@ -2,6 +2,7 @@
 //! modules of the crate (`config`, `controllers`, `runs`, `responses`, `tables`, `files`,
 //! `flags`, `stderr`, `plots`, `output`, `error`, `vehicle`) and the library, never another command.
 
+pub mod batch;
 pub mod compare;
 pub mod config;
 pub mod design;

@@ -13,6 +13,7 @@
 
 use schemars::{generate::SchemaSettings, JsonSchema, Schema};
 
+pub mod batch;
 pub mod car;
 pub mod compare;
 pub mod config;
@@ -52,5 +53,6 @@ pub fn documents() -> Vec<(&'static str, Schema)> {
         ("fit", fit::schema()),
         ("config", config::schema()),
         ("road", road::schema()),
+        ("batch", batch::schema()),
     ]
 }

@@ -1,0 +1,230 @@
+//! `suspension batch`: one job per run over a grid or a seeded sample of key values, one
+//! JSON line per run (its error included), a shard of the runs at a time.
+//!
+//! Every number comes from `suspension::batch`; this module parses the flags, bounds the
+//! work, and writes the lines in index order.
+
+use std::io::Write;
+use std::path::Path;
+
+use suspension::batch::{run_range, BatchError, Job, Plan, Shard, Vary};
+use suspension::budget::{Budget, Estimate};
+
+use crate::cli::BatchArgs;
+use crate::config::{load, Config};
+use crate::controllers::{design_report, parse_controllers};
+use crate::error::{analysis_error, budget_error, CliError};
+use crate::files::{is_stdout, write_hint, AtomicFile};
+use crate::flags::{reject_integrator_args, run_settings, threads};
+use crate::model::batch::BatchRowJson;
+use crate::output::readable_numbers;
+use crate::responses::grid_of;
+use crate::stderr::progress_bar;
+
+/// Runs computed between two writes: enough to keep every thread busy, few enough that
+/// the rows held in memory stay small.
+const CHUNK_RUNS: u64 = 256;
+
+/// Bytes of one line per output value (a shortest round-trip float and its separator).
+const BYTES_PER_VALUE: f64 = 25.0;
+
+fn batch_error(e: &BatchError, flag: &str) -> CliError {
+    let message = readable_numbers(&format!("{flag}: {e}"));
+    let hint = match e {
+        BatchError::Key(_) => "`suspension config --list` lists every key with its unit",
+        BatchError::Mixed { .. } => {
+            "give every --vary a list or range (a grid), or every --vary a distribution with --n (a sample)"
+        }
+        BatchError::SampleWithoutCount => "give --n N, the number of runs of the sample",
+        BatchError::GridWithCount { .. } => {
+            "leave --n out: a grid's runs are all the combinations of the lists and ranges"
+        }
+        BatchError::Shard { .. } => "give --shard I/N with 0 <= I < N, e.g. --shard 0/4",
+        BatchError::ChoiceKey { .. } => {
+            "vary number keys only; set a choice for the whole batch with --set KEY=NAME"
+        }
+        _ => "--vary KEY=a,b,c | KEY=lo:hi:count | KEY=normal(mean,sd) | KEY=uniform(lo,hi) | KEY=lognormal(mu_log,sigma_log); `suspension config --list` lists the keys",
+    };
+    CliError::input(message).with_hint(hint)
+}
+
+fn job_of(args: &BatchArgs, config: &Config) -> Result<Job, CliError> {
+    let grid = grid_of(config, args.from, args.to, args.points, args.log)?;
+    let frequencies_hz = grid.frequencies_hz();
+    match args.job.as_str() {
+        "freq" => {
+            reject_integrator_args(
+                &args.integrator,
+                "the ideal actuator's responses are exact (no integrator)",
+            )?;
+            let controller = one_controller(args.controller.as_deref().unwrap_or("optimal"), true)?;
+            Ok(Job::Freq {
+                controller,
+                frequencies_hz,
+            })
+        }
+        "freq:hydraulic" => {
+            let controller =
+                one_controller(args.controller.as_deref().unwrap_or("sub-optimal"), false)?;
+            Ok(Job::FreqHydraulic {
+                controller,
+                frequencies_hz,
+                settings: run_settings(&args.integrator)?,
+            })
+        }
+        other => Err(CliError::input(format!(
+            "--job `{other}` is not a batch job: freq or freq:hydraulic"
+        ))
+        .with_hint("give --job freq or --job freq:hydraulic")),
+    }
+}
+
+fn one_controller(
+    text: &str,
+    linear_only: bool,
+) -> Result<suspension::analysis::Controller, CliError> {
+    let list = parse_controllers(text, "--controller", linear_only)?;
+    match list.as_slice() {
+        [one] => Ok(*one),
+        _ => Err(CliError::input(format!(
+            "--controller `{text}`: a batch runs one controller"
+        ))
+        .with_hint("give --controller one name; run one batch per controller")),
+    }
+}
+
+/// The work of `runs` runs of `job`, checked before any run.
+fn check_budget(
+    args: &BatchArgs,
+    config: &Config,
+    job: &Job,
+    runs: u64,
+    to_stdout: bool,
+) -> Result<(), CliError> {
+    let mut estimate = Estimate::new(format!("{runs} batch run(s) of {}", args.job));
+    let (values_per_run, runs_per_run) = match job {
+        Job::Freq { frequencies_hz, .. } => (
+            frequencies_hz.len() * (suspension::analysis::Output::ALL.len() + 1),
+            1.0,
+        ),
+        Job::FreqHydraulic {
+            controller,
+            frequencies_hz,
+            settings,
+        } => {
+            let report = design_report(config)?;
+            let error = |e| analysis_error(config, &e);
+            let law =
+                suspension::analysis::actuator::desired_force(*controller, config.study(), &report)
+                    .map_err(error)?;
+            let part = suspension::analysis::hydraulic_runs::estimate_frequency_response(
+                config.study(),
+                law,
+                frequencies_hz,
+                settings,
+                &suspension::analysis::periodic::PeriodicOptions::DEFAULT,
+            )
+            .map_err(error)?;
+            estimate.steps = part.steps * runs as f64;
+            (frequencies_hz.len() * 7, frequencies_hz.len() as f64)
+        }
+    };
+    estimate.runs = runs as f64 * runs_per_run;
+    // Standard output is written at the end, so the whole text is held; a file is
+    // written a chunk at a time.
+    let held = if to_stdout {
+        runs
+    } else {
+        runs.min(CHUNK_RUNS)
+    };
+    estimate.add_bytes(held as f64 * values_per_run as f64 * BYTES_PER_VALUE);
+    Budget::new(args.allow_large)
+        .check(&estimate)
+        .map_err(|e| budget_error(&e, "give a smaller --n, fewer values, or --shard I/N"))
+}
+
+fn write_error(path: &Path, e: &std::io::Error) -> CliError {
+    CliError::input(format!("cannot write {}: {e}", path.display())).with_hint(write_hint(e))
+}
+
+/// Run `suspension batch` and return the text to print (the lines, unless --out FILE).
+pub fn run(args: &BatchArgs) -> Result<String, CliError> {
+    let config = load(&args.config)?;
+    if crate::vehicle::car_model(&config).is_some() {
+        return Err(CliError::input(
+            "batch runs the quarter car only, but vehicle.model is not \"quarter\"",
+        )
+        .with_hint("give --set vehicle.model=quarter, or --preset thesis-rig"));
+    }
+    let varies = args
+        .vary
+        .iter()
+        .map(|v| Vary::parse(v).map_err(|e| batch_error(&e, "--vary")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let plan = Plan::new(varies, args.n, args.seed).map_err(|e| {
+        let flag = match e {
+            BatchError::SampleWithoutCount | BatchError::GridWithCount { .. } => "--n",
+            BatchError::Runs { .. } if args.n.is_some() => "--n",
+            _ => "--vary",
+        };
+        batch_error(&e, flag)
+    })?;
+    let shard = match &args.shard {
+        Some(text) => Shard::parse(text).map_err(|e| batch_error(&e, "--shard"))?,
+        None => Shard::WHOLE,
+    };
+    let job = job_of(args, &config)?;
+    let range = shard.range(plan.runs);
+    let to_stdout = args
+        .out
+        .as_deref()
+        .is_none_or(|p| is_stdout(&p.to_string_lossy()));
+    check_budget(args, &config, &job, range.end - range.start, to_stdout)?;
+
+    let mut file = match args.out.as_deref() {
+        Some(path) if !to_stdout => {
+            Some(AtomicFile::create(path).map_err(|e| write_error(path, &e))?)
+        }
+        _ => None,
+    };
+    let mut text = String::new();
+    let threads = threads(args.threads);
+    let study = *config.study();
+    let total = (range.end - range.start) as usize;
+    let mut bar = progress_bar("batch".into());
+    let written = suspension::analysis::parallel::with_pool(threads, || {
+        let mut done = 0usize;
+        let mut start = range.start;
+        while start < range.end {
+            let end = (start + CHUNK_RUNS).min(range.end);
+            let rows = run_range(&study, &plan, &job, start..end, threads, |_, _| {});
+            for row in &rows {
+                let line = serde_json::to_string(&BatchRowJson::new(&plan, row))
+                    .map_err(|e| CliError::internal(format!("cannot serialise a row: {e}")))?;
+                match file.as_mut() {
+                    Some(f) => {
+                        let w = f.writer();
+                        w.write_all(line.as_bytes())
+                            .and_then(|()| w.write_all(b"\n"))
+                            .map_err(|e| {
+                                write_error(args.out.as_deref().unwrap_or(Path::new("-")), &e)
+                            })?;
+                    }
+                    None => {
+                        text.push_str(&line);
+                        text.push('\n');
+                    }
+                }
+            }
+            done += rows.len();
+            bar(done, total);
+            start = end;
+        }
+        Ok::<usize, CliError>(done)
+    })?;
+    if let (Some(f), Some(path)) = (file, args.out.as_deref()) {
+        f.commit().map_err(|e| write_error(path, &e))?;
+        crate::stderr::write_stderr(&format!("{written} row(s) written to {}\n", path.display()));
+    }
+    Ok(text)
+}
