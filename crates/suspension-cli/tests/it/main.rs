@@ -7,6 +7,7 @@
 
 mod support;
 
+mod cli_batch;
 mod cli_compare;
 mod cli_config;
 mod cli_design;
