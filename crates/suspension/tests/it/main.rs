@@ -19,6 +19,7 @@ mod analysis_stochastic;
 mod analysis_time;
 mod analysis_valve_sizing;
 mod baseline_semi_active;
+mod batch;
 mod budget;
 mod comfort;
 mod hydraulic_car;
