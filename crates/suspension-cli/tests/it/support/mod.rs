@@ -67,7 +67,7 @@ impl Run {
 }
 
 /// The subcommands of the binary.
-pub const COMMANDS: [&str; 15] = [
+pub const COMMANDS: [&str; 16] = [
     "report",
     "design",
     "freq",
@@ -77,6 +77,7 @@ pub const COMMANDS: [&str; 15] = [
     "riccati",
     "simulate",
     "sweep",
+    "batch",
     "force-loop",
     "size-valve",
     "fit",
