@@ -66,10 +66,19 @@ fn job_of(args: &BatchArgs, config: &Config) -> Result<Job, CliError> {
         "freq:hydraulic" => {
             let controller =
                 one_controller(args.controller.as_deref().unwrap_or("sub-optimal"), false)?;
+            let mut settings = run_settings(&args.integrator)?;
+            // Each frequency of each run is stopped at the share of the budget's steps that
+            // one frequency of `freq --actuator hydraulic` gets, so a run that does not
+            // settle is a row error instead of a stalled batch. The cap depends on the
+            // grid only, never on the shard, so shards still concatenate exactly.
+            let steps = Budget::new(args.allow_large).limit(suspension::budget::Quantity::Steps);
+            settings.max_steps_per_run = Some(
+                usize::try_from(steps / frequencies_hz.len().max(1) as u64).unwrap_or(usize::MAX),
+            );
             Ok(Job::FreqHydraulic {
                 controller,
                 frequencies_hz,
-                settings: run_settings(&args.integrator)?,
+                settings,
             })
         }
         other => Err(CliError::input(format!(

@@ -280,3 +280,29 @@ fn bad_flags_are_input_errors_naming_the_flag() {
         assert_input_error(&r, needles);
     }
 }
+
+/// A hydraulic run that its integrator refuses (a fixed RK4 step beyond the run's own
+/// linearised stability limit: 1.5 ms against 0.14 ms at spool gain 1e−3, while the base
+/// study's limit is 1.7 ms) is a row with that error; the command exits 0.
+#[test]
+fn a_failed_hydraulic_run_is_a_row_with_its_error() {
+    let out = ok(&[
+        "batch",
+        "--vary",
+        "hydraulic.spool_gain=1e-4,1e-3",
+        "--job",
+        "freq:hydraulic",
+        "--points",
+        "2",
+        "--integrator",
+        "rk4",
+        "--step",
+        "1.5e-3",
+    ]);
+    let rows = rows(&out);
+    assert_eq!(rows.len(), 2);
+    assert!(rows[0]["error"].is_null(), "{}", rows[0]);
+    assert!(rows[1]["outputs"].is_null());
+    let error = rows[1]["error"].as_str().unwrap();
+    assert!(error.contains("stability limit"), "{error}");
+}
