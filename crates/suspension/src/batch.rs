@@ -583,6 +583,21 @@ fn compute(study: &Study, job: &Job) -> Result<RunOutputs, BatchRunError> {
 }
 
 /// Run `index` of `plan`: `study` with the run's values set, designed, and `job` run.
+///
+/// ```
+/// use suspension::analysis::Controller;
+/// use suspension::batch::{run_one, Job, Plan, Shard, Vary};
+/// use suspension::params::Study;
+///
+/// let vary = Vary::parse("vehicle.body_mass=normal(72.3,5)").unwrap();
+/// let plan = Plan::new(vec![vary], Some(10), 1).unwrap();
+/// let job = Job::Freq { controller: Controller::Optimal, frequencies_hz: vec![2.0, 8.0] };
+/// // Run 7 is the same whether it is run alone or as part of shard 2 of 3 (runs 6..10).
+/// assert!(Shard::parse("2/3").unwrap().range(plan.runs).contains(&7));
+/// let row = run_one(&Study::THESIS_RIG, &plan, &job, 7);
+/// assert_eq!(row.inputs, plan.inputs(7));
+/// assert!(row.result.is_ok());
+/// ```
 pub fn run_one(study: &Study, plan: &Plan, job: &Job, index: u64) -> BatchRow {
     let inputs = plan.inputs(index);
     let keys: Vec<&'static Key> = plan.varies.iter().map(|v| v.key).collect();
