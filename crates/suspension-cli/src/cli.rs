@@ -1346,6 +1346,11 @@ Jobs (the quarter car only):
                   [sub-optimal]: outputs {controller, points: [{freq_hz, body_db, axle_db,
                   spool_saturated_fraction, peak_spool_m, periods, integrator}, ..]}, as
                   `freq --actuator hydraulic --json` gives them
+  step            the exact step response of --controller [optimal] to a road step of
+                  --amplitude [0.01 m] over --duration [3 s] every --time-step [1 ms]:
+                  outputs {controller, metrics: [{output, final_value, peak_value,
+                  peak_time_s, overshoot_percent, rise_time_s, settling_time_s, unit}, ..]}
+                  as `step --json` gives them
 
 The grid is --from, --to, --points (default 15 points over 1-15 Hz) as in `freq`. Progress
 goes to stderr when it is a terminal.";
@@ -1377,7 +1382,7 @@ pub struct BatchArgs {
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub seed: u64,
 
-    /// The job of each run: freq or freq:hydraulic.
+    /// The job of each run: freq, freq:hydraulic or step.
     #[arg(long, value_name = "JOB", default_value = "freq")]
     pub job: String,
 
@@ -1410,6 +1415,33 @@ pub struct BatchArgs {
     /// Space the grid logarithmically.
     #[arg(long)]
     pub log: bool,
+
+    /// step: the road step's height (m, > 0).
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.01,
+        allow_hyphen_values = true
+    )]
+    pub amplitude: f64,
+
+    /// step: the response's length (s, > 0).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 3.0,
+        allow_hyphen_values = true
+    )]
+    pub duration: f64,
+
+    /// step: the sample interval (s, > 0).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1e-3,
+        allow_hyphen_values = true
+    )]
+    pub time_step: f64,
 
     /// Run slice I of 0..N-1 of the runs (I/N).
     #[arg(long, value_name = "I/N")]

@@ -30,6 +30,7 @@ use crate::analysis::frequency::{frequency_response, magnitude_db};
 use crate::analysis::hydraulic_runs::{hydraulic_frequency_response, HydraulicPoint, RunSettings};
 use crate::analysis::parallel::parallel_map;
 use crate::analysis::periodic::PeriodicOptions;
+use crate::analysis::time::{step_metrics, time_response, RoadInput, StepMetrics};
 use crate::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
 use crate::config::ConfigError;
 use crate::config::{find_key, Key};
@@ -488,6 +489,19 @@ pub enum Job {
         /// The integrator settings.
         settings: RunSettings,
     },
+    /// The exact step response of a linear `controller` to a road step of `amplitude_m`
+    /// (m), sampled every `time_step_s` (s) for `duration_s` (s): the characteristics of
+    /// every output in [`Output::ALL`].
+    Step {
+        /// The controller (linear).
+        controller: Controller,
+        /// Step height (m).
+        amplitude_m: f64,
+        /// Length of the response (s).
+        duration_s: f64,
+        /// Sample interval (s).
+        time_step_s: f64,
+    },
 }
 
 /// The outputs of one run.
@@ -509,6 +523,13 @@ pub enum RunOutputs {
         controller: Controller,
         /// The points.
         points: Vec<HydraulicPoint>,
+    },
+    /// [`Job::Step`]: the characteristics of each output.
+    Step {
+        /// The controller.
+        controller: Controller,
+        /// One per output of [`Output::ALL`].
+        metrics: Vec<StepMetrics>,
     },
 }
 
@@ -577,6 +598,29 @@ fn compute(study: &Study, job: &Job) -> Result<RunOutputs, BatchRunError> {
             Ok(RunOutputs::FreqHydraulic {
                 controller: *controller,
                 points,
+            })
+        }
+        Job::Step {
+            controller,
+            amplitude_m,
+            duration_s,
+            time_step_s,
+        } => {
+            let closed_loop = linear_closed_loop(*controller, study, &report)?;
+            let road = RoadInput::Step {
+                amplitude_m: *amplitude_m,
+            };
+            let response = time_response(
+                &closed_loop,
+                &road,
+                *time_step_s,
+                *duration_s,
+                None,
+                &Output::ALL,
+            )?;
+            Ok(RunOutputs::Step {
+                controller: *controller,
+                metrics: step_metrics(&response, *amplitude_m),
             })
         }
     }

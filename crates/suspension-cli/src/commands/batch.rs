@@ -15,11 +15,12 @@ use crate::config::{load, Config};
 use crate::controllers::{design_report, parse_controllers};
 use crate::error::{analysis_error, budget_error, CliError};
 use crate::files::{is_stdout, write_hint, AtomicFile};
-use crate::flags::{reject_integrator_args, run_settings, threads};
+use crate::flags::{reject_integrator_args, require_positive, run_settings, threads};
 use crate::model::batch::BatchRowJson;
 use crate::output::readable_numbers;
 use crate::responses::grid_of;
 use crate::stderr::progress_bar;
+use suspension::analysis::time::check_step_sampling;
 
 /// Runs computed between two writes: enough to keep every thread busy, few enough that
 /// the rows held in memory stay small.
@@ -81,10 +82,28 @@ fn job_of(args: &BatchArgs, config: &Config) -> Result<Job, CliError> {
                 settings,
             })
         }
+        "step" => {
+            reject_integrator_args(
+                &args.integrator,
+                "the ideal actuator's step responses are exact (no integrator)",
+            )?;
+            let controller = one_controller(args.controller.as_deref().unwrap_or("optimal"), true)?;
+            require_positive("--amplitude", args.amplitude, "m")?;
+            require_positive("--duration", args.duration, "s")?;
+            require_positive("--time-step", args.time_step, "s")?;
+            check_step_sampling(args.duration, args.time_step)
+                .map_err(|e| analysis_error(config, &e))?;
+            Ok(Job::Step {
+                controller,
+                amplitude_m: args.amplitude,
+                duration_s: args.duration,
+                time_step_s: args.time_step,
+            })
+        }
         other => Err(CliError::input(format!(
-            "--job `{other}` is not a batch job: freq or freq:hydraulic"
+            "--job `{other}` is not a batch job: freq, freq:hydraulic or step"
         ))
-        .with_hint("give --job freq or --job freq:hydraulic")),
+        .with_hint("give --job freq, --job freq:hydraulic or --job step")),
     }
 }
 
@@ -136,6 +155,19 @@ fn check_budget(
             .map_err(error)?;
             estimate.steps = part.steps * runs as f64;
             (frequencies_hz.len() * 7, frequencies_hz.len() as f64)
+        }
+        Job::Step {
+            duration_s,
+            time_step_s,
+            ..
+        } => {
+            // Each run holds its samples of every output while it computes, one run per
+            // thread at a time.
+            let samples = (duration_s / time_step_s).ceil() + 1.0;
+            let per_thread = samples * suspension::analysis::Output::ALL.len() as f64;
+            estimate.samples_in_memory = per_thread * threads(args.threads) as f64;
+            estimate.steps = samples * runs as f64;
+            (suspension::analysis::Output::ALL.len() * 7, 1.0)
         }
     };
     estimate.runs = runs as f64 * runs_per_run;

@@ -36,6 +36,23 @@ pub struct HydraulicOutputsJson {
     points: Vec<HydraulicPointJson>,
 }
 
+/// One output's step characteristics: the library's `StepMetrics` with the unit of its
+/// values, as in `step --json` (less the description).
+#[derive(Serialize, JsonSchema)]
+pub struct StepMetricsJson {
+    #[serde(flatten)]
+    metrics: suspension::analysis::time::StepMetrics,
+    /// The unit of the values (the times are in s).
+    unit: &'static str,
+}
+
+/// The outputs of a `step` run: the metrics of `step --json`.
+#[derive(Serialize, JsonSchema)]
+pub struct StepOutputsJson {
+    controller: Controller,
+    metrics: Vec<StepMetricsJson>,
+}
+
 /// A run's outputs.
 #[derive(Serialize, JsonSchema)]
 #[serde(untagged)]
@@ -44,6 +61,8 @@ pub enum OutputsJson {
     Freq(FreqOutputsJson),
     /// Job `freq:hydraulic`.
     Hydraulic(HydraulicOutputsJson),
+    /// Job `step`.
+    Step(StepOutputsJson),
 }
 
 /// One line of `batch`.
@@ -90,6 +109,22 @@ impl BatchRowJson {
                 Some(OutputsJson::Hydraulic(HydraulicOutputsJson {
                     controller: *controller,
                     points: points.iter().map(HydraulicPointJson::new).collect(),
+                })),
+                None,
+            ),
+            Ok(RunOutputs::Step {
+                controller,
+                metrics,
+            }) => (
+                Some(OutputsJson::Step(StepOutputsJson {
+                    controller: *controller,
+                    metrics: metrics
+                        .iter()
+                        .map(|m| StepMetricsJson {
+                            metrics: m.clone(),
+                            unit: m.output.unit(),
+                        })
+                        .collect(),
                 })),
                 None,
             ),

@@ -306,3 +306,56 @@ fn a_failed_hydraulic_run_is_a_row_with_its_error() {
     let error = rows[1]["error"].as_str().unwrap();
     assert!(error.contains("stability limit"), "{error}");
 }
+
+/// The rows of `step` equal `suspension step --set KEY=V --json`'s metrics: the batch
+/// stores the response and the command streams it, and the library's two routes give
+/// the same figures bit for bit (its `time_response_into` doc test), so the printed
+/// numbers are equal exactly.
+#[test]
+fn step_rows_equal_the_step_command() {
+    let rows = rows(&ok(&[
+        "batch",
+        "--vary",
+        "vehicle.body_mass=70,75",
+        "--job",
+        "step",
+        "--duration",
+        "2",
+    ]));
+    assert_eq!(rows.len(), 2);
+    let single = json(&ok(&[
+        "step",
+        "--set",
+        "vehicle.body_mass=75",
+        "--duration",
+        "2",
+        "--json",
+    ]));
+    let metrics = single["metrics"].as_array().unwrap();
+    let row = rows[1]["outputs"]["metrics"].as_array().unwrap();
+    assert_eq!(row.len(), metrics.len());
+    for (got, want) in row.iter().zip(metrics) {
+        for key in [
+            "output",
+            "final_value",
+            "peak_value",
+            "peak_time_s",
+            "overshoot_percent",
+            "rise_time_s",
+            "settling_time_s",
+            "unit",
+        ] {
+            assert_eq!(got[key], want[key], "{} {key}", want["output"]);
+        }
+    }
+    let r = run(&[
+        "batch",
+        "--vary",
+        "vehicle.body_mass=70",
+        "--job",
+        "step",
+        "--time-step",
+        "0",
+    ]);
+    assert_input_error(&r, &["--time-step"]);
+}
