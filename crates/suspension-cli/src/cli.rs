@@ -1351,6 +1351,12 @@ Jobs (the quarter car only):
                   outputs {controller, metrics: [{output, final_value, peak_value,
                   peak_time_s, overshoot_percent, rise_time_s, settling_time_s, unit}, ..]}
                   as `step --json` gives them
+  compare         the exact ride metrics (Lyapunov route) of --controller [every linear law,
+                  or a list a,b,..] on an ISO 8608 road of class --road [C] at --speed
+                  [20 m/s]: outputs {rows: [{controller, body_acceleration_rms,
+                  weighted_acceleration_rms, comfort, suspension_travel_rms,
+                  tyre_deflection_rms, tyre_load_ratio_rms, force_rms, power_mean,
+                  power_abs_mean}, ..]} as the exact rows of `compare --json` give them
 
 The grid is --from, --to, --points (default 15 points over 1-15 Hz) as in `freq`. Progress
 goes to stderr when it is a terminal.";
@@ -1382,11 +1388,12 @@ pub struct BatchArgs {
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub seed: u64,
 
-    /// The job of each run: freq, freq:hydraulic or step.
+    /// The job of each run: freq, freq:hydraulic, step or compare.
     #[arg(long, value_name = "JOB", default_value = "freq")]
     pub job: String,
 
-    /// Controller [default: optimal for freq, sub-optimal for freq:hydraulic].
+    /// Controller [default: optimal for freq and step, sub-optimal for freq:hydraulic,
+    /// every linear law for compare, which takes a list NAME,NAME..].
     #[arg(long, value_name = "NAME")]
     pub controller: Option<String>,
 
@@ -1442,6 +1449,14 @@ pub struct BatchArgs {
         allow_hyphen_values = true
     )]
     pub time_step: f64,
+
+    /// compare: the ISO 8608 road class, A (smoothest) to H [default: C].
+    #[arg(long, value_name = "CLASS")]
+    pub road: Option<String>,
+
+    /// compare: the vehicle speed (m/s, > 0) [default: 20].
+    #[arg(long, value_name = "M/S", allow_hyphen_values = true)]
+    pub speed: Option<f64>,
 
     /// Run slice I of 0..N-1 of the runs (I/N).
     #[arg(long, value_name = "I/N")]

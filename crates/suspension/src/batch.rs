@@ -26,6 +26,7 @@
 //! the current pool ([`crate::analysis::parallel`]) and returns the rows in index order.
 
 use crate::analysis::actuator::desired_force;
+use crate::analysis::compare::{compare, ComparisonRow, ComparisonSettings, SimulationSettings};
 use crate::analysis::frequency::{frequency_response, magnitude_db};
 use crate::analysis::hydraulic_runs::{hydraulic_frequency_response, HydraulicPoint, RunSettings};
 use crate::analysis::parallel::parallel_map;
@@ -37,6 +38,7 @@ use crate::config::{find_key, Key};
 use crate::lqr::{design, DesignError};
 use crate::params::Study;
 use crate::random::Rng;
+use crate::road::IsoRoad;
 
 /// The most runs a plan may hold (a grid's product or a sample's `n`): 2⁴⁰, so that
 /// every index and count is exact in an `f64` and a `u64`.
@@ -502,6 +504,17 @@ pub enum Job {
         /// Sample interval (s).
         time_step_s: f64,
     },
+    /// The exact ride metrics (Lyapunov route, [`compare`]) of each linear controller on
+    /// an ISO 8608 road at a speed: the rows of `compare` for the linear laws.
+    Compare {
+        /// The controllers (linear: the semi-active laws need a simulated record, which
+        /// a batch does not draw).
+        controllers: Vec<Controller>,
+        /// The road roughness.
+        road: IsoRoad,
+        /// Vehicle speed (m/s).
+        speed_m_per_s: f64,
+    },
 }
 
 /// The outputs of one run.
@@ -530,6 +543,11 @@ pub enum RunOutputs {
         controller: Controller,
         /// One per output of [`Output::ALL`].
         metrics: Vec<StepMetrics>,
+    },
+    /// [`Job::Compare`]: one row per controller, in the job's order.
+    Compare {
+        /// The rows (every one [`crate::analysis::compare::MetricsSource::Exact`]).
+        rows: Vec<ComparisonRow>,
     },
 }
 
@@ -622,6 +640,28 @@ fn compute(study: &Study, job: &Job) -> Result<RunOutputs, BatchRunError> {
                 controller: *controller,
                 metrics: step_metrics(&response, *amplitude_m),
             })
+        }
+        Job::Compare {
+            controllers,
+            road,
+            speed_m_per_s,
+        } => {
+            if let Some(c) = controllers.iter().find(|c| c.is_nonlinear()) {
+                // A sample of a semi-active law would need a simulated road record per
+                // run: refused, as `freq` refuses it.
+                return Err(AnalysisError::Nonlinear {
+                    controller: c.name(),
+                }
+                .into());
+            }
+            let settings = ComparisonSettings {
+                road: *road,
+                speed_m_per_s: *speed_m_per_s,
+                simulation: SimulationSettings::DEFAULT,
+                simulate_linear: false,
+            };
+            let rows = compare(study, &report, controllers, &settings)?;
+            Ok(RunOutputs::Compare { rows })
         }
     }
 }

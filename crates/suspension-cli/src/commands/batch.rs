@@ -13,7 +13,7 @@ use suspension::budget::{Budget, Estimate};
 use crate::cli::BatchArgs;
 use crate::config::{load, Config};
 use crate::controllers::{design_report, parse_controllers};
-use crate::error::{analysis_error, budget_error, CliError};
+use crate::error::{analysis_error, budget_error, road_error, CliError};
 use crate::files::{is_stdout, write_hint, AtomicFile};
 use crate::flags::{reject_integrator_args, require_positive, run_settings, threads};
 use crate::model::batch::BatchRowJson;
@@ -21,6 +21,7 @@ use crate::output::readable_numbers;
 use crate::responses::grid_of;
 use crate::stderr::progress_bar;
 use suspension::analysis::time::check_step_sampling;
+use suspension::road::{IsoRoad, RoadClass};
 
 /// Runs computed between two writes: enough to keep every thread busy, few enough that
 /// the rows held in memory stay small.
@@ -49,7 +50,11 @@ fn batch_error(e: &BatchError, flag: &str) -> CliError {
     CliError::input(message).with_hint(hint)
 }
 
+/// The speed of the compare job unless --speed is given (m/s), as `compare`'s default.
+const DEFAULT_SPEED_M_PER_S: f64 = 20.0;
+
 fn job_of(args: &BatchArgs, config: &Config) -> Result<Job, CliError> {
+    reject_road_args(args)?;
     let grid = grid_of(config, args.from, args.to, args.points, args.log)?;
     let frequencies_hz = grid.frequencies_hz();
     match args.job.as_str() {
@@ -100,11 +105,55 @@ fn job_of(args: &BatchArgs, config: &Config) -> Result<Job, CliError> {
                 time_step_s: args.time_step,
             })
         }
+        "compare" => {
+            reject_integrator_args(
+                &args.integrator,
+                "the linear laws' ride metrics are exact (no integrator)",
+            )?;
+            let controllers = match args.controller.as_deref() {
+                Some(text) => parse_controllers(text, "--controller", true)?,
+                None => suspension::analysis::Controller::ALL
+                    .into_iter()
+                    .filter(|c| !c.is_nonlinear())
+                    .collect(),
+            };
+            let class: RoadClass = args.road.as_deref().unwrap_or("C").parse().map_err(|e| {
+                road_error(&e).with_hint("give an ISO 8608 class A to H, e.g. --road C")
+            })?;
+            let speed_m_per_s = args.speed.unwrap_or(DEFAULT_SPEED_M_PER_S);
+            require_positive("--speed", speed_m_per_s, "m/s")?;
+            Ok(Job::Compare {
+                controllers,
+                road: IsoRoad::from_class(class),
+                speed_m_per_s,
+            })
+        }
         other => Err(CliError::input(format!(
-            "--job `{other}` is not a batch job: freq, freq:hydraulic or step"
+            "--job `{other}` is not a batch job: freq, freq:hydraulic, step or compare"
         ))
-        .with_hint("give --job freq, --job freq:hydraulic or --job step")),
+        .with_hint("give --job freq, --job freq:hydraulic, --job step or --job compare")),
     }
+}
+
+/// `--road` and `--speed` belong to the compare job only; given to another, they would be
+/// silently ignored, so they are refused.
+fn reject_road_args(args: &BatchArgs) -> Result<(), CliError> {
+    if args.job == "compare" {
+        return Ok(());
+    }
+    for (flag, given) in [
+        ("--road", args.road.is_some()),
+        ("--speed", args.speed.is_some()),
+    ] {
+        if given {
+            return Err(CliError::input(format!(
+                "{flag} applies to --job compare only, not to --job {}",
+                args.job
+            ))
+            .with_hint(format!("leave {flag} out, or give --job compare")));
+        }
+    }
+    Ok(())
 }
 
 fn one_controller(
@@ -169,6 +218,8 @@ fn check_budget(
             estimate.steps = samples * runs as f64;
             (suspension::analysis::Output::ALL.len() * 7, 1.0)
         }
+        // One Lyapunov solve and a few quadratic forms per controller: exact, no samples.
+        Job::Compare { controllers, .. } => (controllers.len() * 12, controllers.len() as f64),
     };
     estimate.runs = runs as f64 * runs_per_run;
     // Standard output is written at the end, so the whole text is held; a file is

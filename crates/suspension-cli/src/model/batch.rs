@@ -53,6 +53,21 @@ pub struct StepOutputsJson {
     metrics: Vec<StepMetricsJson>,
 }
 
+/// One linear law's exact ride metrics (SI units: m/s², m, N, W; the tyre load ratio is
+/// dimensionless), as an exact row of `compare --json`.
+#[derive(Serialize, JsonSchema)]
+pub struct CompareRowJson {
+    controller: Controller,
+    #[serde(flatten)]
+    metrics: suspension::analysis::stochastic::RideMetrics,
+}
+
+/// The outputs of a `compare` run: one row per controller.
+#[derive(Serialize, JsonSchema)]
+pub struct CompareOutputsJson {
+    rows: Vec<CompareRowJson>,
+}
+
 /// A run's outputs.
 #[derive(Serialize, JsonSchema)]
 #[serde(untagged)]
@@ -63,6 +78,8 @@ pub enum OutputsJson {
     Hydraulic(HydraulicOutputsJson),
     /// Job `step`.
     Step(StepOutputsJson),
+    /// Job `compare`.
+    Compare(CompareOutputsJson),
 }
 
 /// One line of `batch`.
@@ -123,6 +140,18 @@ impl BatchRowJson {
                         .map(|m| StepMetricsJson {
                             metrics: m.clone(),
                             unit: m.output.unit(),
+                        })
+                        .collect(),
+                })),
+                None,
+            ),
+            Ok(RunOutputs::Compare { rows }) => (
+                Some(OutputsJson::Compare(CompareOutputsJson {
+                    rows: rows
+                        .iter()
+                        .map(|r| CompareRowJson {
+                            controller: r.controller,
+                            metrics: r.metrics.clone(),
                         })
                         .collect(),
                 })),

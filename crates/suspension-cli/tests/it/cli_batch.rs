@@ -359,3 +359,92 @@ fn step_rows_equal_the_step_command() {
     ]);
     assert_input_error(&r, &["--time-step"]);
 }
+
+/// The rows of `compare` equal the exact rows of `suspension compare --set KEY=V --json`:
+/// both are the library's Lyapunov route on the same study, so the printed numbers are
+/// equal exactly; a semi-active law and the road flags on another job are refused.
+#[test]
+fn compare_rows_equal_the_compare_command() {
+    let rows = rows(&ok(&[
+        "batch",
+        "--vary",
+        "vehicle.body_mass=70,80",
+        "--job",
+        "compare",
+        "--controller",
+        "optimal,passive,skyhook",
+        "--road",
+        "D",
+        "--speed",
+        "15",
+    ]));
+    assert_eq!(rows.len(), 2);
+    let single = json(&ok(&[
+        "compare",
+        "--set",
+        "vehicle.body_mass=80",
+        "--controllers",
+        "optimal,passive,skyhook",
+        "--road",
+        "D",
+        "--speed",
+        "15",
+        "--json",
+    ]));
+    let want = single["rows"].as_array().unwrap();
+    let got = rows[1]["outputs"]["rows"].as_array().unwrap();
+    assert_eq!(got.len(), 3);
+    for (got, want) in got.iter().zip(want) {
+        assert_eq!(want["method"], "exact");
+        for key in [
+            "controller",
+            "body_acceleration_rms",
+            "weighted_acceleration_rms",
+            "comfort",
+            "suspension_travel_rms",
+            "tyre_deflection_rms",
+            "tyre_load_ratio_rms",
+            "force_rms",
+            "power_mean",
+            "power_abs_mean",
+        ] {
+            assert_eq!(got[key], want[key], "{} {key}", want["controller"]);
+        }
+    }
+    // Every linear law by default, none of the semi-active ones.
+    let all = rows_of_default_compare();
+    assert_eq!(all, 8, "the linear laws");
+    let r = run(&[
+        "batch",
+        "--vary",
+        "vehicle.body_mass=70",
+        "--job",
+        "compare",
+        "--controller",
+        "semi-active-skyhook",
+    ]);
+    assert_input_error(&r, &["semi-active-skyhook", "nonlinear"]);
+    let r = run(&["batch", "--vary", "vehicle.body_mass=70", "--speed", "10"]);
+    assert_input_error(&r, &["--speed"]);
+    let r = run(&[
+        "batch",
+        "--vary",
+        "vehicle.body_mass=70",
+        "--job",
+        "compare",
+        "--road",
+        "Z",
+    ]);
+    assert_input_error(&r, &["road class", "\"Z\""]);
+}
+
+fn rows_of_default_compare() -> usize {
+    let rows = rows(&ok(&[
+        "batch",
+        "--vary",
+        "vehicle.body_mass=70",
+        "--job",
+        "compare",
+    ]));
+    rows[0]["outputs"]["rows"].as_array().unwrap().len()
+}
