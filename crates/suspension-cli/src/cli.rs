@@ -1423,32 +1423,17 @@ pub struct BatchArgs {
     #[arg(long)]
     pub log: bool,
 
-    /// step: the road step's height (m, > 0).
-    #[arg(
-        long,
-        value_name = "M",
-        default_value_t = 0.01,
-        allow_hyphen_values = true
-    )]
-    pub amplitude: f64,
+    /// step: the road step's height (m, > 0) [default: 0.01].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub amplitude: Option<f64>,
 
-    /// step: the response's length (s, > 0).
-    #[arg(
-        long,
-        value_name = "S",
-        default_value_t = 3.0,
-        allow_hyphen_values = true
-    )]
-    pub duration: f64,
+    /// step: the response's length (s, > 0) [default: 3].
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    pub duration: Option<f64>,
 
-    /// step: the sample interval (s, > 0).
-    #[arg(
-        long,
-        value_name = "S",
-        default_value_t = 1e-3,
-        allow_hyphen_values = true
-    )]
-    pub time_step: f64,
+    /// step: the sample interval (s, > 0) [default: 0.001].
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    pub time_step: Option<f64>,
 
     /// compare: the ISO 8608 road class, A (smoothest) to H [default: C].
     #[arg(long, value_name = "CLASS")]

@@ -54,7 +54,7 @@ fn batch_error(e: &BatchError, flag: &str) -> CliError {
 const DEFAULT_SPEED_M_PER_S: f64 = 20.0;
 
 fn job_of(args: &BatchArgs, config: &Config) -> Result<Job, CliError> {
-    reject_road_args(args)?;
+    reject_job_args(args)?;
     let grid = grid_of(config, args.from, args.to, args.points, args.log)?;
     let frequencies_hz = grid.frequencies_hz();
     match args.job.as_str() {
@@ -93,16 +93,18 @@ fn job_of(args: &BatchArgs, config: &Config) -> Result<Job, CliError> {
                 "the ideal actuator's step responses are exact (no integrator)",
             )?;
             let controller = one_controller(args.controller.as_deref().unwrap_or("optimal"), true)?;
-            require_positive("--amplitude", args.amplitude, "m")?;
-            require_positive("--duration", args.duration, "s")?;
-            require_positive("--time-step", args.time_step, "s")?;
-            check_step_sampling(args.duration, args.time_step)
-                .map_err(|e| analysis_error(config, &e))?;
+            let amplitude_m = args.amplitude.unwrap_or(0.01);
+            let duration_s = args.duration.unwrap_or(3.0);
+            let time_step_s = args.time_step.unwrap_or(1e-3);
+            require_positive("--amplitude", amplitude_m, "m")?;
+            require_positive("--duration", duration_s, "s")?;
+            require_positive("--time-step", time_step_s, "s")?;
+            check_step_sampling(duration_s, time_step_s).map_err(|e| analysis_error(config, &e))?;
             Ok(Job::Step {
                 controller,
-                amplitude_m: args.amplitude,
-                duration_s: args.duration,
-                time_step_s: args.time_step,
+                amplitude_m,
+                duration_s,
+                time_step_s,
             })
         }
         "compare" => {
@@ -135,22 +137,24 @@ fn job_of(args: &BatchArgs, config: &Config) -> Result<Job, CliError> {
     }
 }
 
-/// `--road` and `--speed` belong to the compare job only; given to another, they would be
-/// silently ignored, so they are refused.
-fn reject_road_args(args: &BatchArgs) -> Result<(), CliError> {
-    if args.job == "compare" {
-        return Ok(());
-    }
-    for (flag, given) in [
-        ("--road", args.road.is_some()),
-        ("--speed", args.speed.is_some()),
-    ] {
-        if given {
+/// `--road` and `--speed` belong to the compare job, `--amplitude`, `--duration` and
+/// `--time-step` to the step job; given to another job they would be silently ignored, so
+/// they are refused.
+fn reject_job_args(args: &BatchArgs) -> Result<(), CliError> {
+    let flags = [
+        ("--road", args.road.is_some(), "compare"),
+        ("--speed", args.speed.is_some(), "compare"),
+        ("--amplitude", args.amplitude.is_some(), "step"),
+        ("--duration", args.duration.is_some(), "step"),
+        ("--time-step", args.time_step.is_some(), "step"),
+    ];
+    for (flag, given, job) in flags {
+        if given && args.job != job {
             return Err(CliError::input(format!(
-                "{flag} applies to --job compare only, not to --job {}",
+                "{flag} applies to --job {job} only, not to --job {}",
                 args.job
             ))
-            .with_hint(format!("leave {flag} out, or give --job compare")));
+            .with_hint(format!("leave {flag} out, or give --job {job}")));
         }
     }
     Ok(())

@@ -424,8 +424,10 @@ fn compare_rows_equal_the_compare_command() {
         "semi-active-skyhook",
     ]);
     assert_input_error(&r, &["semi-active-skyhook", "nonlinear"]);
-    let r = run(&["batch", "--vary", "vehicle.body_mass=70", "--speed", "10"]);
-    assert_input_error(&r, &["--speed"]);
+    for flag in ["--speed", "--duration"] {
+        let r = run(&["batch", "--vary", "vehicle.body_mass=70", flag, "10"]);
+        assert_input_error(&r, &[flag, "applies to --job"]);
+    }
     let r = run(&[
         "batch",
         "--vary",
