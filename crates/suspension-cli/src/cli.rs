@@ -547,7 +547,9 @@ prints {\"controller\", \"points\": [{\"freq_hz\", \"body_db\", \"body_phase_deg
 --csv writes one row per frequency (freq_hz, then <output>_db and <output>_phase_deg for
 every output; with several controllers a leading `controller` column). --plot writes an
 SVG of the body, axle, travel and tyre magnitudes with the invariant points marked and the
-thesis's 1–15 Hz range shaded.
+thesis's 1–15 Hz range shaded; with --phase each magnitude panel has its phase below it
+(degrees, unwrapped along the grid: continuous where the grid resolves it, starting in
+(−180, 180]), as in a Bode plot.
 
 Half and full car (vehicle.model = half or full, e.g. --preset passenger-car): the exact
 responses of every law of the whole vehicle (--controller, default all) to the road input
@@ -557,13 +559,14 @@ L/V; without it a rig), per metre of road at the front wheels, for the outputs -
 \"per_road_unit\", \"description\"}], \"responses\": [{\"controller\", \"points\": [{\"freq_hz\",
 \"<output>_db\", \"<output>_phase_deg\", ..}]}]}; --csv writes freq_hz, then <output>_db and
 <output>_phase_deg, with a leading `controller` column for several laws; --plot one panel
-per output. --actuator hydraulic and the quarter car's controllers apply to the quarter
+per output (with --phase, its phase panel below each). --actuator hydraulic and the quarter car's controllers apply to the quarter
 car only.";
 
 const FREQ_EXAMPLES: &str = "\
 Examples:
   suspension freq                                   optimal LQR, 1–15 Hz, 281 points
   suspension freq --controller optimal,passive,skyhook --plot bode.svg
+  suspension freq --from 0.1 --to 100 --points 400 --log --phase --plot bode.svg
   suspension freq --from 0.1 --to 100 --points 400 --log --csv bode.csv
   suspension freq --json | jq '.invariant_points[0]'
   suspension freq --controller passive --set baseline.passive_damping=1500
@@ -655,6 +658,12 @@ pub struct FreqArgs {
     /// Write an SVG plot of the magnitudes (dB) against frequency (Hz) to FILE (`-`: standard output).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+
+    /// With --plot: a phase panel (degrees, unwrapped along the grid) under each
+    /// magnitude panel, as in a Bode plot. Ideal actuator only (the hydraulic response is
+    /// a peak-to-peak ratio, without phase).
+    #[arg(long)]
+    pub phase: bool,
 
     /// Raise the work limits (samples held in memory, streamed samples, integration
     /// steps, matrix order, estimated memory) from the default budget to the large one;

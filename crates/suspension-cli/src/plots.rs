@@ -5,7 +5,9 @@
 //! series per controller (overlays), the invariant points as markers, the thesis's 1–15 Hz
 //! range, the road class band.
 
-use suspension::analysis::frequency::{magnitude_db, FrequencyGrid, FrequencyResponse, Spacing};
+use suspension::analysis::frequency::{
+    magnitude_db, unwrapped_phase_deg, FrequencyGrid, FrequencyResponse, Spacing,
+};
 use suspension::analysis::hydraulic_runs::HydraulicPoint;
 use suspension::analysis::{Controller, Output};
 use suspension_plot::{
@@ -42,12 +44,33 @@ fn magnitude_label(output: Output) -> String {
     format!("{ratio} (dB re 1 {})", output.per_road_unit())
 }
 
+/// The y-axis label of an output's phase, e.g. `∠(X2/X0) (°)`.
+fn phase_label(output: Output) -> String {
+    let magnitude = magnitude_label(output);
+    let ratio = magnitude
+        .split_once(" (")
+        .map_or(magnitude.as_str(), |(r, _)| r);
+    format!("∠({}) (°)", ratio.trim_matches('|'))
+}
+
+/// The (f, phase in degrees) points of a response, the phase unwrapped along the grid
+/// ([`unwrapped_phase_deg`]).
+pub fn phase_points(frequency_hz: &[f64], values: &[suspension::Complex<f64>]) -> Curve {
+    frequency_hz
+        .iter()
+        .copied()
+        .zip(unwrapped_phase_deg(values))
+        .collect()
+}
+
 /// Magnitudes (dB) of body, axle, travel and tyre against frequency (Hz), one panel each,
 /// one series per controller, the invariant points marked, the 1–15 Hz range shaded when
-/// the grid reaches beyond it.
+/// the grid reaches beyond it. With `phase`, each magnitude panel has its phase (degrees,
+/// unwrapped along the grid) in a panel below it, as in a Bode plot.
 pub fn frequency_svg(
     responses: &[ControllerResponse],
     grid: &FrequencyGrid,
+    phase: bool,
 ) -> Result<String, CliError> {
     let x = match grid.spacing {
         Spacing::Linear => Axis::linear("frequency (Hz)"),
@@ -100,17 +123,36 @@ pub fn frequency_svg(
                 ),
             ));
         }
+        let span = Reference::XSpan {
+            from: lo,
+            to: hi,
+            label: "thesis range 1–15 Hz".into(),
+        };
         if beyond {
-            panel.references.push(Reference::XSpan {
-                from: lo,
-                to: hi,
-                label: "thesis range 1–15 Hz".into(),
-            });
+            panel.references.push(span.clone());
         }
         figure.panels.push(panel);
+        if phase {
+            let mut panel = Panel::new(
+                format!("{}: phase", output.description()),
+                Axis::linear(phase_label(output)),
+            );
+            for c in responses {
+                if let Some(values) = c.response.of(output) {
+                    panel.series.push(Series::new(
+                        c.controller.name(),
+                        phase_points(&c.response.frequency_hz, values),
+                    ));
+                }
+            }
+            if beyond {
+                panel.references.push(span);
+            }
+            figure.panels.push(panel);
+        }
     }
     figure.width_px = 900;
-    figure.height_px = 1150;
+    figure.height_px = if phase { 2000 } else { 1150 };
     render_figure_svg(&figure).map_err(|e| plot_error(&e))
 }
 

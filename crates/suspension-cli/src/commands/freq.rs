@@ -57,6 +57,13 @@ fn check_linear_budget(args: &FreqArgs, controllers: usize, points: usize) -> Re
 /// Run `suspension freq` and return the text to print.
 pub fn run(args: &FreqArgs) -> Result<String, CliError> {
     check_outputs(args.plot.as_deref(), args.csv.as_deref(), args.json)?;
+    if args.phase && args.plot.is_none() {
+        return Err(CliError::input(
+            "--phase adds phase panels to the plot, and there is no --plot: the phases are \
+             in the JSON and CSV already (<output>_phase_deg, degrees in (−180, 180])",
+        )
+        .with_hint("give --plot FILE.svg too, or leave --phase out"));
+    }
     let config = load(&args.config)?;
     if let Some(model) = crate::vehicle::car_model(&config) {
         return crate::vehicle::freq::run(&config, args, model);
@@ -67,6 +74,13 @@ pub fn run(args: &FreqArgs) -> Result<String, CliError> {
         ("--output", args.output.is_some()),
     ])?;
     if args.actuator == ActuatorArg::Hydraulic {
+        if args.phase {
+            return Err(CliError::input(
+                "--phase applies to the ideal actuator only: the hydraulic response is a ratio \
+                 of peak-to-peak values (thesis eq 5.1), which has no phase",
+            )
+            .with_hint("leave --phase out, or give --actuator ideal"));
+        }
         return run_hydraulic(&config, args);
     }
     reject_integrator_args(
@@ -106,7 +120,7 @@ pub fn run(args: &FreqArgs) -> Result<String, CliError> {
     let mut notes = Vec::new();
     let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
-        let svg = plots::frequency_svg(&responses, &grid)?;
+        let svg = plots::frequency_svg(&responses, &grid, args.phase)?;
         plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     let mut csv_to_stdout = None;

@@ -20,7 +20,7 @@ use crate::flags::integrator_args_given;
 use crate::model::car::CarFreqJson;
 use crate::model::freq::car_json;
 use crate::output::{fmt_shortest, fmt_sig, json_text};
-use crate::plots::{panels_svg, CurvePanel};
+use crate::plots::{panels_svg, phase_points, CurvePanel};
 use crate::responses::{db_cell, grid_line, grid_of};
 use crate::tables::table;
 
@@ -91,7 +91,7 @@ pub fn run(config: &Config, args: &FreqArgs, model: CarModel) -> Result<String, 
     let mut notes = Vec::new();
     let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
-        let svg = plot(&model, &outputs, &responses, &grid)?;
+        let svg = plot(&model, &outputs, &responses, &grid, args.phase)?;
         plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     let mut csv_to_stdout = None;
@@ -237,23 +237,25 @@ fn peaks_text(model: &CarModel, outputs: &[CarOutput], responses: &[CarResponse]
     )
 }
 
-/// One panel per output (magnitude, dB), one series per law.
+/// One panel per output (magnitude, dB), one series per law; with `phase`, each output's
+/// phase (degrees, unwrapped along the grid) in a panel below its magnitude.
 fn plot(
     model: &CarModel,
     outputs: &[CarOutput],
     responses: &[CarResponse],
     grid: &FrequencyGrid,
+    phase: bool,
 ) -> Result<String, CliError> {
     let x = match grid.spacing {
         Spacing::Linear => Axis::linear("frequency (Hz)"),
         Spacing::Logarithmic => Axis::log10("frequency (Hz)"),
     }
     .with_range(grid.from_hz, grid.to_hz);
-    let panels = outputs
-        .iter()
-        .enumerate()
-        .map(|(k, o)| CurvePanel {
-            title: format!("{} ({})", o.kind.description(), o.key(model)),
+    let mut panels = Vec::with_capacity(outputs.len() * if phase { 2 } else { 1 });
+    for (k, o) in outputs.iter().enumerate() {
+        let title = format!("{} ({})", o.kind.description(), o.key(model));
+        panels.push(CurvePanel {
+            title: title.clone(),
             y_label: format!("dB re 1 {}", o.kind.per_road_unit()),
             series: responses
                 .iter()
@@ -269,8 +271,23 @@ fn plot(
                     )
                 })
                 .collect(),
-        })
-        .collect();
+        });
+        if phase {
+            panels.push(CurvePanel {
+                title: format!("{title}: phase"),
+                y_label: "phase (°)".to_string(),
+                series: responses
+                    .iter()
+                    .map(|r| {
+                        (
+                            r.controller.name().to_string(),
+                            phase_points(&r.response.frequencies_hz, &r.response.values[k]),
+                        )
+                    })
+                    .collect(),
+            });
+        }
+    }
     panels_svg(
         &format!(
             "Frequency response of the {} car to the road, 20 log10 |Y/Z_r|",

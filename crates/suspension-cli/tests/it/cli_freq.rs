@@ -295,6 +295,91 @@ fn plot_is_a_well_formed_svg_with_labelled_axes() {
 }
 
 #[test]
+fn phase_panels_follow_each_magnitude_panel() {
+    let path = temp_path("bode-phase.svg");
+    ok(&[
+        "freq",
+        "--controller",
+        "passive,optimal",
+        "--from",
+        "0.1",
+        "--to",
+        "100",
+        "--points",
+        "200",
+        "--log",
+        "--phase",
+        "--plot",
+        arg(&path),
+    ]);
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert_well_formed_svg(&svg);
+    let titles: Vec<&str> = svg
+        .split("class=\"panel-title\">")
+        .skip(1)
+        .map(|t| t.split('<').next().unwrap())
+        .collect();
+    assert_eq!(
+        titles,
+        [
+            "body displacement x2",
+            "body displacement x2: phase",
+            "axle displacement x1",
+            "axle displacement x1: phase",
+            "suspension travel x1 − x2",
+            "suspension travel x1 − x2: phase",
+            "dynamic tyre deflection x1 − x0",
+            "dynamic tyre deflection x1 − x0: phase",
+        ]
+    );
+    for needle in ["∠(X2/X0) (°)", "∠((X1 − X2)/X0) (°)"] {
+        assert!(svg.contains(needle), "{needle:?} not in the plot");
+    }
+    // The body phase of the passive car falls from 0 to −270° (relative degree 3): the
+    // unwrapped phase axis reaches below −180°, which a wrapped phase never does.
+    assert!(
+        svg.contains(">−250<") || svg.contains(">−300<"),
+        "no tick below −180°"
+    );
+    // Half and full car: a phase panel under each output's magnitude.
+    let path = temp_path("car-phase.svg");
+    ok(&[
+        "freq",
+        "--preset",
+        "passenger-car",
+        "--controller",
+        "passive",
+        "--output",
+        "heave,pitch",
+        "--phase",
+        "--plot",
+        arg(&path),
+    ]);
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert_well_formed_svg(&svg);
+    assert_eq!(svg.matches("class=\"panel-title\"").count(), 4);
+    assert_eq!(svg.matches(": phase<").count(), 2);
+}
+
+#[test]
+fn phase_needs_a_plot_and_the_ideal_actuator() {
+    assert_input_error(&run(&["freq", "--phase"]), &["--phase", "--plot"]);
+    let path = temp_path("hydraulic-phase.svg");
+    assert_input_error(
+        &run(&[
+            "freq",
+            "--actuator",
+            "hydraulic",
+            "--phase",
+            "--plot",
+            arg(&path),
+        ]),
+        &["--phase", "ideal actuator", "peak-to-peak"],
+    );
+    assert!(!path.exists(), "no plot on an error");
+}
+
+#[test]
 fn configuration_reaches_the_baselines() {
     let soft = freq_json(&["--controller", "passive", "--points", "2"]);
     let hard = freq_json(&[

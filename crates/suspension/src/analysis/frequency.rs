@@ -171,6 +171,36 @@ pub fn phase_deg(h: Complex<f64>) -> f64 {
     h.arg().to_degrees()
 }
 
+/// The phase of a response along its grid (degrees), unwrapped: the first defined value
+/// is [`phase_deg`] in (−180, 180] (a −180 from a signed zero becomes 180), and each
+/// next one is `phase_deg(h) + 360 k` with the integer `k` that puts it within 180° of
+/// the previous defined value, so the curve is continuous wherever the grid resolves it
+/// (as MATLAB's `unwrap` and `bode`). A phase that changes by more than 180° between two
+/// grid points is ambiguous on that grid; a finer grid resolves it. A zero or non-finite
+/// value has no phase: NaN, and the next defined value is unwrapped against the last
+/// defined one. Every value is `phase_deg(h)` plus a whole multiple of 360, exactly in
+/// the multiple (the offset is computed once per point, not accumulated).
+pub fn unwrapped_phase_deg(values: &[Complex<f64>]) -> Vec<f64> {
+    let mut previous: Option<f64> = None;
+    values
+        .iter()
+        .map(|&h| {
+            let defined = h.re.is_finite() && h.im.is_finite() && h != Complex::new(0.0, 0.0);
+            if !defined {
+                return f64::NAN;
+            }
+            let wrapped = phase_deg(h);
+            let unwrapped = match previous {
+                None if wrapped <= -180.0 => wrapped + 360.0,
+                None => wrapped,
+                Some(q) => wrapped + 360.0 * ((q - wrapped) / 360.0).round(),
+            };
+            previous = Some(unwrapped);
+            unwrapped
+        })
+        .collect()
+}
+
 /// Solver state reused across frequencies: the n × n complex matrix and right side.
 struct ComplexSolver {
     n: usize,

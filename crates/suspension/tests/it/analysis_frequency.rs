@@ -2,7 +2,8 @@
 //! thesis's 2 dB statement, and agreement with a simulated sine.
 
 use suspension::analysis::frequency::{
-    frequency_response, invariant_points, magnitude_db, transfer_at, FrequencyGrid, Spacing,
+    frequency_response, invariant_points, magnitude_db, phase_deg, transfer_at,
+    unwrapped_phase_deg, FrequencyGrid, Spacing,
 };
 use suspension::analysis::time::{time_response, RoadInput};
 use suspension::analysis::{linear_closed_loop, Controller, LinearClosedLoop, Output};
@@ -111,6 +112,117 @@ fn passive_response_matches_the_two_mass_closed_form() {
             );
         }
     }
+}
+
+/// The passive body response X2/X0 = λ(cs s + ks) / (M1 M2 Π (s − pᵢ)) (the closed form
+/// above, its determinant's roots pᵢ from a companion matrix), so its continuous phase is
+/// arg(jω + ks/cs) − Σ arg(jω − pᵢ) (degrees): each term is continuous on ω > 0 because
+/// every pᵢ and the zero −ks/cs lie in the left half plane, and the sum is 0 at ω = 0,
+/// where X2/X0 = 1. An independent route to the unwrapped phase that no grid can fool.
+fn passive_body_phase_closed_form(study: &Study, frequencies_hz: &[f64]) -> Vec<f64> {
+    let v = &study.vehicle;
+    let (m1, m2, l, ks) = (
+        v.axle_mass,
+        v.body_mass,
+        v.tyre_stiffness,
+        v.spring_stiffness,
+    );
+    let cs = study.baselines.passive_damping;
+    // det(s) = (M1 s² + cs s + ks + λ)(M2 s² + cs s + ks) − (cs s + ks)², highest power first.
+    let det = [
+        m1 * m2,
+        (m1 + m2) * cs,
+        m1 * ks + m2 * (ks + l),
+        cs * l,
+        ks * l,
+    ];
+    let mut companion = suspension::DMatrix::<f64>::zeros(4, 4);
+    for j in 0..4 {
+        companion[(0, j)] = -det[j + 1] / det[0];
+    }
+    for i in 1..4 {
+        companion[(i, i - 1)] = 1.0;
+    }
+    let poles = companion.complex_eigenvalues();
+    assert!(poles.iter().all(|p| p.re < 0.0), "{poles:?}");
+    frequencies_hz
+        .iter()
+        .map(|&f| {
+            let jw = Complex::new(0.0, 2.0 * std::f64::consts::PI * f);
+            let zero = (jw + ks / cs).arg();
+            let sum: f64 = poles.iter().map(|&p| (jw - p).arg()).sum();
+            (zero - sum).to_degrees()
+        })
+        .collect()
+}
+
+#[test]
+fn unwrapped_phase_is_continuous_and_matches_the_passive_closed_form() {
+    let study = Study::THESIS_RIG;
+    let l = loops(&study)
+        .into_iter()
+        .find(|(c, _)| *c == Controller::Passive)
+        .unwrap()
+        .1;
+    // Relative degree 3 (one zero, four poles): the phase falls from 0 to −270°, through
+    // −180° near the wheel hop, where the wrapped phase jumps by 360°.
+    let grid = FrequencyGrid::new(0.01, 1000.0, 601, Spacing::Logarithmic)
+        .unwrap()
+        .frequencies_hz();
+    let r = frequency_response(&l, &grid, &[Output::BodyDisplacement]).unwrap();
+    let unwrapped = unwrapped_phase_deg(&r.values[0]);
+    let expected = passive_body_phase_closed_form(&study, &grid);
+    for (i, &f) in grid.iter().enumerate() {
+        // Both sides are rounding of O(ε κ) solves and root finding (κ ≤ 1e6, see
+        // passive_response_matches_the_two_mass_closed_form): 1e−6° is far above it and far
+        // below any unwrapping mistake (360°).
+        assert!(
+            (unwrapped[i] - expected[i]).abs() < 1e-6,
+            "{f} Hz: {} vs {}°",
+            unwrapped[i],
+            expected[i]
+        );
+        // The unwrapped value is the library's wrapped arg plus whole turns.
+        let wrapped = phase_deg(transfer_at(&l, f, Output::BodyDisplacement).unwrap());
+        let turns = (unwrapped[i] - wrapped) / 360.0;
+        assert!(
+            (turns - turns.round()).abs() < 1e-9,
+            "{f} Hz: {turns} turns"
+        );
+        if i > 0 {
+            assert!((unwrapped[i] - unwrapped[i - 1]).abs() < 180.0, "{f} Hz");
+        }
+    }
+    assert!(unwrapped[0].abs() < 0.1, "low frequency: {}°", unwrapped[0]);
+    assert!(
+        (unwrapped[600] + 270.0).abs() < 1.0,
+        "high frequency: {}°",
+        unwrapped[600]
+    );
+    assert!(grid.iter().zip(&unwrapped).any(|(_, &p)| p < -180.0 - 1.0));
+}
+
+#[test]
+fn unwrapped_phase_edge_cases() {
+    let c = |deg: f64| Complex::from_polar(1.0, deg.to_radians());
+    // A signed-zero −180° starts at +180; a falling phase keeps falling past −180.
+    let start = unwrapped_phase_deg(&[Complex::new(-1.0, -0.0), c(170.0), c(-170.0)]);
+    assert_eq!(start[0], 180.0);
+    assert!((start[1] - 170.0).abs() < 1e-12 && (start[2] - 190.0).abs() < 1e-12);
+    let falling: Vec<_> = (0..10).map(|k| c(-100.0 * k as f64)).collect();
+    for (k, p) in unwrapped_phase_deg(&falling).iter().enumerate() {
+        assert!((p + 100.0 * k as f64).abs() < 1e-9, "{k}: {p}");
+    }
+    // No phase for a zero or non-finite value; unwrapping goes on from the last defined.
+    let gaps = unwrapped_phase_deg(&[
+        c(170.0),
+        Complex::new(0.0, 0.0),
+        Complex::new(f64::NAN, 1.0),
+        c(-170.0),
+    ]);
+    assert!(gaps[1].is_nan() && gaps[2].is_nan());
+    assert!((gaps[3] - 190.0).abs() < 1e-12, "{}", gaps[3]);
+    assert!(unwrapped_phase_deg(&[]).is_empty());
 }
 
 #[test]
