@@ -194,6 +194,34 @@ pub enum Command {
     Man(ManArgs),
 }
 
+/// The scale of a plot's frequency axis (`--axis`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum AxisArg {
+    /// Logarithmic when the grid is logarithmic (--log) or spans more than a decade
+    /// (--to over --from above 10), else linear.
+    #[default]
+    Auto,
+    /// Linear.
+    Lin,
+    /// Logarithmic: decades labelled, minor ticks at 2..9 (2 and 5 labelled on short
+    /// ranges), as MATLAB's bode.
+    Log,
+}
+
+impl AxisArg {
+    /// Whether a plot of `grid` gets a logarithmic frequency axis.
+    pub fn is_log(self, grid: &suspension::analysis::frequency::FrequencyGrid) -> bool {
+        match self {
+            Self::Lin => false,
+            Self::Log => true,
+            Self::Auto => {
+                grid.spacing == suspension::analysis::frequency::Spacing::Logarithmic
+                    || grid.to_hz > 10.0 * grid.from_hz
+            }
+        }
+    }
+}
+
 /// Which actuator produces the controller's force.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ActuatorArg {
@@ -549,7 +577,9 @@ every output; with several controllers a leading `controller` column). --plot wr
 SVG of the body, axle, travel and tyre magnitudes with the invariant points marked and the
 thesis's 1–15 Hz range shaded; with --phase each magnitude panel has its phase below it
 (degrees, unwrapped along the grid: continuous where the grid resolves it, starting in
-(−180, 180]), as in a Bode plot.
+(−180, 180]), as in a Bode plot. The plot's frequency axis is logarithmic when the grid
+is (--log) or spans more than a decade (--to/--from > 10, so also the default 1–15 Hz),
+else linear; --axis lin|log chooses.
 
 Half and full car (vehicle.model = half or full, e.g. --preset passenger-car): the exact
 responses of every law of the whole vehicle (--controller, default all) to the road input
@@ -646,6 +676,12 @@ pub struct FreqArgs {
     /// Space the grid logarithmically (equal frequency ratios) instead of linearly.
     #[arg(long)]
     pub log: bool,
+
+    /// The plot's frequency axis: auto (logarithmic when the grid is logarithmic or spans
+    /// more than a decade, --to/--from > 10, else linear), lin or log. --log spaces the
+    /// grid; a log axis over a linear grid samples the lowest decade sparsely.
+    #[arg(long, value_enum, value_name = "SCALE", default_value_t = AxisArg::Auto)]
+    pub axis: AxisArg,
 
     /// Write one JSON object instead of the table (SI units; shortest round-trip floats).
     #[arg(long, conflicts_with = "csv")]
@@ -1290,6 +1326,12 @@ pub struct SweepArgs {
     /// Space the grid logarithmically.
     #[arg(long)]
     pub log: bool,
+
+    /// The plot's frequency axis: auto (logarithmic when the grid is logarithmic or spans
+    /// more than a decade, --to/--from > 10, else linear), lin or log. --log spaces the
+    /// grid; a log axis over a linear grid samples the lowest decade sparsely.
+    #[arg(long, value_enum, value_name = "SCALE", default_value_t = AxisArg::Auto)]
+    pub axis: AxisArg,
 
     /// Time runs: pre-balanced thesis step (see `simulate --help`).
     #[arg(long)]

@@ -15,6 +15,7 @@ use suspension_plot::{
     Reference, Series, PALETTE, STYLE_CYCLE,
 };
 
+use crate::cli::AxisArg;
 use crate::error::CliError;
 use crate::output::{fmt_shortest, fmt_sig};
 use crate::responses::{ControllerResponse, HydraulicResponse};
@@ -71,12 +72,9 @@ pub fn frequency_svg(
     responses: &[ControllerResponse],
     grid: &FrequencyGrid,
     phase: bool,
+    axis: AxisArg,
 ) -> Result<String, CliError> {
-    let x = match grid.spacing {
-        Spacing::Linear => Axis::linear("frequency (Hz)"),
-        Spacing::Logarithmic => Axis::log10("frequency (Hz)"),
-    }
-    .with_range(grid.from_hz, grid.to_hz);
+    let x = frequency_axis(grid, axis);
     let (lo, hi) = THESIS_RANGE_HZ;
     let beyond = grid.from_hz < lo || grid.to_hz > hi;
     let title = format!(
@@ -417,11 +415,13 @@ pub fn road_two_track_svg(plot: &RoadTwoTrackPlot) -> Result<String, CliError> {
 
 // ------------------------------------------------------------------- hydraulic plots
 
-/// The frequency axis of a grid (linear or log as the grid is spaced).
-fn frequency_axis(grid: &FrequencyGrid) -> Axis {
-    match grid.spacing {
-        Spacing::Linear => Axis::linear("frequency (Hz)"),
-        Spacing::Logarithmic => Axis::log10("frequency (Hz)"),
+/// The frequency axis of a grid: logarithmic or linear as [`AxisArg::is_log`] says, over
+/// the grid's range.
+pub fn frequency_axis(grid: &FrequencyGrid, axis: AxisArg) -> Axis {
+    if axis.is_log(grid) {
+        Axis::log10("frequency (Hz)")
+    } else {
+        Axis::linear("frequency (Hz)")
     }
     .with_range(grid.from_hz, grid.to_hz)
 }
@@ -454,6 +454,7 @@ fn hydraulic_curve(
 pub fn hydraulic_frequency_svg(
     responses: &[HydraulicResponse],
     grid: &FrequencyGrid,
+    axis: AxisArg,
     amplitude_m: f64,
 ) -> Result<String, CliError> {
     let mut figure = Figure::new(
@@ -461,7 +462,7 @@ pub fn hydraulic_frequency_svg(
             "Hydraulic and ideal actuator, road amplitude {} m",
             fmt_shortest(amplitude_m)
         ),
-        frequency_axis(grid),
+        frequency_axis(grid, axis),
     );
     let panels = [
         (
@@ -545,8 +546,9 @@ pub fn sweep_frequency_svg(
     curves: &[SweepCurve<'_>],
     ideal: &[(&str, &FrequencyResponse)],
     grid: &FrequencyGrid,
+    axis: AxisArg,
 ) -> Result<String, CliError> {
-    let mut figure = Figure::new(title, frequency_axis(grid));
+    let mut figure = Figure::new(title, frequency_axis(grid, axis));
     let panels = [
         (
             Output::BodyDisplacement,
@@ -784,7 +786,12 @@ pub fn body_axle_frequency_svg(
     grid: &FrequencyGrid,
     spool_limit_m: f64,
 ) -> Result<String, CliError> {
-    let mut figure = Figure::new(title, frequency_axis(grid));
+    // The report's thesis figures keep the thesis's axis: as the grid is spaced.
+    let axis = match grid.spacing {
+        Spacing::Linear => AxisArg::Lin,
+        Spacing::Logarithmic => AxisArg::Log,
+    };
+    let mut figure = Figure::new(title, frequency_axis(grid, axis));
     for (output, panel_title) in [
         (Output::BodyDisplacement, "body displacement x2"),
         (Output::AxleDisplacement, "axle displacement x1"),

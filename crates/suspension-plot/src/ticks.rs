@@ -557,6 +557,39 @@ mod tests {
     }
 
     #[test]
+    fn log_bode_axis_has_decades_and_minor_ticks_2_to_9() {
+        // 0.1–100 Hz over 560 px (187 px a decade): decades labelled, 1..9 ticks each.
+        let map = AxisMap::new(Scale::Log10, 0.1, 100.0);
+        let t = ticks(&map, 560.0, Orientation::Horizontal, 12.0);
+        assert_eq!(labels(&t)[..], ["0.1", "1", "10", "100"]);
+        let values: Vec<f64> = t.iter().map(|t| t.value).collect();
+        let mut expected = Vec::new();
+        for e in -1..=1 {
+            for m in 1..=9 {
+                expected.push(scaled_value(m, e));
+            }
+        }
+        expected.push(100.0);
+        assert_eq!(values, expected);
+        assert!(t.iter().all(|t| t.major == (t.label.is_some())));
+        // The mapping is log10(v / min) / 3 decades: 1 Hz a third of the way, 10 Hz two
+        // thirds, and strictly increasing over the ticks.
+        for (v, u) in [
+            (0.1, 0.0),
+            (1.0, 1.0 / 3.0),
+            (10.0, 2.0 / 3.0),
+            (100.0, 1.0),
+        ] {
+            assert!((map.unit(v).unwrap() - u).abs() < 1e-15, "{v}");
+        }
+        let units: Vec<f64> = values.iter().map(|&v| map.unit(v).unwrap()).collect();
+        assert!(units.windows(2).all(|w| w[0] < w[1]), "{units:?}");
+        // A value ≤ 0 has no position on a log axis.
+        assert_eq!(map.unit(0.0), None);
+        assert_eq!(map.unit(-1.0), None);
+    }
+
+    #[test]
     fn log_psd_axis_uses_powers_of_ten() {
         let map = AxisMap::new(Scale::Log10, 1e-8, 1e-2);
         let t = ticks(&map, 380.0, Orientation::Vertical, 12.0);

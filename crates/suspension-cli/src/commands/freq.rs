@@ -120,7 +120,7 @@ pub fn run(args: &FreqArgs) -> Result<String, CliError> {
     let mut notes = Vec::new();
     let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
-        let svg = plots::frequency_svg(&responses, &grid, args.phase)?;
+        let svg = plots::frequency_svg(&responses, &grid, args.phase, args.axis)?;
         plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     let mut csv_to_stdout = None;
@@ -352,7 +352,12 @@ fn run_hydraulic(config: &Config, args: &FreqArgs) -> Result<String, CliError> {
     let mut notes = Vec::new();
     let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
-        let svg = plots::hydraulic_frequency_svg(&responses, &grid, config.study().road.amplitude)?;
+        let svg = plots::hydraulic_frequency_svg(
+            &responses,
+            &grid,
+            args.axis,
+            config.study().road.amplitude,
+        )?;
         plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     if let Some(destination) = &args.csv {

@@ -237,7 +237,7 @@ fn frequency_sweep(
             key.key,
             controller.name()
         );
-        let svg = plots::sweep_frequency_svg(&title, &curves, &ideals, &grid)?;
+        let svg = plots::sweep_frequency_svg(&title, &curves, &ideals, &grid, args.axis)?;
         plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     if let Some(svg) = plot_to_stdout {

@@ -2,16 +2,16 @@
 //! vehicle's laws ([`suspension::vehicle::response::car_frequency_response`], with the
 //! wheelbase delay e^{−jωL/V} at a speed) as a table, JSON, CSV or an SVG plot.
 
-use suspension::analysis::frequency::{magnitude_db, phase_deg, FrequencyGrid, Spacing};
+use suspension::analysis::frequency::{magnitude_db, phase_deg, FrequencyGrid};
 use suspension::vehicle::design::CarController;
 use suspension::vehicle::model::CarModel;
 use suspension::vehicle::response::{car_frequency_response, CarFrequencyResponse, CarOutput};
-use suspension_plot::Axis;
 
 use super::{
     closed_loops, input_line, parse_car_controllers, parse_car_input, parse_car_outputs,
     parse_speed, refuse_quarter_flags,
 };
+use crate::cli::AxisArg;
 use crate::cli::{ActuatorArg, FreqArgs};
 use crate::config::Config;
 use crate::error::{analysis_error, CliError};
@@ -20,7 +20,7 @@ use crate::flags::integrator_args_given;
 use crate::model::car::CarFreqJson;
 use crate::model::freq::car_json;
 use crate::output::{fmt_shortest, fmt_sig, json_text};
-use crate::plots::{panels_svg, phase_points, CurvePanel};
+use crate::plots::{frequency_axis, panels_svg, phase_points, CurvePanel};
 use crate::responses::{db_cell, grid_line, grid_of};
 use crate::tables::table;
 
@@ -91,7 +91,7 @@ pub fn run(config: &Config, args: &FreqArgs, model: CarModel) -> Result<String, 
     let mut notes = Vec::new();
     let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
-        let svg = plot(&model, &outputs, &responses, &grid, args.phase)?;
+        let svg = plot(&model, &outputs, &responses, &grid, args.phase, args.axis)?;
         plot_to_stdout = write_plot(path, svg, &mut notes)?;
     }
     let mut csv_to_stdout = None;
@@ -245,12 +245,9 @@ fn plot(
     responses: &[CarResponse],
     grid: &FrequencyGrid,
     phase: bool,
+    axis: AxisArg,
 ) -> Result<String, CliError> {
-    let x = match grid.spacing {
-        Spacing::Linear => Axis::linear("frequency (Hz)"),
-        Spacing::Logarithmic => Axis::log10("frequency (Hz)"),
-    }
-    .with_range(grid.from_hz, grid.to_hz);
+    let x = frequency_axis(grid, axis);
     let mut panels = Vec::with_capacity(outputs.len() * if phase { 2 } else { 1 });
     for (k, o) in outputs.iter().enumerate() {
         let title = format!("{} ({})", o.kind.description(), o.key(model));

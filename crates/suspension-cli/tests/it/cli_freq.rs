@@ -361,6 +361,53 @@ fn phase_panels_follow_each_magnitude_panel() {
     assert_eq!(svg.matches(": phase<").count(), 2);
 }
 
+/// The x tick labels of a figure (the bottom panel's, which carry the labels).
+fn x_tick_labels(svg: &str) -> Vec<String> {
+    svg.split("text-anchor=\"middle\" class=\"tick\">")
+        .skip(1)
+        .map(|t| t.split('<').next().unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn frequency_axis_is_logarithmic_beyond_a_decade() {
+    let plot = |extra: &[&str]| {
+        let path = temp_path("axis.svg");
+        let mut args = vec!["freq", "--points", "50", "--plot", arg(&path)];
+        args.extend_from_slice(extra);
+        ok(&args);
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert_well_formed_svg(&svg);
+        x_tick_labels(&svg)
+    };
+    let decades = ["0.1", "1", "10", "100"];
+    // A linear grid over three decades: a log axis all the same (auto).
+    assert_eq!(plot(&["--from", "0.1", "--to", "100"]), decades);
+    assert_eq!(plot(&["--from", "0.1", "--to", "100", "--log"]), decades);
+    assert_eq!(
+        plot(&["--from", "0.1", "--to", "100", "--axis", "log"]),
+        decades
+    );
+    // The thesis's 1–15 Hz spans 1.18 decades: log too, with 2 and 5 labelled; --axis lin
+    // gives the thesis figures' linear axis.
+    assert_eq!(plot(&[]), ["1", "2", "5", "10"]);
+    assert_eq!(
+        plot(&["--axis", "lin"]),
+        ["2", "4", "6", "8", "10", "12", "14"]
+    );
+    assert_eq!(
+        plot(&["--from", "0.1", "--to", "100", "--axis", "lin"]),
+        ["20", "40", "60", "80", "100"]
+    );
+    // Under a decade: linear, unless the grid is logarithmic (--log), as before.
+    assert_eq!(
+        plot(&["--from", "2", "--to", "8"]),
+        ["2", "3", "4", "5", "6", "7", "8"]
+    );
+    let short_log = plot(&["--from", "2", "--to", "8", "--log"]);
+    assert_eq!(short_log, ["2", "3", "4", "5", "6", "7", "8"]);
+}
+
 #[test]
 fn phase_needs_a_plot_and_the_ideal_actuator() {
     assert_input_error(&run(&["freq", "--phase"]), &["--phase", "--plot"]);
