@@ -64,16 +64,24 @@ pub fn write_or_stdout(
     Ok(None)
 }
 
-/// Write a plot with [`write_or_stdout`]; a plot written to a file adds its note
-/// ("Plot written to PATH.") to `notes`.
+/// Write a plot with [`write_or_stdout`]; a plot written to a file adds its notes (the
+/// panels left out) and "Plot written to PATH." to `notes`; the notes of a plot on
+/// standard output go to standard error.
 pub fn write_plot(
     path: &Path,
-    svg: String,
+    plot: impl Into<crate::plots::Plot>,
     notes: &mut Vec<String>,
 ) -> Result<Option<String>, CliError> {
-    let to_stdout = write_or_stdout(path, svg, "plot")?;
+    let plot = plot.into();
+    let to_stdout = write_or_stdout(path, plot.svg, "plot")?;
     if to_stdout.is_none() {
+        notes.extend(plot.notes);
         notes.push(format!("Plot written to {}.", path.display()));
+    } else {
+        // Standard output holds the SVG: its notes go to standard error.
+        for note in plot.notes {
+            crate::stderr::write_stderr(&format!("{note}\n"));
+        }
     }
     Ok(to_stdout)
 }

@@ -28,6 +28,79 @@ fn plot_error(e: &PlotError) -> CliError {
     CliError::internal(format!("cannot draw the plot: {e}"))
 }
 
+/// A drawn plot: the SVG document, and the notes for the text output (the panels left out
+/// because they had nothing to show).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plot {
+    /// The SVG document.
+    pub svg: String,
+    /// One sentence per note, e.g. which panels were left out and why.
+    pub notes: Vec<String>,
+}
+
+impl From<String> for Plot {
+    fn from(svg: String) -> Self {
+        Self {
+            svg,
+            notes: Vec::new(),
+        }
+    }
+}
+
+/// The unit of an axis label, the text of its last parenthesis: `m` of `spool Xsp (m)`.
+fn label_unit(label: &str) -> Option<&str> {
+    let (_, unit) = label.rsplit_once(" (")?;
+    unit.strip_suffix(')')
+}
+
+/// What the text output and the figure say of panels left out, e.g. `spool position
+/// (constant 0 m)`; `None` when none was.
+fn left_out(removed: &[(Panel, f64)]) -> Option<String> {
+    if removed.is_empty() {
+        return None;
+    }
+    let items: Vec<String> = removed
+        .iter()
+        .map(|(panel, value)| {
+            let name = if panel.title.is_empty() {
+                panel.y.label.as_str()
+            } else {
+                panel.title.as_str()
+            };
+            if value.is_finite() {
+                let unit = label_unit(&panel.y.label).map_or(String::new(), |u| format!(" {u}"));
+                format!("{name} (constant {}{unit})", fmt_sig(*value, 4))
+            } else {
+                format!("{name} (no finite value)")
+            }
+        })
+        .collect();
+    Some(items.join(", "))
+}
+
+/// Draw `figure`, `per_panel_px` high per panel plus `extra_px`, 900 px wide, without the
+/// panels that have nothing to show (every series constant: a spool that never moves,
+/// the force of a passive law), which the figure's note and the returned notes name.
+fn render(mut figure: Figure, per_panel_px: u32, extra_px: u32) -> Result<Plot, CliError> {
+    let removed = figure.omit_flat_panels();
+    let left_out = left_out(&removed);
+    if let Some(items) = &left_out {
+        figure.note = format!("Left out, nothing to show: {items}.");
+    }
+    figure.width_px = 900;
+    figure.height_px = per_panel_px.saturating_mul(figure.panels.len() as u32)
+        + extra_px
+        + if left_out.is_some() { 20 } else { 0 };
+    let svg = render_figure_svg(&figure).map_err(|e| plot_error(&e))?;
+    Ok(Plot {
+        svg,
+        notes: left_out
+            .map(|items| format!("Left out of the plot, nothing to show: {items}."))
+            .into_iter()
+            .collect(),
+    })
+}
+
 /// The y-axis label of an output's magnitude, e.g. `|X2/X0| (dB re 1 m/m)`.
 fn magnitude_label(output: Output) -> String {
     let ratio = match output {
@@ -73,7 +146,7 @@ pub fn frequency_svg(
     grid: &FrequencyGrid,
     phase: bool,
     axis: AxisArg,
-) -> Result<String, CliError> {
+) -> Result<Plot, CliError> {
     let x = frequency_axis(grid, axis);
     let (lo, hi) = THESIS_RANGE_HZ;
     let beyond = grid.from_hz < lo || grid.to_hz > hi;
@@ -149,9 +222,11 @@ pub fn frequency_svg(
             figure.panels.push(panel);
         }
     }
-    figure.width_px = 900;
-    figure.height_px = if phase { 2000 } else { 1150 };
-    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+    if phase {
+        render(figure, 235, 120)
+    } else {
+        render(figure, 250, 150)
+    }
 }
 
 /// One controller's step response, for [`step_svg`].
@@ -261,7 +336,7 @@ impl Decimator {
 
 /// Body and axle displacement, suspension travel and actuator force against time (s), one
 /// panel each, one series per controller, the step height as a reference line.
-pub fn step_svg(curves: &[StepCurve<'_>], amplitude_m: f64) -> Result<String, CliError> {
+pub fn step_svg(curves: &[StepCurve<'_>], amplitude_m: f64) -> Result<Plot, CliError> {
     let duration = curves.iter().map(|c| c.duration_s).fold(0.0_f64, f64::max);
     let mut x = Axis::linear("time (s)");
     if duration > 0.0 {
@@ -291,9 +366,7 @@ pub fn step_svg(curves: &[StepCurve<'_>], amplitude_m: f64) -> Result<String, Cl
         }
         figure.panels.push(panel);
     }
-    figure.width_px = 900;
-    figure.height_px = 1100;
-    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+    render(figure, 250, 100)
 }
 
 /// A curve of (x, y) points in data units.
@@ -319,7 +392,7 @@ pub struct RoadPsdPlot<'a> {
 
 /// The road's displacement PSD against frequency, log–log, beside the ISO spectrum and
 /// its class band.
-pub fn road_psd_svg(plot: &RoadPsdPlot<'_>) -> Result<String, CliError> {
+pub fn road_psd_svg(plot: &RoadPsdPlot<'_>) -> Result<Plot, CliError> {
     let (lo, hi) = plot.range_hz;
     let mut chart = Chart::new(
         plot.title.clone(),
@@ -346,7 +419,9 @@ pub fn road_psd_svg(plot: &RoadPsdPlot<'_>) -> Result<String, CliError> {
         .push(Series::new(plot.iso.1.clone(), plot.iso.0.clone()));
     chart.width_px = 900;
     chart.height_px = 600;
-    render_svg(&chart).map_err(|e| plot_error(&e))
+    render_svg(&chart)
+        .map(Plot::from)
+        .map_err(|e| plot_error(&e))
 }
 
 /// What the two-track road chart shows (`road --tracks 2 --plot`).
@@ -371,7 +446,7 @@ pub struct RoadTwoTrackPlot {
 
 /// Two panels over frequency (log): both tracks' displacement PSDs beside the ISO
 /// spectrum and class band, and their coherence beside the isotropic model.
-pub fn road_two_track_svg(plot: &RoadTwoTrackPlot) -> Result<String, CliError> {
+pub fn road_two_track_svg(plot: &RoadTwoTrackPlot) -> Result<Plot, CliError> {
     let (lo, hi) = plot.range_hz;
     let inside = |c: &Curve| -> Curve {
         c.iter()
@@ -408,9 +483,7 @@ pub fn road_two_track_svg(plot: &RoadTwoTrackPlot) -> Result<String, CliError> {
         .push(Series::new(plot.model.1.clone(), plot.model.0.clone()));
     figure.panels.push(psd);
     figure.panels.push(coherence);
-    figure.width_px = 900;
-    figure.height_px = 800;
-    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+    render(figure, 340, 120)
 }
 
 // ------------------------------------------------------------------- hydraulic plots
@@ -456,7 +529,7 @@ pub fn hydraulic_frequency_svg(
     grid: &FrequencyGrid,
     axis: AxisArg,
     amplitude_m: f64,
-) -> Result<String, CliError> {
+) -> Result<Plot, CliError> {
     let mut figure = Figure::new(
         format!(
             "Hydraulic and ideal actuator, road amplitude {} m",
@@ -526,9 +599,7 @@ pub fn hydraulic_frequency_svg(
         );
     }
     figure.panels.push(spool);
-    figure.width_px = 900;
-    figure.height_px = 1000;
-    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+    render(figure, 300, 100)
 }
 
 /// One value of a sweep's frequency responses, for [`sweep_frequency_svg`].
@@ -547,7 +618,7 @@ pub fn sweep_frequency_svg(
     ideal: &[(&str, &FrequencyResponse)],
     grid: &FrequencyGrid,
     axis: AxisArg,
-) -> Result<String, CliError> {
+) -> Result<Plot, CliError> {
     let mut figure = Figure::new(title, frequency_axis(grid, axis));
     let panels = [
         (
@@ -585,9 +656,7 @@ pub fn sweep_frequency_svg(
         );
     }
     figure.panels.push(spool);
-    figure.width_px = 900;
-    figure.height_px = 1000;
-    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+    render(figure, 300, 100)
 }
 
 /// The (t, value) points of a run's column.
@@ -618,7 +687,7 @@ fn time_axis<'a>(runs: impl IntoIterator<Item = &'a SimRun>) -> Axis {
 /// One run against time: the body and axle displacement with the road, the actuator
 /// force (with the desired force of a hydraulic run), and for the hydraulic actuator the
 /// spool position (with the travel limit) and the two chamber pressures.
-pub fn simulate_svg(run: &SimRun, title: &str, spool_limit_m: f64) -> Result<String, CliError> {
+pub fn simulate_svg(run: &SimRun, title: &str, spool_limit_m: f64) -> Result<Plot, CliError> {
     let mut figure = Figure::new(title, time_axis([run]));
     // One legend serves every panel: give each signal its own colour, solid, and once
     // the palette is used up its own dash pattern too (a hydraulic run has 8 signals).
@@ -674,9 +743,7 @@ pub fn simulate_svg(run: &SimRun, title: &str, spool_limit_m: f64) -> Result<Str
         pressure.series.push(series("pressure Pz", pz));
         figure.panels.push(pressure);
     }
-    figure.width_px = 900;
-    figure.height_px = 280 * figure.panels.len() as u32 + 120;
-    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+    render(figure, 280, 120)
 }
 
 /// Time runs of a sweep, one series per value: body and axle displacement, actuator
@@ -685,7 +752,7 @@ pub fn sweep_time_svg(
     title: &str,
     runs: &[(String, &SimRun)],
     spool_limit_m: f64,
-) -> Result<String, CliError> {
+) -> Result<Plot, CliError> {
     let mut figure = Figure::new(title, time_axis(runs.iter().map(|(_, r)| *r)));
     for (column, panel_title, label) in [
         ("body_m", "body displacement x2", "x2 (m)"),
@@ -715,9 +782,7 @@ pub fn sweep_time_svg(
             figure.panels.push(panel);
         }
     }
-    figure.width_px = 900;
-    figure.height_px = 280 * figure.panels.len() as u32 + 120;
-    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+    render(figure, 280, 120)
 }
 
 // ------------------------------------------------------- the report's thesis figures
@@ -785,7 +850,7 @@ pub fn body_axle_frequency_svg(
     body_invariant: Option<&suspension::analysis::frequency::InvariantPoint>,
     grid: &FrequencyGrid,
     spool_limit_m: f64,
-) -> Result<String, CliError> {
+) -> Result<Plot, CliError> {
     // The report's thesis figures keep the thesis's axis: as the grid is spaced.
     let axis = match grid.spacing {
         Spacing::Linear => AxisArg::Lin,
@@ -860,10 +925,8 @@ pub fn body_axle_frequency_svg(
         });
         figure.panels.push(spool);
     }
-    figure.width_px = 900;
-    figure.height_px = 250 * figure.panels.len() as u32 + 220;
     figure.legend = suspension_plot::LegendPosition::Below;
-    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+    render(figure, 250, 220)
 }
 
 /// One run of [`time_panels_svg`].
@@ -896,7 +959,7 @@ pub fn time_panels_svg(
     title: &str,
     curves: &[TimeCurve<'_>],
     panels: &[TimePanel<'_>],
-) -> Result<String, CliError> {
+) -> Result<Plot, CliError> {
     let mut figure = Figure::new(title, time_axis(curves.iter().map(|c| c.run)));
     for p in panels {
         let mut panel = Panel::new(p.title, Axis::linear(p.label));
@@ -918,10 +981,8 @@ pub fn time_panels_svg(
             figure.panels.push(panel);
         }
     }
-    figure.width_px = 900;
-    figure.height_px = 300 * figure.panels.len() as u32 + 200;
     figure.legend = suspension_plot::LegendPosition::Below;
-    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+    render(figure, 300, 200)
 }
 
 /// One panel of [`panels_svg`]: a title, the y-axis label with its unit, and one series
@@ -943,7 +1004,7 @@ pub fn panels_svg(
     x: Axis,
     panels: Vec<CurvePanel>,
     zero_line: bool,
-) -> Result<String, CliError> {
+) -> Result<Plot, CliError> {
     let mut figure = Figure::new(title, x);
     for p in panels {
         let mut panel = Panel::new(p.title, Axis::linear(p.y_label));
@@ -958,8 +1019,6 @@ pub fn panels_svg(
         }
         figure.panels.push(panel);
     }
-    figure.width_px = 900;
-    figure.height_px = 250 * figure.panels.len() as u32 + 220;
     figure.legend = suspension_plot::LegendPosition::Below;
-    render_figure_svg(&figure).map_err(|e| plot_error(&e))
+    render(figure, 250, 220)
 }

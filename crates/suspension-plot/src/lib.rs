@@ -325,6 +325,30 @@ pub struct Panel {
 }
 
 impl Panel {
+    /// The value of a panel with nothing to show: `Some(v)` when it has no band and no
+    /// marker and every finite y of every series equals `v` (within 1e−12 of the
+    /// largest |y|, so a signal that never moves but for rounding counts), or it has no
+    /// finite point at all (`Some(NaN)`); `None` when something varies. References are
+    /// not data. A figure may leave such a panel out ([`Figure::omit_flat_panels`]).
+    pub fn flat_value(&self) -> Option<f64> {
+        if !self.bands.is_empty() || !self.markers.is_empty() {
+            return None;
+        }
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for &(x, y) in self.series.iter().flat_map(|s| s.points.iter()) {
+            if x.is_finite() && y.is_finite() {
+                lo = lo.min(y);
+                hi = hi.max(y);
+            }
+        }
+        if lo > hi {
+            return Some(f64::NAN);
+        }
+        let scale = lo.abs().max(hi.abs());
+        (hi - lo <= 1e-12 * scale).then_some(if lo == hi { lo } else { 0.5 * (lo + hi) })
+    }
+
     pub fn new(title: impl Into<String>, y: Axis) -> Self {
         Self {
             title: title.into(),
@@ -346,6 +370,9 @@ impl Panel {
 pub struct Figure {
     /// Printed above the top panel; may be empty.
     pub title: String,
+    /// A line of smaller grey text under the title (e.g. which panels were left out and
+    /// why); may be empty.
+    pub note: String,
     pub x: Axis,
     /// Top to bottom; at least one.
     pub panels: Vec<Panel>,
@@ -359,10 +386,32 @@ impl Figure {
     /// Default size (for two panels).
     pub const DEFAULT_SIZE: (u32, u32) = (800, 700);
 
+    /// Removes the panels with nothing to show ([`Panel::flat_value`]) and returns each
+    /// one removed with its value (NaN: no finite point), top to bottom. When every panel
+    /// is flat, none is removed (a figure needs a panel, and the flat lines are then the
+    /// result).
+    pub fn omit_flat_panels(&mut self) -> Vec<(Panel, f64)> {
+        let flat: Vec<Option<f64>> = self.panels.iter().map(Panel::flat_value).collect();
+        if flat.iter().all(Option::is_some) {
+            return Vec::new();
+        }
+        let mut removed = Vec::new();
+        let mut kept = Vec::with_capacity(self.panels.len());
+        for (panel, value) in std::mem::take(&mut self.panels).into_iter().zip(flat) {
+            match value {
+                Some(v) => removed.push((panel, v)),
+                None => kept.push(panel),
+            }
+        }
+        self.panels = kept;
+        removed
+    }
+
     /// An 800 × 700 figure without panels, legend on the right.
     pub fn new(title: impl Into<String>, x: Axis) -> Self {
         Self {
             title: title.into(),
+            note: String::new(),
             x,
             panels: Vec::new(),
             width_px: Self::DEFAULT_SIZE.0,

@@ -21,6 +21,7 @@ const FS_TICK: f64 = 12.0;
 const FS_LEGEND: f64 = 12.0;
 const FS_PANEL: f64 = 13.0;
 const FS_MARKER: f64 = 12.0;
+const FS_NOTE: f64 = 12.0;
 const TICK_MAJOR: f64 = 5.0;
 const TICK_MINOR: f64 = 3.0;
 const LINE_WIDTH: f64 = 1.8;
@@ -51,6 +52,7 @@ const BAND_OPACITY: &str = "0.22";
 pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
     let figure = FigureIn {
         title: &chart.title,
+        note: "",
         x: &chart.x,
         panels: vec![PanelIn {
             title: "",
@@ -106,6 +108,7 @@ pub fn render_figure_svg(figure: &Figure) -> Result<String, PlotError> {
         .collect();
     render(&FigureIn {
         title: &figure.title,
+        note: &figure.note,
         x: &figure.x,
         panels,
         width: figure.width_px,
@@ -144,6 +147,7 @@ impl PanelIn<'_> {
 
 struct FigureIn<'a> {
     title: &'a str,
+    note: &'a str,
     x: &'a Axis,
     panels: Vec<PanelIn<'a>>,
     width: u32,
@@ -421,11 +425,15 @@ fn render(fig: &FigureIn<'_>) -> Result<String, PlotError> {
     }
 
     // Vertical layout, legend first (it decides the margins).
-    let top = PAD
-        + if fig.title.is_empty() {
+    let top =
+        PAD + if fig.title.is_empty() {
             0.0
         } else {
             FS_TITLE * 1.25 + 8.0
+        } + if fig.note.is_empty() {
+            0.0
+        } else {
+            FS_NOTE * 1.3 + 4.0
         };
     let entries = legend_entries(&fig.panels);
     let legend = match fig.legend {
@@ -620,6 +628,23 @@ fn render(fig: &FigureIn<'_>) -> Result<String, PlotError> {
             FS_TITLE,
             "middle",
             " font-weight=\"bold\" class=\"title\"",
+            &Label::plain(t),
+        );
+    }
+
+    if !fig.note.is_empty() {
+        let t = truncate_to_width(fig.note, FS_NOTE, w - 2.0 * PAD);
+        let title_h = if fig.title.is_empty() {
+            0.0
+        } else {
+            FS_TITLE * 1.25 + 8.0
+        };
+        svg.text(
+            w / 2.0,
+            PAD + title_h + FS_NOTE * 0.95,
+            FS_NOTE,
+            "middle",
+            " fill=\"#555555\" font-style=\"italic\" class=\"note\"",
             &Label::plain(t),
         );
     }

@@ -558,7 +558,7 @@ fn two_track_svg(
     from_class: bool,
     tracks: &TwoTrackSeries,
     cross: &CrossPsd,
-) -> Result<String, CliError> {
+) -> Result<crate::plots::Plot, CliError> {
     let (n1, n2) = SynthesisMethod::DEFAULT_BAND;
     let speed = args.speed;
     let lo = (n1 * speed).max(cross.resolution_hz);
@@ -760,7 +760,7 @@ fn psd_svg(
     class: RoadClass,
     from_class: bool,
     series: &RoadSeries,
-) -> Result<String, CliError> {
+) -> Result<crate::plots::Plot, CliError> {
     let (n1, n2) = SynthesisMethod::DEFAULT_BAND;
     let speed = args.speed;
     let nyquist = 0.5 / args.time_step;

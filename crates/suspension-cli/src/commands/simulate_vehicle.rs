@@ -489,7 +489,7 @@ impl CarPlot {
         }
     }
 
-    fn svg(self, title: &str) -> Result<String, CliError> {
+    fn svg(self, title: &str) -> Result<crate::plots::Plot, CliError> {
         let one = |title: &str, label: &str, d: Decimator| CurvePanel {
             title: title.to_string(),
             y_label: label.to_string(),

@@ -246,7 +246,7 @@ fn plot(
     grid: &FrequencyGrid,
     phase: bool,
     axis: AxisArg,
-) -> Result<String, CliError> {
+) -> Result<crate::plots::Plot, CliError> {
     let x = frequency_axis(grid, axis);
     let mut panels = Vec::with_capacity(outputs.len() * if phase { 2 } else { 1 });
     for (k, o) in outputs.iter().enumerate() {

@@ -322,7 +322,7 @@ fn report_text(
 }
 
 /// One panel per output against time, one series per law.
-fn plot(plan: &CarStepPlan, results: &[CarStepResult]) -> Result<String, CliError> {
+fn plot(plan: &CarStepPlan, results: &[CarStepResult]) -> Result<crate::plots::Plot, CliError> {
     let duration = results.iter().map(|r| r.duration_s).fold(0.0_f64, f64::max);
     let x = if duration > 0.0 {
         Axis::linear("time (s)").with_range(0.0, duration)

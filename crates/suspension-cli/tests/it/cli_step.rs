@@ -214,6 +214,50 @@ fn several_controllers_and_the_plot() {
 }
 
 #[test]
+fn a_panel_with_nothing_to_show_is_left_out_and_said_so() {
+    // The passive law has no actuator: its force panel would be a flat zero line.
+    let panel_titles = |svg: &str| -> Vec<String> {
+        svg.split("class=\"panel-title\">")
+            .skip(1)
+            .map(|t| t.split('<').next().unwrap().to_string())
+            .collect()
+    };
+    let path = temp_path("step-passive.svg");
+    let out = ok(&["step", "--controller", "passive", "--plot", arg(&path)]);
+    let note = "Left out of the plot, nothing to show: actuator force (constant 0 N).";
+    assert!(out.contains(note), "{out}");
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert_well_formed_svg(&svg);
+    assert_eq!(
+        panel_titles(&svg),
+        [
+            "body displacement x2",
+            "axle displacement x1",
+            "suspension travel x1 − x2"
+        ]
+    );
+    assert!(svg.contains("Left out, nothing to show: actuator force (constant 0 N)."));
+    // With a law that uses its actuator the panel is drawn, and nothing is said.
+    let path = temp_path("step-both.svg");
+    let out = ok(&[
+        "step",
+        "--controller",
+        "passive,optimal",
+        "--plot",
+        arg(&path),
+    ]);
+    assert!(!out.contains("Left out"), "{out}");
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(panel_titles(&svg).len(), 4);
+    assert!(!svg.contains("class=\"note\""));
+    // A plot on standard output tells its note on standard error.
+    let r = run(&["step", "--controller", "passive", "--plot", "-"]);
+    assert_eq!(r.code, 0);
+    assert!(r.stdout.starts_with("<?xml"));
+    assert!(r.stderr.contains(note), "{}", r.stderr);
+}
+
+#[test]
 fn table_names_units() {
     let out = ok(&["step"]);
     for needle in [

@@ -906,3 +906,69 @@ fn the_widest_legend_label_below_is_not_truncated() {
         assert_eq!(texts_with_class(&root, "legend-label"), [label]);
     }
 }
+
+#[test]
+fn flat_panels_are_left_out_and_the_note_is_printed() {
+    let t: Vec<f64> = (0..=100).map(|i| 0.01 * i as f64).collect();
+    let panel = |title: &str, f: &dyn Fn(f64) -> f64| {
+        let mut p = Panel::new(title, Axis::linear("y (m)"));
+        p.series
+            .push(Series::new("run", t.iter().map(|&x| (x, f(x))).collect()));
+        p
+    };
+    let mut fig = Figure::new("run", Axis::linear("time (s)"));
+    fig.panels.push(panel("moving", &|x| x.sin()));
+    let mut zero = panel("zero", &|_| 0.0);
+    zero.references.push(Reference::YLine {
+        y: 1e-3,
+        label: "limit".into(),
+    });
+    fig.panels.push(zero);
+    // Rounding noise on a constant is still flat; NaN points are not data.
+    fig.panels.push(panel("constant", &|x| {
+        if x > 0.5 {
+            f64::NAN
+        } else {
+            0.3 * (1.0 + 1e-15 * x)
+        }
+    }));
+    fig.panels.push(panel("no data", &|_| f64::NAN));
+    // A step of 1e-9 is motion, however small.
+    fig.panels
+        .push(panel("tiny step", &|x| if x > 0.5 { 1e-9 } else { 0.0 }));
+    let removed = fig.omit_flat_panels();
+    let summary: Vec<(&str, bool)> = removed
+        .iter()
+        .map(|(p, v)| (p.title.as_str(), v.is_nan()))
+        .collect();
+    assert_eq!(
+        summary,
+        [("zero", false), ("constant", false), ("no data", true)]
+    );
+    assert_eq!(removed[0].1, 0.0);
+    assert!((removed[1].1 - 0.3).abs() < 1e-15);
+    let kept: Vec<&str> = fig.panels.iter().map(|p| p.title.as_str()).collect();
+    assert_eq!(kept, ["moving", "tiny step"]);
+    // A marker or a band is data: such a panel stays.
+    let mut marked = panel("marked", &|_| 0.0);
+    marked.markers.push(Marker::new(0.5, 0.0, "point"));
+    assert_eq!(marked.flat_value(), None);
+
+    // Every panel flat: nothing is removed.
+    let mut all_flat = Figure::new("flat", Axis::linear("time (s)"));
+    all_flat.panels = vec![panel("a", &|_| 1.0), panel("b", &|_| 2.0)];
+    assert!(all_flat.omit_flat_panels().is_empty());
+    assert_eq!(all_flat.panels.len(), 2);
+
+    // The note is a line under the title, above the first plot area.
+    fig.note = "not drawn: zero (constant 0 m)".into();
+    let root = parse_ok(&render_figure_svg(&fig).unwrap());
+    assert_eq!(
+        texts_with_class(&root, "note"),
+        ["not drawn: zero (constant 0 m)"]
+    );
+    let note_y = root.with_class("note")[0].num("y");
+    let title_y = root.with_class("title")[0].num("y");
+    let first_panel_title_y = root.with_class("panel-title")[0].num("y");
+    assert!(title_y < note_y && note_y < first_panel_title_y - 10.0);
+}

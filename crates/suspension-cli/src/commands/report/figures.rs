@@ -308,7 +308,7 @@ fn figure_5_1(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
             db(s.computed_db())
         ));
     }
-    Ok((figure_html("fig-5-1", &caption, &svg), 1))
+    Ok((figure_html("fig-5-1", &caption, &svg.svg), 1))
 }
 
 /// "X dB (at F Hz)".
@@ -400,7 +400,7 @@ fn figure_5_2(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
         }
     }
     caption.push_str(" Every body curve passes through the invariant point.");
-    Ok((figure_html("fig-5-2", &caption, &svg), 1))
+    Ok((figure_html("fig-5-2", &caption, &svg.svg), 1))
 }
 
 // ------------------------------------------------------- Figures 5.3, 5.4, 5.8, 5.9
@@ -527,6 +527,7 @@ fn hydraulic_svg(title: &str, runs: &[(&HydraulicFigure, String)]) -> Result<Str
         &fine_grid(),
         first.spool_limit_m(),
     )
+    .map(|plot| plot.svg)
 }
 
 /// The nonlinear response of `law` at `frequencies` (no progress bar: the report has
@@ -1232,7 +1233,7 @@ fn figure_5_10(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
     }
     caption.push_str(&plan_warning("no leakage", &without));
     caption.push_str(&plan_warning("leakage", &with));
-    Ok((figure_html("fig-5-10", &caption, &svg), 1))
+    Ok((figure_html("fig-5-10", &caption, &svg.svg), 1))
 }
 
 // -------------------------------------------------------------- Figures 5.12 and 5.13
@@ -1331,8 +1332,8 @@ fn figures_5_12_5_13(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
         mm(column_min(&ideal, "body_m")),
         settle(&ideal),
     );
-    let mut out = figure_html("fig-5-12", &axle_caption, &axle_svg);
-    out.push_str(&figure_html("fig-5-13", &body_caption, &body_svg));
+    let mut out = figure_html("fig-5-12", &axle_caption, &axle_svg.svg);
+    out.push_str(&figure_html("fig-5-13", &body_caption, &body_svg.svg));
     let rows: Vec<Vec<String>> = runs
         .iter()
         .map(|(value, r)| {

@@ -341,7 +341,7 @@ fn responses_part(config: &Config, model: &CarModel) -> Result<(String, usize), 
                 fmt_shortest(SPEED_M_PER_S),
                 model.corners[0].name
             ),
-            &svg,
+            &svg.svg,
         ));
         figures += 1;
     }
