@@ -81,7 +81,7 @@ fn left_out(removed: &[(Panel, f64)]) -> Option<String> {
 /// Draw `figure`, `per_panel_px` high per panel plus `extra_px`, 900 px wide, without the
 /// panels that have nothing to show (every series constant: a spool that never moves,
 /// the force of a passive law), which the figure's note and the returned notes name.
-fn render(mut figure: Figure, per_panel_px: u32, extra_px: u32) -> Result<Plot, CliError> {
+pub fn render(mut figure: Figure, per_panel_px: u32, extra_px: u32) -> Result<Plot, CliError> {
     let removed = figure.omit_flat_panels();
     let left_out = left_out(&removed);
     if let Some(items) = &left_out {

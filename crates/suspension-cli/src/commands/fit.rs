@@ -20,7 +20,7 @@ use suspension::analysis::identification::{
 use suspension::analysis::Controller;
 use suspension::identify::{fit, DeterminedCombination, Fit, FitError, FitOptions, Parameter};
 use suspension::params::Study;
-use suspension_plot::{render_figure_svg, Axis, Figure, LineStyle, Marker, Panel, Series};
+use suspension_plot::{Axis, Figure, LineStyle, Marker, Panel, Series};
 
 use crate::config::load;
 use crate::config::{find_key, parse_number, unknown_key_error, Config, Key, KeyKind};
@@ -334,8 +334,11 @@ pub fn run(args: &FitArgs) -> Result<String, CliError> {
     let warnings = warnings(&result, &params);
     let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
-        let svg = fit_svg(&data, &residuals, &model, controller)?;
-        plot_to_stdout = write_or_stdout(path, svg, "plot")?;
+        let plot = fit_svg(&data, &residuals, &model, controller)?;
+        for note in &plot.notes {
+            crate::stderr::write_stderr(&format!("{note}\n"));
+        }
+        plot_to_stdout = write_or_stdout(path, plot.svg, "plot")?;
     }
     let text = if let Some(svg) = plot_to_stdout {
         svg
@@ -643,7 +646,7 @@ fn fit_svg(
     residuals: &RigResiduals<'_>,
     model: &[f64],
     controller: Controller,
-) -> Result<String, CliError> {
+) -> Result<crate::plots::Plot, CliError> {
     type Points = Vec<(f64, f64)>;
     let curve = |signal: Signal| -> (Points, Points) {
         let mut measured = Vec::new();
@@ -731,7 +734,5 @@ fn fit_svg(
         warn("--plot draws the frequency response only when both kinds of data are given");
         figure = first;
     }
-    figure.width_px = 900;
-    figure.height_px = 300 * figure.panels.len().max(1) as u32 + 100;
-    render_figure_svg(&figure).map_err(|e| CliError::internal(format!("cannot draw the plot: {e}")))
+    crate::plots::render(figure, 300, 100)
 }
