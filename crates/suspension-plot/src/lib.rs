@@ -56,6 +56,7 @@
 
 mod error;
 mod geom;
+mod labels;
 mod render;
 mod text;
 mod ticks;

@@ -4,6 +4,7 @@ use std::fmt::Write as _;
 
 use crate::error::PlotError;
 use crate::geom::{clip_polygon, clip_polyline, Point, Rect};
+use crate::labels;
 use crate::text::{
     coord, escape, fnv1a, text_width, truncate_to_width, Label, FNV_OFFSET, FONT_FAMILY, SUP_SCALE,
 };
@@ -1022,7 +1023,10 @@ fn draw_panel(
         );
     }
 
-    // Markers on top.
+    // Markers on top, their labels where no line crosses them (labels.rs).
+    let segments = panel_segments(p, ctx);
+    let mut taken: Vec<Rect> = Vec::new();
+    let mut placed: Vec<(Point, Label)> = Vec::new();
     for m in p.markers {
         if !(ctx.x.contains(m.x) && ctx.y.contains(m.y)) {
             continue;
@@ -1032,7 +1036,7 @@ fn draw_panel(
         };
         let _ = writeln!(
             svg.out,
-            "<circle class=\"marker\" cx=\"{}\" cy=\"{}\" r=\"4.5\" fill=\"#ffffff\" stroke=\"#000000\" stroke-width=\"1.6\"/>",
+            "<circle class=\"marker\" cx=\"{}\" cy=\"{}\" r=\"{MARKER_R}\" fill=\"#ffffff\" stroke=\"#000000\" stroke-width=\"1.6\"/>",
             coord(cx),
             coord(cy)
         );
@@ -1042,32 +1046,105 @@ fn draw_panel(
             coord(cx),
             coord(cy)
         );
+        taken.push(Rect {
+            x0: cx - MARKER_R - 1.0,
+            y0: cy - MARKER_R - 1.0,
+            x1: cx + MARKER_R + 1.0,
+            y1: cy + MARKER_R + 1.0,
+        });
         if m.label.is_empty() {
             continue;
         }
         let label = Label::plain(truncate_to_width(&m.label, FS_MARKER, r.width() - 14.0));
-        let tw = label.width(FS_MARKER);
-        let (tx, anchor) = if cx + 8.0 + tw > r.x1 - 2.0 {
-            (cx - 8.0, "end")
-        } else {
-            (cx + 8.0, "start")
-        };
-        let ty = if cy - 8.0 - FS_MARKER < r.y0 {
-            cy + 8.0 + FS_MARKER * 0.8
-        } else {
-            cy - 8.0
-        };
+        let (w, h) = label_box_size(&label);
+        let (b, ring) = labels::place((cx, cy), w, h, &r, &segments, &taken);
+        taken.push(b);
+        if ring > 0 {
+            // A label away from its marker: a thin leader line from the circle's edge.
+            let (ex, ey) = labels::nearest_point(&b, (cx, cy));
+            let (dx, dy) = (ex - cx, ey - cy);
+            let len = dx.hypot(dy);
+            if len > MARKER_R + 1.0 {
+                let (sx, sy) = (cx + dx / len * MARKER_R, cy + dy / len * MARKER_R);
+                svg.line(sx, sy, ex, ey, "#000000", 0.7, " class=\"leader\"");
+            }
+        }
+        // Text starts at the box's left edge, its baseline above the descenders.
+        let (tx, ty) = (b.x0, b.y1 - LABEL_DESCENT * FS_MARKER);
+        placed.push(((tx, ty), label));
+    }
+    // After every circle, so that no marker covers a label.
+    for ((tx, ty), label) in placed {
         svg.text(
             tx,
             ty,
             FS_MARKER,
-            anchor,
+            "start",
             " fill=\"#ffffff\" stroke=\"#ffffff\" stroke-width=\"3\" stroke-linejoin=\"round\" aria-hidden=\"true\"",
             &label,
         );
-        svg.text(tx, ty, FS_MARKER, anchor, " class=\"marker-label\"", &label);
+        svg.text(
+            tx,
+            ty,
+            FS_MARKER,
+            "start",
+            " class=\"marker-label\"",
+            &label,
+        );
     }
     let _ = writeln!(svg.out, "</g>");
+}
+
+/// Radius of a marker's circle (px).
+const MARKER_R: f64 = 4.5;
+/// Height of a label's ascent and descent over its font size (DejaVu Sans: ascender 0.76,
+/// descender 0.24 em), so that the box holds every glyph.
+const LABEL_ASCENT: f64 = 0.76;
+const LABEL_DESCENT: f64 = 0.24;
+
+/// Width and height (px) of a marker label's box.
+fn label_box_size(label: &Label) -> (f64, f64) {
+    (
+        label.width(FS_MARKER),
+        (LABEL_ASCENT + LABEL_DESCENT) * FS_MARKER,
+    )
+}
+
+/// Every line segment drawn in the panel's plot area (px): the series and band edges as
+/// clipped, and the reference lines.
+fn panel_segments(p: &PanelIn<'_>, ctx: &PanelCtx<'_>) -> Vec<(Point, Point)> {
+    let r = ctx.rect;
+    let mut out = Vec::new();
+    let mut add = |points: &[Point]| {
+        for run in pixel_runs(ctx, points) {
+            for piece in clip_polyline(&r, &run) {
+                out.extend(piece.windows(2).map(|w| (w[0], w[1])));
+            }
+        }
+    };
+    for s in p.series {
+        add(&s.points);
+    }
+    for b in p.bands {
+        add(&b.lower);
+        add(&b.upper);
+    }
+    for reference in p.references {
+        match *reference {
+            Reference::XLine { x, .. } => {
+                if let Some(px) = ctx.px(x).filter(|&v| v >= r.x0 && v <= r.x1) {
+                    out.push(((px, r.y0), (px, r.y1)));
+                }
+            }
+            Reference::YLine { y, .. } => {
+                if let Some(py) = ctx.py(y).filter(|&v| v >= r.y0 && v <= r.y1) {
+                    out.push(((r.x0, py), (r.x1, py)));
+                }
+            }
+            _ => {}
+        }
+    }
+    out
 }
 
 fn draw_swatch(svg: &mut Svg, swatch: &Swatch, x: f64, cy: f64) {

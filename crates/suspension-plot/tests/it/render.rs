@@ -972,3 +972,84 @@ fn flat_panels_are_left_out_and_the_note_is_printed() {
     let first_panel_title_y = root.with_class("panel-title")[0].num("y");
     assert!(title_y < note_y && note_y < first_panel_title_y - 10.0);
 }
+
+/// Whether segment a–b has a point in the box (x0, y0, x1, y1): sampled finely, an
+/// independent check of the renderer's exact clip.
+fn segment_meets_box(a: (f64, f64), b: (f64, f64), r: (f64, f64, f64, f64)) -> bool {
+    (0..=2000).any(|k| {
+        let t = k as f64 / 2000.0;
+        let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+        x >= r.0 && x <= r.2 && y >= r.1 && y <= r.3
+    })
+}
+
+#[test]
+fn marker_labels_are_crossed_by_no_curve() {
+    // Three curves through one point (as every law passes through an invariant point):
+    // rising, flat and falling; and a reference line just above it.
+    let x: Vec<f64> = (0..=200).map(|i| i as f64 / 20.0).collect();
+    let mut chart = Chart::new("fan", Axis::linear("x (1)"), Axis::linear("y (1)"));
+    for (label, slope) in [("rising", 1.0), ("flat", 0.0), ("falling", -1.0)] {
+        chart.series.push(Series::new(
+            label,
+            x.iter().map(|&x| (x, 5.0 + slope * (x - 5.0))).collect(),
+        ));
+    }
+    chart.references.push(Reference::YLine {
+        y: 5.3,
+        label: "limit".into(),
+    });
+    chart.y = Axis::linear("y (1)").with_range(0.0, 10.0);
+    chart.x = Axis::linear("x (1)").with_range(0.0, 10.0);
+    chart
+        .markers
+        .push(Marker::new(5.0, 5.0, "invariant point 8.188 Hz, -15.67 dB"));
+    chart.markers.push(Marker::new(9.5, 9.5, "end"));
+    let (_, root) = render_ok(&chart);
+    let mut segments: Vec<((f64, f64), (f64, f64))> = Vec::new();
+    for path in root.with_class("series") {
+        for piece in path_points(path.attr("d").unwrap()) {
+            segments.extend(piece.windows(2).map(|w| (w[0], w[1])));
+        }
+    }
+    for line in root.with_class("reference") {
+        segments.push((
+            (line.num("x1"), line.num("y1")),
+            (line.num("x2"), line.num("y2")),
+        ));
+    }
+    assert!(segments.len() > 100);
+    let rect = plot_rects(&root)[0];
+    let labels = root.with_class("marker-label");
+    assert_eq!(labels.len(), 2);
+    let mut boxes = Vec::new();
+    for label in labels {
+        // A box inside the real one: from the start of the text, 0.45 em a character
+        // (narrower than any sans-serif font's average), cap height above the baseline.
+        let (x, y) = (label.num("x"), label.num("y"));
+        assert_eq!(label.attr("text-anchor"), Some("start"));
+        let w = 0.45 * 12.0 * label.text().chars().count() as f64;
+        let b = (x, y - 0.7 * 12.0, x + w, y);
+        for &(a, c) in &segments {
+            assert!(
+                !segment_meets_box(a, c, b),
+                "{:?} at {b:?} crossed by {a:?}–{c:?}",
+                label.text()
+            );
+        }
+        assert!(
+            b.0 >= rect.0 && b.2 <= rect.0 + rect.2,
+            "inside the plot area"
+        );
+        assert!(
+            b.1 >= rect.1 && b.3 <= rect.1 + rect.3,
+            "inside the plot area"
+        );
+        boxes.push(b);
+    }
+    let (a, b) = (boxes[0], boxes[1]);
+    assert!(
+        a.2 < b.0 || b.2 < a.0 || a.3 < b.1 || b.3 < a.1,
+        "labels apart"
+    );
+}
