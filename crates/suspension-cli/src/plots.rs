@@ -587,7 +587,7 @@ pub fn hydraulic_frequency_svg(
     }
     let mut spool = Panel::new(
         "spool command clamped (fraction of the period)",
-        Axis::linear("spool saturated (fraction)").with_range(-0.05, 1.05),
+        Axis::linear("spool saturated (1)").with_range(-0.05, 1.05),
     );
     for r in responses {
         spool.series.push(
@@ -644,7 +644,7 @@ pub fn sweep_frequency_svg(
     }
     let mut spool = Panel::new(
         "spool command clamped (fraction of the period)",
-        Axis::linear("spool saturated (fraction)").with_range(-0.05, 1.05),
+        Axis::linear("spool saturated (1)").with_range(-0.05, 1.05),
     );
     for c in curves {
         spool.series.push(

@@ -253,7 +253,7 @@ fn plot(
         let title = format!("{} ({})", o.kind.description(), o.key(model));
         panels.push(CurvePanel {
             title: title.clone(),
-            y_label: format!("dB re 1 {}", o.kind.per_road_unit()),
+            y_label: format!("magnitude (dB re 1 {})", o.kind.per_road_unit()),
             series: responses
                 .iter()
                 .map(|r| {

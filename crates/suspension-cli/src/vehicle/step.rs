@@ -335,7 +335,7 @@ fn plot(plan: &CarStepPlan, results: &[CarStepResult]) -> Result<crate::plots::P
         .enumerate()
         .map(|(k, o)| CurvePanel {
             title: format!("{} ({})", o.kind.description(), o.key(&plan.model)),
-            y_label: o.kind.unit().to_string(),
+            y_label: format!("{} ({})", o.key(&plan.model), o.kind.unit()),
             series: results
                 .iter()
                 .map(|r| {

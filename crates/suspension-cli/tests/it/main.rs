@@ -18,6 +18,7 @@ mod cli_force_loop;
 mod cli_freq;
 mod cli_golden;
 mod cli_measured;
+mod cli_plots;
 mod cli_reliability;
 mod cli_report;
 mod cli_riccati;

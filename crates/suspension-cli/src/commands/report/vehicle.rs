@@ -301,7 +301,7 @@ fn responses_part(config: &Config, model: &CarModel) -> Result<(String, usize), 
             .enumerate()
             .map(|(j, o)| CurvePanel {
                 title: format!("{} ({})", o.kind.description(), o.key(model)),
-                y_label: format!("dB re 1 {}", o.kind.per_road_unit()),
+                y_label: format!("magnitude (dB re 1 {})", o.kind.per_road_unit()),
                 series: COMPARED
                     .iter()
                     .zip(&responses)
