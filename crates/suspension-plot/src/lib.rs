@@ -39,6 +39,14 @@
 //!   the 1–2–5 step on a linear axis, a 1/2/5 × 10ⁿ value on a log axis (whole decades
 //!   beyond three decades). When the x range is explicit, a panel's automatic y range
 //!   only considers the data whose x lies inside it.
+//! - **Marker labels** where no line crosses them: the first of eight places around the
+//!   marker (NE, NW, SE, SW, E, W, N, S) on rings 8, 20 and 40 px out, then the nearest
+//!   free place within 250 px (joined to its marker by a thin leader line), that lies in
+//!   the plot area, is crossed by no series, band edge or reference line, and covers no
+//!   other label or marker. Only when there is none does a label sit on a line (beside
+//!   its marker, where the fewest lines cross).
+//! - **Flat panels** can be left out: [`Figure::omit_flat_panels`] removes the panels
+//!   whose every series is constant, for the caller to name in [`Figure::note`].
 //! - **Legend** outside the plot area (right or below, [`LegendPosition`]), listing every
 //!   labelled series, band and reference in input order. An unlabelled item is omitted.
 //! - **Print-friendly styles**: the default palette ([`PALETTE`]) differs in lightness,
