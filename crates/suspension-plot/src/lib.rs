@@ -65,11 +65,13 @@
 mod error;
 mod geom;
 mod labels;
+mod png;
 mod render;
 mod text;
 mod ticks;
 
 pub use error::PlotError;
+pub use png::{encode_png, MAX_SIDE_PX as PNG_MAX_SIDE_PX};
 pub use render::{render_figure_svg, render_svg};
 
 /// Mapping of data values to an axis.

@@ -1,6 +1,8 @@
 //! The integration tests of `suspension-plot`, as one test binary: `render` draws charts
-//! in memory and checks the SVG through the strict reader of `support`.
+//! in memory and checks the SVG through the strict reader of `support`; `png_encoding`
+//! decodes the PNG encoder's files with the `png` crate.
 
 mod support;
 
+mod png_encoding;
 mod render;
