@@ -1267,7 +1267,9 @@ value ({\"key\", \"value\", \"controller\", \"points\": [..]} like `freq --actua
 or {\"key\", \"value\", \"controller\", \"integrator\", \"summary\"} for a time run). --plot
 overlays the values: body and axle dB against frequency (with the ideal actuator of the
 configuration as given, dashed), or body and axle displacement, force and spool position
-against time.";
+against time. The frequency axis is logarithmic when the grid is (--log) or spans more
+than a decade (--to/--from > 10), else linear; --axis lin|log chooses. A panel with
+nothing to show (a spool that never saturates) is left out, and the notes say so.";
 
 const SWEEP_EXAMPLES: &str = "\
 Examples:

@@ -72,6 +72,7 @@ pub fn write_plot(
     plot: impl Into<crate::plots::Plot>,
     notes: &mut Vec<String>,
 ) -> Result<Option<String>, CliError> {
+    refuse_raster_plot(path)?;
     let plot = plot.into();
     let to_stdout = write_or_stdout(path, plot.svg, "plot")?;
     if to_stdout.is_none() {
@@ -84,6 +85,27 @@ pub fn write_plot(
         }
     }
     Ok(to_stdout)
+}
+
+/// A plot file named as a raster image (`.png`, `.jpg`, …) is refused: the plots are SVG
+/// (PNG output, issue 17, is not written yet), and SVG bytes under a PNG name would open
+/// as a broken image.
+pub fn refuse_raster_plot(path: &Path) -> Result<(), CliError> {
+    let Some(extension) = path.extension().and_then(|e| e.to_str()) else {
+        return Ok(());
+    };
+    let lower = extension.to_ascii_lowercase();
+    if ["png", "jpg", "jpeg", "gif", "bmp", "tif", "tiff", "webp"].contains(&lower.as_str()) {
+        return Err(CliError::input(format!(
+            "--plot {}: the plots are SVG documents, and PNG or other raster output is not \
+             available yet",
+            path.display()
+        ))
+        .with_hint(
+            "give --plot FILE.svg (for slides, convert it with e.g. rsvg-convert or inkscape)",
+        ));
+    }
+    Ok(())
 }
 
 /// The hint for a failed write: a full disk (or a file-size limit) is told apart from a
@@ -123,6 +145,9 @@ pub fn check_outputs(plot: Option<&Path>, csv: Option<&str>, json: bool) -> Resu
         ("--csv -", csv.is_some_and(is_stdout)),
     ])?;
     let plot = plot.filter(|p| !path_is_stdout(Some(p)));
+    if let Some(path) = plot {
+        refuse_raster_plot(path)?;
+    }
     let csv = csv.filter(|d| !is_stdout(d)).map(Path::new);
     for (path, what) in [(plot, "plot"), (csv, "CSV")] {
         let Some(path) = path else { continue };

@@ -334,6 +334,7 @@ pub fn run(args: &FitArgs) -> Result<String, CliError> {
     let warnings = warnings(&result, &params);
     let mut plot_to_stdout = None;
     if let Some(path) = &args.plot {
+        crate::files::refuse_raster_plot(path)?;
         let plot = fit_svg(&data, &residuals, &model, controller)?;
         for note in &plot.notes {
             crate::stderr::write_stderr(&format!("{note}\n"));

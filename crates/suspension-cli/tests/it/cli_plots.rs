@@ -3,7 +3,7 @@
 //! output (`m/s²`, `°`, `−`), and no label, legend or title uses another spelling
 //! (`m/s^2`, `deg`, `sec`).
 
-use crate::support::{ok, run, temp_path};
+use crate::support::{assert_input_error, ok, run, temp_path};
 
 /// The unit symbols a figure may use, alone or in products and quotients.
 const UNIT_SYMBOLS: [&str; 16] = [
@@ -204,5 +204,20 @@ fn the_unit_checker_finds_other_spellings() {
         "force",
     ] {
         assert!(!unit_problems(&svg(bad)).1.is_empty(), "{bad:?} passed");
+    }
+}
+
+#[test]
+fn a_raster_plot_name_is_refused_until_png_output_exists() {
+    for (args, name) in [
+        (vec!["freq"], "fig.png"),
+        (vec!["step", "--duration", "0.2"], "fig.PNG"),
+        (vec!["simulate", "--duration", "0.1"], "fig.jpg"),
+    ] {
+        let path = temp_path(name);
+        let mut all = args.clone();
+        all.extend(["--plot", path.to_str().unwrap()]);
+        assert_input_error(&run(&all), &["--plot", "SVG", "not available yet"]);
+        assert!(!path.exists(), "{args:?}: no file written");
     }
 }
