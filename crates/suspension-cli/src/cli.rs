@@ -201,6 +201,34 @@ pub enum Command {
     Man(ManArgs),
 }
 
+/// The scale of a plot's frequency axis (`--axis`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum AxisArg {
+    /// Logarithmic when the grid is logarithmic (--log) or spans more than a decade
+    /// (--to over --from above 10), else linear.
+    #[default]
+    Auto,
+    /// Linear.
+    Lin,
+    /// Logarithmic: decades labelled, minor ticks at 2..9 (2 and 5 labelled on short
+    /// ranges), as MATLAB's bode.
+    Log,
+}
+
+impl AxisArg {
+    /// Whether a plot of `grid` gets a logarithmic frequency axis.
+    pub fn is_log(self, grid: &suspension::analysis::frequency::FrequencyGrid) -> bool {
+        match self {
+            Self::Lin => false,
+            Self::Log => true,
+            Self::Auto => {
+                grid.spacing == suspension::analysis::frequency::Spacing::Logarithmic
+                    || grid.to_hz > 10.0 * grid.from_hz
+            }
+        }
+    }
+}
+
 /// Which actuator produces the controller's force.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ActuatorArg {
@@ -554,7 +582,11 @@ prints {\"controller\", \"points\": [{\"freq_hz\", \"body_db\", \"body_phase_deg
 --csv writes one row per frequency (freq_hz, then <output>_db and <output>_phase_deg for
 every output; with several controllers a leading `controller` column). --plot writes an
 SVG of the body, axle, travel and tyre magnitudes with the invariant points marked and the
-thesis's 1–15 Hz range shaded.
+thesis's 1–15 Hz range shaded; with --phase each magnitude panel has its phase below it
+(degrees, unwrapped along the grid: continuous where the grid resolves it, starting in
+(−180, 180]), as in a Bode plot. The plot's frequency axis is logarithmic when the grid
+is (--log) or spans more than a decade (--to/--from > 10, so also the default 1–15 Hz),
+else linear; --axis lin|log chooses.
 
 Half and full car (vehicle.model = half or full, e.g. --preset passenger-car): the exact
 responses of every law of the whole vehicle (--controller, default all) to the road input
@@ -564,13 +596,14 @@ L/V; without it a rig), per metre of road at the front wheels, for the outputs -
 \"per_road_unit\", \"description\"}], \"responses\": [{\"controller\", \"points\": [{\"freq_hz\",
 \"<output>_db\", \"<output>_phase_deg\", ..}]}]}; --csv writes freq_hz, then <output>_db and
 <output>_phase_deg, with a leading `controller` column for several laws; --plot one panel
-per output. --actuator hydraulic and the quarter car's controllers apply to the quarter
+per output (with --phase, its phase panel below each). --actuator hydraulic and the quarter car's controllers apply to the quarter
 car only.";
 
 const FREQ_EXAMPLES: &str = "\
 Examples:
   suspension freq                                   optimal LQR, 1–15 Hz, 281 points
   suspension freq --controller optimal,passive,skyhook --plot bode.svg
+  suspension freq --from 0.1 --to 100 --points 400 --log --phase --plot bode.svg
   suspension freq --from 0.1 --to 100 --points 400 --log --csv bode.csv
   suspension freq --json | jq '.invariant_points[0]'
   suspension freq --controller passive --set baseline.passive_damping=1500
@@ -651,6 +684,12 @@ pub struct FreqArgs {
     #[arg(long)]
     pub log: bool,
 
+    /// The plot's frequency axis: auto (logarithmic when the grid is logarithmic or spans
+    /// more than a decade, --to/--from > 10, else linear), lin or log. --log spaces the
+    /// grid; a log axis over a linear grid samples the lowest decade sparsely.
+    #[arg(long, value_enum, value_name = "SCALE", default_value_t = AxisArg::Auto)]
+    pub axis: AxisArg,
+
     /// Write one JSON object instead of the table (SI units; shortest round-trip floats).
     #[arg(long, conflicts_with = "csv")]
     pub json: bool,
@@ -662,6 +701,12 @@ pub struct FreqArgs {
     /// Write an SVG plot of the magnitudes (dB) against frequency (Hz) to FILE (`-`: standard output).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+
+    /// With --plot: a phase panel (degrees, unwrapped along the grid) under each
+    /// magnitude panel, as in a Bode plot. Ideal actuator only (the hydraulic response is
+    /// a peak-to-peak ratio, without phase).
+    #[arg(long)]
+    pub phase: bool,
 
     /// Raise the work limits (samples held in memory, streamed samples, integration
     /// steps, matrix order, estimated memory) from the default budget to the large one;
@@ -1229,7 +1274,9 @@ value ({\"key\", \"value\", \"controller\", \"points\": [..]} like `freq --actua
 or {\"key\", \"value\", \"controller\", \"integrator\", \"summary\"} for a time run). --plot
 overlays the values: body and axle dB against frequency (with the ideal actuator of the
 configuration as given, dashed), or body and axle displacement, force and spool position
-against time.";
+against time. The frequency axis is logarithmic when the grid is (--log) or spans more
+than a decade (--to/--from > 10), else linear; --axis lin|log chooses. A panel with
+nothing to show (a spool that never saturates) is left out, and the notes say so.";
 
 const SWEEP_EXAMPLES: &str = "\
 Examples:
@@ -1288,6 +1335,12 @@ pub struct SweepArgs {
     /// Space the grid logarithmically.
     #[arg(long)]
     pub log: bool,
+
+    /// The plot's frequency axis: auto (logarithmic when the grid is logarithmic or spans
+    /// more than a decade, --to/--from > 10, else linear), lin or log. --log spaces the
+    /// grid; a log axis over a linear grid samples the lowest decade sparsely.
+    #[arg(long, value_enum, value_name = "SCALE", default_value_t = AxisArg::Auto)]
+    pub axis: AxisArg,
 
     /// Time runs: pre-balanced thesis step (see `simulate --help`).
     #[arg(long)]
