@@ -47,6 +47,7 @@ mod properties;
 mod random;
 mod riccati_carex;
 mod riccati_closed_form;
+mod riccati_general;
 mod riccati_scaling;
 mod road_bessel;
 mod road_iso8608;
