@@ -1,0 +1,769 @@
+//! `suspension._core`: the PyO3 extension behind the Python package `suspension`.
+//!
+//! Three kinds of functions, all releasing the GIL while they compute (`Python::detach`):
+//!
+//! - **`Study`**: an immutable `suspension::Configuration` (a preset, then a TOML
+//!   document, then `set` overrides, each validated as the CLI validates them). Its
+//!   [`PyStudy::cli_args`] are the `--preset`/`--set` arguments that give the CLI the same
+//!   study bit for bit: every key whose value differs from the preset's, written as the
+//!   shortest decimal that parses back to the same double.
+//! - **`run_cli(args)`**: one command of the `suspension` binary (its library,
+//!   `suspension_cli::run`) and its standard output. The package's `design`, `step`,
+//!   `compare`, `batch`, ... call it with `--json`, so their dicts are the CLI's JSON
+//!   documents exactly (same code, same numbers).
+//! - **direct bindings** returning NumPy arrays: `care` (the generalised CARE of
+//!   `suspension::riccati::general`, scipy's `solve_continuous_are` arguments),
+//!   `state_space` (the closed loop from road displacement to `Output::ALL`) and `freq`
+//!   (the exact linear response at any frequencies, or the hydraulic actuator's).
+//!
+//! Errors are raised as the classes of `suspension._errors` (all `SuspensionError`, a
+//! `ValueError`), with the typed fields of the library's errors as attributes.
+
+use numpy::{Complex64, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+
+use suspension::analysis::actuator::desired_force;
+use suspension::analysis::frequency::{frequency_response, magnitude_db, phase_deg};
+use suspension::analysis::hydraulic_runs::{
+    estimate_frequency_response, hydraulic_frequency_response, IntegratorRequest, RunSettings,
+};
+use suspension::analysis::periodic::PeriodicOptions;
+use suspension::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
+use suspension::budget::{Budget, BudgetError, Quantity};
+use suspension::config::{find_key, preset_study, ConfigError, Configuration, Value, KEYS};
+use suspension::lqr::design as lqr_design;
+use suspension::params::ParameterError;
+use suspension::riccati::general::{solve_care_general, GeneralCareError};
+use suspension::riccati::{CareError, CareOptions};
+use suspension::DMatrix;
+
+// ------------------------------------------------------------------------------ errors
+
+/// An instance of `suspension._errors.<class>` with `message` and keyword attributes.
+fn raise(py: Python<'_>, class: &str, message: String, attrs: &[(&str, Py<PyAny>)]) -> PyErr {
+    let build = || -> PyResult<PyErr> {
+        let cls = py.import("suspension._errors")?.getattr(class)?;
+        let kwargs = PyDict::new(py);
+        for (k, v) in attrs {
+            kwargs.set_item(*k, v)?;
+        }
+        let value = cls.call((message.clone(),), Some(&kwargs))?;
+        Ok(PyErr::from_value(value))
+    };
+    build().unwrap_or_else(|e| e)
+}
+
+fn obj<'py, T: IntoPyObject<'py>>(py: Python<'py>, v: T) -> Py<PyAny> {
+    use pyo3::IntoPyObjectExt;
+    v.into_py_any(py).unwrap_or_else(|_| py.None())
+}
+
+fn parameter_error(py: Python<'_>, e: &ParameterError) -> PyErr {
+    raise(
+        py,
+        "ParameterError",
+        suspension::config::parameter_message(e),
+        &[
+            ("key", obj(py, e.key.as_str())),
+            ("value", obj(py, e.value)),
+            ("unit", obj(py, e.unit)),
+            ("accepted", obj(py, e.accepted.as_str())),
+        ],
+    )
+}
+
+fn config_error(py: Python<'_>, e: &ConfigError) -> PyErr {
+    match e {
+        ConfigError::Parameter(p) => parameter_error(py, p),
+        other => raise(py, "ConfigError", other.to_string(), &[]),
+    }
+}
+
+fn budget_error(py: Python<'_>, e: &BudgetError) -> PyErr {
+    raise(
+        py,
+        "BudgetError",
+        e.to_string(),
+        &[
+            ("what", obj(py, e.what.as_str())),
+            ("quantity", obj(py, format!("{:?}", e.quantity))),
+            ("unit", obj(py, e.quantity.unit())),
+            ("estimate", obj(py, e.estimate)),
+            ("limit", obj(py, e.limit)),
+            ("raisable", obj(py, e.raisable)),
+        ],
+    )
+}
+
+fn analysis_error(py: Python<'_>, e: &AnalysisError) -> PyErr {
+    match e {
+        AnalysisError::Parameter(p) => parameter_error(py, p),
+        other => raise(py, "AnalysisError", other.to_string(), &[]),
+    }
+}
+
+fn care_error(py: Python<'_>, e: &GeneralCareError) -> PyErr {
+    let reason = match e {
+        GeneralCareError::SingularDescriptor { .. } => "singular_descriptor",
+        GeneralCareError::Care(c) => match c {
+            CareError::DimensionMismatch { .. } => "dimension_mismatch",
+            CareError::Empty { .. } => "empty",
+            CareError::NonFinite { .. } => "non_finite",
+            CareError::QNotSymmetric { .. } => "q_not_symmetric",
+            CareError::RNotSymmetric { .. } => "r_not_symmetric",
+            CareError::RNotPositiveDefinite { .. } => "r_not_positive_definite",
+            CareError::NotStabilisable { .. } => "not_stabilisable",
+            CareError::ImaginaryAxisEigenvalues { .. } => "imaginary_axis_eigenvalues",
+            CareError::InitialGainNotStabilising { .. } => "initial_gain_not_stabilising",
+            CareError::InitialGainTooLarge { .. } => "initial_gain_too_large",
+            CareError::NotRepresentable { .. } => "not_representable",
+            CareError::BadlyScaled { .. } => "badly_scaled",
+            CareError::NonFiniteDiagnostic { .. } => "non_finite_diagnostic",
+            CareError::NoConvergence { .. } => "no_convergence",
+            CareError::Lyapunov(_) => "lyapunov",
+        },
+    };
+    raise(
+        py,
+        "CareError",
+        e.to_string(),
+        &[("reason", obj(py, reason))],
+    )
+}
+
+/// A `suspension_cli::CliError` as the closest Python class: a budget refusal (its hint
+/// names `--allow-large` or its message the budget) as `BudgetError`, other input errors
+/// as `AnalysisError`, an unconverged run as `AnalysisError` with its partial `output`.
+fn cli_error(py: Python<'_>, e: &suspension_cli::CliError) -> PyErr {
+    use suspension_cli::ErrorKind;
+    let budget = e.message.contains("budget")
+        || e.hint
+            .as_deref()
+            .is_some_and(|h| h.contains("--allow-large"));
+    let class = match e.kind {
+        ErrorKind::Input if budget => "BudgetError",
+        ErrorKind::Input | ErrorKind::NotConverged => "AnalysisError",
+        ErrorKind::Internal => "SuspensionError",
+    };
+    raise(
+        py,
+        class,
+        e.message.clone(),
+        &[
+            ("hint", obj(py, e.hint.clone())),
+            ("output", obj(py, e.output.clone())),
+        ],
+    )
+}
+
+// ------------------------------------------------------------------------------- Study
+
+/// A validated study: a preset, a TOML document and `set` overrides (immutable).
+#[pyclass(frozen, module = "suspension._core", name = "Study")]
+#[derive(Clone)]
+struct PyStudy {
+    config: Configuration,
+}
+
+fn validated(py: Python<'_>, config: Configuration) -> PyResult<PyStudy> {
+    config.validate().map_err(|e| parameter_error(py, &e))?;
+    Ok(PyStudy { config })
+}
+
+fn value_object(py: Python<'_>, v: Value<'static>) -> Py<PyAny> {
+    match v {
+        Value::Number(x) => obj(py, x),
+        Value::Choice(name) => obj(py, name),
+    }
+}
+
+/// The `--set` text of a key's value: a choice's name, or the shortest decimal that
+/// parses back to the same double (Rust's `Display` of `f64`).
+fn set_text(key: &suspension::config::Key, raw: f64) -> String {
+    match key.choice_name(raw) {
+        Some(name) if key.choices().is_some() => name.to_string(),
+        _ => format!("{raw}"),
+    }
+}
+
+#[pymethods]
+impl PyStudy {
+    /// The study of a preset (`thesis-rig`, `passenger-car`).
+    #[staticmethod]
+    fn preset(py: Python<'_>, name: &str) -> PyResult<Self> {
+        let config = Configuration::preset(name).map_err(|e| config_error(py, &e))?;
+        validated(py, config)
+    }
+
+    /// A preset with the keys of a TOML document applied (`label` names it in errors).
+    #[staticmethod]
+    #[pyo3(signature = (text, preset = "thesis-rig", label = "TOML document"))]
+    fn from_toml_text(py: Python<'_>, text: &str, preset: &str, label: &str) -> PyResult<Self> {
+        let mut config = Configuration::preset(preset).map_err(|e| config_error(py, &e))?;
+        config
+            .apply_file(text, label)
+            .map_err(|e| config_error(py, &e))?;
+        validated(py, config)
+    }
+
+    /// A preset with a TOML configuration applied: `source` is the document's text, or
+    /// the path of a file (a `str` naming an existing file without a newline or `=`, or
+    /// any `os.PathLike`), which is read here.
+    #[staticmethod]
+    #[pyo3(signature = (source, preset = "thesis-rig"))]
+    fn from_toml(py: Python<'_>, source: &Bound<'_, PyAny>, preset: &str) -> PyResult<Self> {
+        let path: Option<std::path::PathBuf> = if let Ok(text) = source.extract::<String>() {
+            let p = std::path::PathBuf::from(&text);
+            if !text.contains('\n') && !text.contains('=') && p.is_file() {
+                Some(p)
+            } else {
+                return Self::from_toml_text(py, &text, preset, "TOML document");
+            }
+        } else {
+            Some(source.extract::<std::path::PathBuf>()?)
+        };
+        let path = path.unwrap_or_default();
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            raise(
+                py,
+                "ConfigError",
+                format!("cannot read the config file '{}': {e}", path.display()),
+                &[],
+            )
+        })?;
+        Self::from_toml_text(py, &text, preset, &path.display().to_string())
+    }
+
+    /// A new study with `key` set to `value` (a number in the key's SI unit, or a
+    /// choice's name), validated as a whole; this study is unchanged.
+    fn set(&self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let mut config = self.config.clone();
+        let arg = if let Ok(name) = value.extract::<String>() {
+            format!("{key}={name}")
+        } else if let Ok(x) = value.extract::<f64>() {
+            if value.is_instance_of::<pyo3::types::PyBool>() {
+                return Err(PyTypeError::new_err(format!(
+                    "{key}: a number or a choice's name, not a bool"
+                )));
+            }
+            format!("{key}={x}")
+        } else {
+            return Err(PyTypeError::new_err(format!(
+                "{key}: a number (the key's SI unit) or a choice's name, got {}",
+                value.get_type().name()?
+            )));
+        };
+        config.apply_set(&arg).map_err(|e| config_error(py, &e))?;
+        validated(py, config)
+    }
+
+    /// The value of `key`: a float in the key's SI unit, or a choice's name.
+    fn get(&self, py: Python<'_>, key: &str) -> PyResult<Py<PyAny>> {
+        let v = self
+            .config
+            .study
+            .get(key)
+            .map_err(|e| config_error(py, &e))?;
+        Ok(value_object(py, v))
+    }
+
+    /// Every key (as `suspension config --list`), in the registry's order.
+    #[staticmethod]
+    fn keys() -> Vec<&'static str> {
+        KEYS.iter().map(|k| k.key).collect()
+    }
+
+    /// Each key's SI unit (`""` for a dimensionless number or a choice).
+    #[staticmethod]
+    fn units() -> Vec<(&'static str, &'static str)> {
+        KEYS.iter().map(|k| (k.key, k.unit)).collect()
+    }
+
+    /// `{key: value}` of every key.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for k in KEYS {
+            d.set_item(k.key, value_object(py, k.value(&self.config.study)))?;
+        }
+        Ok(d)
+    }
+
+    /// The study as a TOML document (every key, as `suspension config` prints it).
+    fn to_toml(&self) -> String {
+        self.config.to_toml()
+    }
+
+    /// The base preset's name.
+    #[getter]
+    fn preset_name(&self) -> &'static str {
+        self.config.preset
+    }
+
+    /// The CLI arguments that give the same study bit for bit: `--preset NAME`, then
+    /// `--set KEY=VALUE` for every key whose value differs from the preset's.
+    fn cli_args(&self) -> PyResult<Vec<String>> {
+        let base = preset_study(self.config.preset)
+            .map_err(|e| PyTypeError::new_err(format!("preset {}: {e}", self.config.preset)))?;
+        let mut args = vec!["--preset".to_string(), self.config.preset.to_string()];
+        for key in KEYS {
+            let v = key.raw(&self.config.study);
+            if v.to_bits() != key.raw(&base).to_bits() {
+                args.push("--set".to_string());
+                args.push(format!("{}={}", key.key, set_text(key, v)));
+            }
+        }
+        Ok(args)
+    }
+
+    /// Rebuild from `cli_args`' overrides (for pickling).
+    #[staticmethod]
+    fn _from_sets(py: Python<'_>, preset: &str, sets: Vec<String>) -> PyResult<Self> {
+        let mut config = Configuration::preset(preset).map_err(|e| config_error(py, &e))?;
+        for s in &sets {
+            config.apply_set(s).map_err(|e| config_error(py, &e))?;
+        }
+        validated(py, config)
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let sets: Vec<String> = self
+            .cli_args()?
+            .chunks(2)
+            .skip(1)
+            .filter_map(|c| c.get(1).cloned())
+            .collect();
+        let ctor = py.get_type::<PyStudy>().getattr("_from_sets")?;
+        let inner = PyTuple::new(py, [obj(py, self.config.preset), obj(py, sets)])?;
+        PyTuple::new(py, [ctor.unbind(), inner.into_any().unbind()])
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.extract::<PyRef<'_, PyStudy>>().is_ok_and(|o| {
+            KEYS.iter()
+                .all(|k| k.raw(&o.config.study).to_bits() == k.raw(&self.config.study).to_bits())
+        })
+    }
+
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        for k in KEYS {
+            k.raw(&self.config.study).to_bits().hash(&mut h);
+        }
+        h.finish()
+    }
+
+    fn __repr__(&self) -> PyResult<String> {
+        let args = self.cli_args()?;
+        let sets: Vec<String> = args
+            .chunks(2)
+            .skip(1)
+            .filter_map(|c| c.get(1).map(|s| format!("{s:?}")))
+            .collect();
+        Ok(format!(
+            "Study(preset={:?}, set=[{}])",
+            self.config.preset,
+            sets.join(", ")
+        ))
+    }
+}
+
+// ----------------------------------------------------------------------------- the CLI
+
+/// Run one `suspension` command (arguments after the program name) and return its
+/// standard output; the GIL is released while it runs.
+#[pyfunction]
+fn run_cli(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
+    use clap::Parser;
+    let argv = std::iter::once("suspension".to_string()).chain(args);
+    let cli = suspension_cli::Cli::try_parse_from(argv).map_err(|e| {
+        raise(
+            py,
+            "SuspensionError",
+            e.to_string().lines().next().unwrap_or("").to_string(),
+            &[],
+        )
+    })?;
+    py.detach(|| suspension_cli::run(&cli))
+        .map_err(|e| cli_error(py, &e))
+}
+
+// ------------------------------------------------------------------------------- numpy
+
+fn matrix_in(a: &PyReadonlyArray2<'_, f64>) -> DMatrix<f64> {
+    let v = a.as_array();
+    let (r, c) = (a.shape()[0], a.shape()[1]);
+    DMatrix::from_fn(r, c, |i, j| v[[i, j]])
+}
+
+fn matrix_out<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let rows: Vec<Vec<f64>> = (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect();
+    if m.nrows() == 0 {
+        return Ok(PyArray2::zeros(py, [0, m.ncols()], false));
+    }
+    PyArray2::from_vec2(py, &rows).map_err(|e| PyTypeError::new_err(e.to_string()))
+}
+
+fn complex_out<'py>(
+    py: Python<'py>,
+    v: &[suspension::Complex<f64>],
+) -> Bound<'py, PyArray1<Complex64>> {
+    let c: Vec<Complex64> = v.iter().map(|z| Complex64::new(z.re, z.im)).collect();
+    PyArray1::from_vec(py, c)
+}
+
+// -------------------------------------------------------------------------------- care
+
+/// The stabilising solution of Aᵀ X E + Eᵀ X A − (Eᵀ X B + S) R⁻¹ (Bᵀ X E + Sᵀ) + Q = 0
+/// and K = R⁻¹ (Bᵀ X E + Sᵀ) (u = −K x), with its diagnostics.
+#[pyfunction]
+#[pyo3(signature = (a, b, q, r, e = None, s = None, balanced = true))]
+#[allow(clippy::too_many_arguments)]
+fn care<'py>(
+    py: Python<'py>,
+    a: PyReadonlyArray2<'py, f64>,
+    b: PyReadonlyArray2<'py, f64>,
+    q: PyReadonlyArray2<'py, f64>,
+    r: PyReadonlyArray2<'py, f64>,
+    e: Option<PyReadonlyArray2<'py, f64>>,
+    s: Option<PyReadonlyArray2<'py, f64>>,
+    balanced: bool,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let (a, b, q, r) = (matrix_in(&a), matrix_in(&b), matrix_in(&q), matrix_in(&r));
+    let e = e.map(|m| matrix_in(&m));
+    let s = s.map(|m| matrix_in(&m));
+    let options = CareOptions {
+        balance: balanced,
+        ..CareOptions::default()
+    };
+    let solution = py
+        .detach(|| solve_care_general(&a, &b, &q, &r, e.as_ref(), s.as_ref(), &options))
+        .map_err(|err| care_error(py, &err))?;
+    let d = &solution.reduced.diagnostics;
+    let info = PyDict::new(py);
+    info.set_item("relative_residual", solution.relative_residual)?;
+    info.set_item("reduced_relative_residual", d.relative_residual)?;
+    info.set_item("backward_error", d.backward_error)?;
+    info.set_item("symmetry_error", d.symmetry_error)?;
+    info.set_item("closed_loop_poles", complex_out(py, &d.closed_loop_poles))?;
+    info.set_item("iterations", d.iterations)?;
+    info.set_item("refinement_steps", d.refinement_steps)?;
+    info.set_item("descriptor_condition", solution.descriptor_condition)?;
+    PyTuple::new(
+        py,
+        [
+            matrix_out(py, &solution.x)?.into_any().unbind(),
+            matrix_out(py, &solution.gain)?.into_any().unbind(),
+            info.into_any().unbind(),
+        ],
+    )
+}
+
+// ------------------------------------------------------------------ state space, freq
+
+fn controller(py: Python<'_>, name: &str) -> PyResult<Controller> {
+    name.parse::<Controller>().map_err(|_| {
+        let names: Vec<&str> = Controller::ALL.iter().map(|c| c.name()).collect();
+        raise(
+            py,
+            "ConfigError",
+            format!("unknown controller '{name}': one of {}", names.join(", ")),
+            &[],
+        )
+    })
+}
+
+fn study_of(s: &Bound<'_, PyAny>) -> PyResult<suspension::Study> {
+    Ok(s.extract::<PyRef<'_, PyStudy>>()?.config.study)
+}
+
+/// The closed loop of `law` from road displacement x0 (m) to the outputs of
+/// `Output::ALL`: (A, B, C, D, outputs, units). States: the absolute displacements and
+/// velocities [x1, x2, x3, x4] (m, m, m/s, m/s) and the controller's own states.
+#[pyfunction]
+fn state_space<'py>(
+    py: Python<'py>,
+    study: &Bound<'py, PyAny>,
+    law: &str,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let study = study_of(study)?;
+    let controller = controller(py, law)?;
+    let closed_loop = py
+        .detach(|| {
+            let report = lqr_design(&study).map_err(AnalysisError::from)?;
+            linear_closed_loop(controller, &study, &report)
+        })
+        .map_err(|e| analysis_error(py, &e))?;
+    // z' = A z + g x0' with z the LQR coordinates; w = z − g x0 gives
+    // w' = A w + (A g) x0 and y = c z + d x0 = c w + (c g + d) x0.
+    let a = &closed_loop.state_matrix;
+    let g = &closed_loop.road_velocity_input;
+    let n = closed_loop.order();
+    let bmat = DMatrix::from_column_slice(n, 1, (a * g).as_slice());
+    let outputs = Output::ALL;
+    let mut c = DMatrix::zeros(outputs.len(), n);
+    let mut dmat = DMatrix::zeros(outputs.len(), 1);
+    for (i, &o) in outputs.iter().enumerate() {
+        let (row, d) = closed_loop.output_map(o);
+        for j in 0..n {
+            c[(i, j)] = row[j];
+        }
+        dmat[(i, 0)] = (&row * g)[0] + d;
+    }
+    let names: Vec<&str> = outputs.iter().map(|o| o.key()).collect();
+    let units: Vec<&str> = outputs.iter().map(|o| o.unit()).collect();
+    PyTuple::new(
+        py,
+        [
+            matrix_out(py, a)?.into_any().unbind(),
+            matrix_out(py, &bmat)?.into_any().unbind(),
+            matrix_out(py, &c)?.into_any().unbind(),
+            matrix_out(py, &dmat)?.into_any().unbind(),
+            obj(py, names),
+            obj(py, units),
+        ],
+    )
+}
+
+fn integrator(py: Python<'_>, name: &str, step: Option<f64>) -> PyResult<IntegratorRequest> {
+    Ok(match name {
+        "auto" => IntegratorRequest::Auto,
+        "adaptive" => IntegratorRequest::Adaptive,
+        "stiff" => IntegratorRequest::Stiff,
+        "rk4" => IntegratorRequest::Rk4 { step_s: step },
+        other => {
+            return Err(raise(
+                py,
+                "ConfigError",
+                format!("unknown integrator '{other}': auto, rk4, adaptive or stiff"),
+                &[],
+            ))
+        }
+    })
+}
+
+/// The frequency response of `law` at `freqs_hz` (Hz): the ideal actuator's exact
+/// complex response of every output of `Output::ALL`, or the hydraulic actuator's
+/// steady-state magnitudes beside the ideal ones.
+#[pyfunction]
+#[pyo3(signature = (study, law, freqs_hz, actuator = "ideal", integrator_name = "auto",
+    time_step_s = None, relative_tolerance = 1e-6, allow_unstable_step = false,
+    allow_large = false, threads = 0))]
+#[allow(clippy::too_many_arguments)]
+fn freq<'py>(
+    py: Python<'py>,
+    study: &Bound<'py, PyAny>,
+    law: &str,
+    freqs_hz: Vec<f64>,
+    actuator: &str,
+    integrator_name: &str,
+    time_step_s: Option<f64>,
+    relative_tolerance: f64,
+    allow_unstable_step: bool,
+    allow_large: bool,
+    threads: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let study = study_of(study)?;
+    let controller = controller(py, law)?;
+    let out = PyDict::new(py);
+    out.set_item("controller", controller.name())?;
+    out.set_item("actuator", actuator)?;
+    let ideal = |study: &suspension::Study| {
+        let report = lqr_design(study).map_err(AnalysisError::from)?;
+        let closed_loop = linear_closed_loop(controller, study, &report)?;
+        frequency_response(&closed_loop, &freqs_hz, &Output::ALL)
+    };
+    match actuator {
+        "ideal" => {
+            let response = py
+                .detach(|| ideal(&study))
+                .map_err(|e| analysis_error(py, &e))?;
+            out.set_item("freq_hz", PyArray1::from_slice(py, &response.frequency_hz))?;
+            let complex = PyDict::new(py);
+            let units = PyDict::new(py);
+            for (o, v) in response.outputs.iter().zip(&response.values) {
+                let db: Vec<f64> = v.iter().map(|h| magnitude_db(*h)).collect();
+                let ph: Vec<f64> = v.iter().map(|h| phase_deg(*h)).collect();
+                out.set_item(format!("{}_db", o.key()), PyArray1::from_vec(py, db))?;
+                out.set_item(format!("{}_phase_deg", o.key()), PyArray1::from_vec(py, ph))?;
+                complex.set_item(o.key(), complex_out(py, v))?;
+                units.set_item(o.key(), format!("({})/m", o.unit()))?;
+            }
+            out.set_item("response", complex)?;
+            out.set_item("response_units", units)?;
+        }
+        "hydraulic" => {
+            let mut settings = RunSettings {
+                integrator: integrator(py, integrator_name, time_step_s)?,
+                relative_tolerance,
+                allow_unstable_step,
+                max_steps_per_run: None,
+            };
+            // As `freq --actuator hydraulic`: each frequency stopped at its share of the
+            // budget's steps, the whole sweep's estimate checked before any run.
+            let budget = Budget::new(allow_large);
+            let runs = freqs_hz.len().max(1) as u64;
+            settings.max_steps_per_run =
+                Some(usize::try_from(budget.limit(Quantity::Steps) / runs).unwrap_or(usize::MAX));
+            let threads = if threads == 0 {
+                suspension::analysis::parallel::default_threads()
+            } else {
+                threads
+            };
+            enum Failure {
+                Analysis(AnalysisError),
+                Budget(BudgetError),
+            }
+            let result = py.detach(|| {
+                let report =
+                    lqr_design(&study).map_err(|e| Failure::Analysis(AnalysisError::from(e)))?;
+                let law = desired_force(controller, &study, &report).map_err(Failure::Analysis)?;
+                let estimate = estimate_frequency_response(
+                    &study,
+                    law,
+                    &freqs_hz,
+                    &settings,
+                    &PeriodicOptions::DEFAULT,
+                )
+                .map_err(Failure::Analysis)?;
+                budget.check(&estimate).map_err(Failure::Budget)?;
+                let points = suspension::analysis::parallel::with_pool(threads, || {
+                    hydraulic_frequency_response(
+                        &study,
+                        law,
+                        &freqs_hz,
+                        &settings,
+                        &PeriodicOptions::DEFAULT,
+                        threads,
+                        |_, _| {},
+                    )
+                })
+                .map_err(Failure::Analysis)?;
+                let ideal = ideal(&study).map_err(Failure::Analysis)?;
+                Ok((points, ideal))
+            });
+            let (points, ideal) = result.map_err(|f| match f {
+                Failure::Analysis(e) => analysis_error(py, &e),
+                Failure::Budget(e) => budget_error(py, &e),
+            })?;
+            let col = |f: &dyn Fn(&suspension::analysis::hydraulic_runs::HydraulicPoint) -> f64| {
+                PyArray1::from_vec(py, points.iter().map(f).collect())
+            };
+            out.set_item("freq_hz", col(&|p| p.frequency_hz))?;
+            out.set_item("body_db", col(&|p| p.body_db))?;
+            out.set_item("axle_db", col(&|p| p.axle_db))?;
+            for o in [Output::BodyDisplacement, Output::AxleDisplacement] {
+                let v = ideal.of(o).unwrap_or(&[]);
+                let db: Vec<f64> = v.iter().map(|h| magnitude_db(*h)).collect();
+                out.set_item(format!("ideal_{}_db", o.key()), PyArray1::from_vec(py, db))?;
+            }
+            out.set_item(
+                "spool_saturated_fraction",
+                col(&|p| p.spool_saturated_fraction),
+            )?;
+            out.set_item("peak_spool_m", col(&|p| p.peak_spool_m))?;
+            out.set_item(
+                "periods",
+                PyArray1::from_vec(py, points.iter().map(|p| p.periods as u64).collect()),
+            )?;
+            let kinds: Vec<String> = points
+                .iter()
+                .map(|p| {
+                    let s = serde_json::to_value(p.plan_kind).unwrap_or_default();
+                    s.as_str().unwrap_or("").to_string()
+                })
+                .collect();
+            out.set_item("integrator", PyList::new(py, kinds)?)?;
+            out.set_item(
+                "function_evaluations",
+                PyArray1::from_vec(
+                    py,
+                    points
+                        .iter()
+                        .map(|p| p.function_evaluations as u64)
+                        .collect(),
+                ),
+            )?;
+        }
+        other => {
+            return Err(raise(
+                py,
+                "ConfigError",
+                format!("unknown actuator '{other}': ideal or hydraulic"),
+                &[],
+            ))
+        }
+    }
+    Ok(out)
+}
+
+/// The Rust `design` alone, `repeat` times, with the GIL released: the seconds per
+/// call (for measuring the binding's overhead; nothing is returned to Python).
+#[pyfunction]
+fn _time_design(py: Python<'_>, study: &Bound<'_, PyAny>, repeat: usize) -> PyResult<f64> {
+    let study = study_of(study)?;
+    let seconds = py.detach(|| {
+        let start = std::time::Instant::now();
+        for _ in 0..repeat.max(1) {
+            std::hint::black_box(lqr_design(std::hint::black_box(&study)).is_ok());
+        }
+        start.elapsed().as_secs_f64() / repeat.max(1) as f64
+    });
+    Ok(seconds)
+}
+
+/// The SI unit of one key (`None` for an unknown key).
+#[pyfunction]
+fn key_unit(key: &str) -> Option<&'static str> {
+    find_key(key).map(|(_, k)| k.unit)
+}
+
+/// The labels of every gain vector of `design` (the library's `lqr::labels`): for each
+/// of `lqr.k`, `frequency_shaped.k`, `frequency_shaped.c` and the sub-optimal and
+/// five-signal coefficients, one dict per entry: symbol, signal, description, unit.
+#[pyfunction]
+fn gain_labels<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    use suspension::lqr::labels::{
+        GainLabel, FIVE_SIGNAL_COEFFICIENTS, FREQUENCY_SHAPED_COEFFICIENTS, FREQUENCY_SHAPED_GAIN,
+        STANDARD_GAIN, SUB_OPTIMAL_COEFFICIENTS,
+    };
+    let list = |labels: &[GainLabel]| -> PyResult<Bound<'py, PyList>> {
+        let items = labels
+            .iter()
+            .map(|l| {
+                let d = PyDict::new(py);
+                d.set_item("symbol", l.symbol)?;
+                d.set_item("signal", l.signal)?;
+                d.set_item("description", l.description)?;
+                d.set_item("unit", l.unit)?;
+                Ok(d)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        PyList::new(py, items)
+    };
+    let out = PyDict::new(py);
+    out.set_item("lqr.k", list(&STANDARD_GAIN)?)?;
+    out.set_item("sub_optimal", list(&SUB_OPTIMAL_COEFFICIENTS)?)?;
+    out.set_item("five_signal", list(&FIVE_SIGNAL_COEFFICIENTS)?)?;
+    out.set_item("frequency_shaped.k", list(&FREQUENCY_SHAPED_GAIN)?)?;
+    out.set_item("frequency_shaped.c", list(&FREQUENCY_SHAPED_COEFFICIENTS)?)?;
+    Ok(out)
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<PyStudy>()?;
+    m.add_function(wrap_pyfunction!(run_cli, m)?)?;
+    m.add_function(wrap_pyfunction!(care, m)?)?;
+    m.add_function(wrap_pyfunction!(state_space, m)?)?;
+    m.add_function(wrap_pyfunction!(freq, m)?)?;
+    m.add_function(wrap_pyfunction!(_time_design, m)?)?;
+    m.add_function(wrap_pyfunction!(key_unit, m)?)?;
+    m.add_function(wrap_pyfunction!(gain_labels, m)?)?;
+    Ok(())
+}
