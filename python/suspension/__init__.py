@@ -268,6 +268,11 @@ def freq(
         bool(allow_large),
         int(threads or 0),
     )
+    # A non-finite value is never a result: an output that is identically zero (the
+    # passive law's actuator force) has no dB value, written None as the CLI writes null.
+    for k, v in list(out.items()):
+        if isinstance(v, np.ndarray) and v.dtype.kind == "f" and not np.all(np.isfinite(v)):
+            out[k] = [float(x) if math.isfinite(x) else None for x in v]
     return Response(out)
 
 
