@@ -93,18 +93,27 @@ def test_dask_rows_equal_local_rows_bit_for_bit(client):
 
 
 def test_dask_reruns_a_killed_workers_chunks(client):
+    import signal
+
     local = sp.batch(STUDY, vary=VARY, n=2000, seed=5, job="freq", points=15)
+    pids = client.run(os.getpid)  # {worker address: its process id}
+    victim = sorted(pids.values())[0]
+    killed_at = []
 
     def kill_one_later():
         time.sleep(0.5)
-        workers = sorted(client.scheduler_info()["workers"])
-        # os._exit in the worker process: the nanny restarts it and the scheduler reruns
-        # the tasks it held.
-        client.run(lambda: os._exit(1), workers=[workers[0]], wait=False)
+        # SIGKILL of one worker process mid-run: its nanny starts a new one and the
+        # scheduler reruns the tasks the dead worker held.
+        os.kill(victim, signal.SIGKILL)
+        killed_at.append(time.perf_counter())
 
     killer = threading.Thread(target=kill_one_later)
     killer.start()
     remote = sp.batch(STUDY, vary=VARY, n=2000, seed=5, job="freq", points=15,
                       client=client, chunks=40)
+    finished_at = time.perf_counter()
     killer.join()
+    assert killed_at and killed_at[0] < finished_at, "the worker was killed after the run"
     assert remote == local
+    client.wait_for_workers(2, timeout=60)
+    assert victim not in client.run(os.getpid).values()  # it really died and was replaced
