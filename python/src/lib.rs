@@ -188,6 +188,24 @@ fn set_text(key: &suspension::config::Key, raw: f64) -> String {
     }
 }
 
+/// The study of a preset, parsed from its TOML once per process (parsing takes ~0.2 ms,
+/// which `cli_args` would otherwise pay on every call).
+fn preset_base(name: &'static str) -> Result<suspension::Study, ConfigError> {
+    use std::sync::OnceLock;
+    type Bases = Vec<(&'static str, Result<suspension::Study, ConfigError>)>;
+    static BASES: OnceLock<Bases> = OnceLock::new();
+    let bases = BASES.get_or_init(|| {
+        suspension::config::PRESETS
+            .iter()
+            .map(|(p, _)| (*p, preset_study(p)))
+            .collect()
+    });
+    match bases.iter().find(|(p, _)| *p == name) {
+        Some((_, study)) => study.clone(),
+        None => preset_study(name),
+    }
+}
+
 #[pymethods]
 impl PyStudy {
     /// The study of a preset (`thesis-rig`, `passenger-car`).
@@ -304,7 +322,7 @@ impl PyStudy {
     /// The CLI arguments that give the same study bit for bit: `--preset NAME`, then
     /// `--set KEY=VALUE` for every key whose value differs from the preset's.
     fn cli_args(&self) -> PyResult<Vec<String>> {
-        let base = preset_study(self.config.preset)
+        let base = preset_base(self.config.preset)
             .map_err(|e| PyTypeError::new_err(format!("preset {}: {e}", self.config.preset)))?;
         let mut args = vec!["--preset".to_string(), self.config.preset.to_string()];
         for key in KEYS {
