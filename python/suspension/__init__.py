@@ -158,7 +158,8 @@ def _study(study: Optional[Study]) -> Study:
 
 
 def _command(name: str, study: Optional[Study], json_flag: bool = True, **flags: Any) -> Any:
-    args = [name] + (["--json"] if json_flag else []) + _study(study).cli_args() + _flags(flags)
+    config = [] if name == "road" else _study(study).cli_args()  # road takes no study
+    args = [name] + (["--json"] if json_flag else []) + config + _flags(flags)
     return json.loads(_core.run_cli(args))
 
 
@@ -350,9 +351,13 @@ def compare(study: Optional[Study] = None, **flags: Any) -> Dict[str, Any]:
     return _arrays(_command("compare", study, **flags))
 
 
-def road(study: Optional[Study] = None, **flags: Any) -> Dict[str, Any]:
-    """``suspension road --json``: an ISO 8608 road profile's synthesis and its PSD."""
-    return _arrays(_command("road", study, **flags))
+def road(**flags: Any) -> Dict[str, Any]:
+    """``suspension road --json``: an ISO 8608 road profile's synthesis and its PSD
+    (keywords: ``class_="C"``, ``speed`` (m/s), ``duration`` (s), ``time_step`` (s),
+    ``seed``, ``method``, ``tracks``, ``track_width`` (m)); it takes no study."""
+    if "class_" in flags:
+        flags["class"] = flags.pop("class_")
+    return _arrays(_command("road", None, **flags))
 
 
 def simulate(study: Optional[Study] = None, **flags: Any) -> Dict[str, Any]:
@@ -360,9 +365,14 @@ def simulate(study: Optional[Study] = None, **flags: Any) -> Dict[str, Any]:
     return _arrays(_command("simulate", study, **flags))
 
 
-def sweep(study: Optional[Study] = None, **flags: Any) -> Dict[str, Any]:
-    """``suspension sweep --json``: one key swept (``key``, ``values``) and the responses."""
-    return _arrays(_command("sweep", study, **flags))
+def sweep(study: Optional[Study], vary: Mapping[str, Any], **flags: Any) -> Any:
+    """``suspension sweep --json``: keys swept through the hydraulic actuator's
+    responses; ``vary={key: [values]}`` (the key's SI unit), other flags as keywords
+    (``controller``, ``freq``/``input``, ``from_``/``to``/``points``)."""
+    if "from_" in flags:
+        flags["from"] = flags.pop("from_")
+    args = ["sweep", "--json"] + _study(study).cli_args() + _vary_args(vary) + _flags(flags)
+    return _arrays(json.loads(_core.run_cli(args)))
 
 
 def force_loop(study: Optional[Study] = None, **flags: Any) -> Dict[str, Any]:

@@ -103,3 +103,11 @@ def test_errors_from_commands():
     with pytest.raises(sp.BudgetError) as e:
         sp.freq(STUDY, "sub-optimal", np.linspace(0.001, 0.002, 200), actuator="hydraulic")
     assert e.value.raisable in (True, False) and e.value.limit > 0
+
+
+def test_simulate_sweep_road_equal_cli_json(cli):
+    same(json.loads(cli("simulate", "--json", *STUDY.cli_args())), sp.simulate(STUDY))
+    doc = json.loads(cli("sweep", "--json", *STUDY.cli_args(), "--vary", "hydraulic.spool_gain=0.0002,0.0003",
+                         "--points", "2"))
+    same(doc, sp.sweep(STUDY, {"hydraulic.spool_gain": [2e-4, 3e-4]}, points=2))
+    same(json.loads(cli("road", "--json", "--duration", "2.0")), sp.road(duration=2.0))
