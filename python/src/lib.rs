@@ -32,7 +32,7 @@ use suspension::analysis::hydraulic_runs::{
 use suspension::analysis::periodic::PeriodicOptions;
 use suspension::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
 use suspension::budget::{Budget, BudgetError, Quantity};
-use suspension::config::{find_key, preset_study, ConfigError, Configuration, Value, KEYS};
+use suspension::config::{find_key, ConfigError, Configuration, Value, KEYS};
 use suspension::lqr::design as lqr_design;
 use suspension::params::ParameterError;
 use suspension::riccati::general::{solve_care_general, GeneralCareError};
@@ -188,22 +188,27 @@ fn set_text(key: &suspension::config::Key, raw: f64) -> String {
     }
 }
 
-/// The study of a preset, parsed from its TOML once per process (parsing takes ~0.2 ms,
-/// which `cli_args` would otherwise pay on every call).
-fn preset_base(name: &'static str) -> Result<suspension::Study, ConfigError> {
+/// The configuration of a preset, parsed from its TOML once per process (parsing takes
+/// ~0.2 ms, which `cli_args` and `design` would otherwise pay on every call).
+fn preset_configuration(name: &str) -> Result<Configuration, ConfigError> {
     use std::sync::OnceLock;
-    type Bases = Vec<(&'static str, Result<suspension::Study, ConfigError>)>;
-    static BASES: OnceLock<Bases> = OnceLock::new();
-    let bases = BASES.get_or_init(|| {
+    type Presets = Vec<(&'static str, Result<Configuration, ConfigError>)>;
+    static PRESETS: OnceLock<Presets> = OnceLock::new();
+    let presets = PRESETS.get_or_init(|| {
         suspension::config::PRESETS
             .iter()
-            .map(|(p, _)| (*p, preset_study(p)))
+            .map(|(p, _)| (*p, Configuration::preset(p)))
             .collect()
     });
-    match bases.iter().find(|(p, _)| *p == name) {
-        Some((_, study)) => study.clone(),
-        None => preset_study(name),
+    match presets.iter().find(|(p, _)| *p == name) {
+        Some((_, config)) => config.clone(),
+        None => Configuration::preset(name),
     }
+}
+
+/// The study of a preset ([`preset_configuration`]'s).
+fn preset_base(name: &str) -> Result<suspension::Study, ConfigError> {
+    preset_configuration(name).map(|c| c.study)
 }
 
 #[pymethods]
@@ -406,6 +411,56 @@ fn run_cli(py: Python<'_>, args: Vec<String>) -> PyResult<String> {
     })?;
     py.detach(|| suspension_cli::run(&cli))
         .map_err(|e| cli_error(py, &e))
+}
+
+/// A JSON value as Python objects (dict, list, float, int, str, bool, None).
+fn json_to_py(py: Python<'_>, v: &serde_json::Value) -> PyResult<Py<PyAny>> {
+    use pyo3::IntoPyObjectExt;
+    use serde_json::Value as J;
+    Ok(match v {
+        J::Null => py.None(),
+        J::Bool(b) => b.into_py_any(py)?,
+        J::Number(n) => match n.as_i64() {
+            Some(i) if !n.is_f64() => i.into_py_any(py)?,
+            _ => n.as_f64().unwrap_or(f64::NAN).into_py_any(py)?,
+        },
+        J::String(s) => s.into_py_any(py)?,
+        J::Array(items) => {
+            let list = PyList::empty(py);
+            for x in items {
+                list.append(json_to_py(py, x)?)?;
+            }
+            list.into_any().unbind()
+        }
+        J::Object(map) => {
+            let d = PyDict::new(py);
+            for (k, x) in map {
+                d.set_item(k, json_to_py(py, x)?)?;
+            }
+            d.into_any().unbind()
+        }
+    })
+}
+
+/// The document of `design --json` for a quarter-car study, built without a command
+/// line from the configuration the CLI would build of `cli_args` (so it equals the
+/// command's output, its `configuration.set` included); `None` for a half or full car.
+#[pyfunction]
+fn design_document(py: Python<'_>, study: &Bound<'_, PyAny>) -> PyResult<Option<Py<PyAny>>> {
+    let s = study.extract::<PyRef<'_, PyStudy>>()?;
+    let args = s.cli_args()?;
+    let mut config = preset_configuration(s.config.preset).map_err(|e| config_error(py, &e))?;
+    for pair in args.chunks(2).skip(1) {
+        if let Some(arg) = pair.get(1) {
+            config.apply_set(arg).map_err(|e| config_error(py, &e))?;
+        }
+    }
+    drop(s);
+    match py.detach(|| suspension_cli::documents::design(config)) {
+        None => Ok(None),
+        Some(Ok(value)) => Ok(Some(json_to_py(py, &value)?)),
+        Some(Err(e)) => Err(cli_error(py, &e)),
+    }
 }
 
 // ------------------------------------------------------------------------------- numpy
@@ -783,5 +838,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_time_design, m)?)?;
     m.add_function(wrap_pyfunction!(key_unit, m)?)?;
     m.add_function(wrap_pyfunction!(gain_labels, m)?)?;
+    m.add_function(wrap_pyfunction!(design_document, m)?)?;
     Ok(())
 }

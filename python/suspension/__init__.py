@@ -225,7 +225,8 @@ def design(study: Optional[Study] = None) -> Dict[str, Any]:
     x̂ = [x1 − x0, x2 − x0, x3, x4] in m, m, m/s, m/s; gains in N/m and N·s/m; their
     labels under ``gain_labels``), poles as complex arrays (rad/s), performance indices
     J = x̂(0)ᵀ P x̂(0) (dimensionless)."""
-    doc = _arrays(_command("design", study))
+    doc = _core.design_document(_study(study))  # quarter car: no command line to parse
+    doc = _arrays(doc if doc is not None else _command("design", study))
     doc["gain_labels"] = _core.gain_labels()
     return doc
 

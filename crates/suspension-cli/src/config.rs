@@ -29,6 +29,16 @@ use crate::output::{fmt_shortest, toml_float};
 #[derive(Debug, Clone)]
 pub struct Config(Configuration);
 
+impl Config {
+    /// A configuration already built (by the Python package, from its `Study`), checked
+    /// as [`Config::load`] checks one.
+    pub(crate) fn from_configuration(configuration: Configuration) -> Result<Self, CliError> {
+        let config = Self(configuration);
+        config.validate()?;
+        Ok(config)
+    }
+}
+
 impl Deref for Config {
     type Target = Configuration;
     fn deref(&self) -> &Configuration {

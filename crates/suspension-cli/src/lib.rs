@@ -35,6 +35,32 @@ pub mod parsers {
     pub use crate::measured::{parse_bytes as parse_measured, Measured};
 }
 
+/// Documents of the `--json` commands built from a [`suspension::Configuration`] directly,
+/// without a command line (for the Python package, whose `Study` is a configuration):
+/// the same code and values as the command's output.
+pub mod documents {
+    use crate::error::CliError;
+
+    /// The document of `design --json` for a quarter-car configuration, `None` for a half
+    /// or full car (whose document only the command builds).
+    pub fn design(
+        configuration: suspension::Configuration,
+    ) -> Option<Result<serde_json::Value, CliError>> {
+        let config = match crate::config::Config::from_configuration(configuration) {
+            Ok(c) => c,
+            Err(e) => return Some(Err(e)),
+        };
+        if crate::vehicle::car_model(&config).is_some() {
+            return None;
+        }
+        Some(
+            suspension::design(config.study())
+                .map_err(|e| crate::error::design_error(&config, &e))
+                .and_then(|report| crate::model::design::design_json(&config, &report)),
+        )
+    }
+}
+
 /// Run the parsed command line and return the text to print on standard output.
 pub fn run(cli: &Cli) -> Result<String, CliError> {
     match &cli.command {
