@@ -127,6 +127,7 @@ pub mod baseline;
 pub mod budget;
 pub mod comfort;
 pub mod config;
+pub mod estimation;
 pub mod hydraulic;
 pub mod identify;
 pub mod linalg;

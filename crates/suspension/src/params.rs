@@ -297,6 +297,10 @@ pub struct Study {
     pub road: RoadSettings,
     /// Options of the hydraulic model (all off for the thesis rig).
     pub hydraulic_options: crate::hydraulic::HydraulicOptions,
+    /// The sensors of the LQG law's Kalman filter (keys `sensors.*`).
+    pub sensors: crate::estimation::SensorSettings,
+    /// The disturbances the Kalman filter is designed for (keys `estimation.*`).
+    pub estimation: crate::estimation::EstimationSettings,
     /// The half or full car (keys `vehicle.model`, `body.*`, `geometry.*`, `front.*`,
     /// `rear.*`); its `model` says which vehicle the commands analyse.
     pub car: crate::vehicle::CarParameters,
@@ -333,6 +337,8 @@ impl Study {
         baselines: crate::baseline::BaselineSettings::DEFAULT,
         road: RoadSettings::THESIS,
         hydraulic_options: crate::hydraulic::HydraulicOptions::THESIS,
+        sensors: crate::estimation::SensorSettings::DEFAULT,
+        estimation: crate::estimation::EstimationSettings::DEFAULT,
         // The whole-vehicle keys hold the passenger car's values; the model is the
         // thesis's quarter car.
         car: crate::vehicle::CarParameters {
@@ -393,6 +399,8 @@ impl Study {
         self.baselines.validate("baseline")?;
         self.road.validate("road")?;
         self.hydraulic_options.validate("hydraulic")?;
+        self.sensors.validate("sensors")?;
+        self.estimation.validate("estimation")?;
         self.car.validate()?;
         Ok(())
     }

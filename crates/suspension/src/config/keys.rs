@@ -9,6 +9,7 @@
 //! every key also reads and writes a plain number ([`Key::raw`], [`Key::set_raw`]) for
 //! sweeps over a key.
 
+use crate::estimation::SensorSet;
 use crate::hydraulic::{LeakageForm, SupplyPressure, VelocityEstimation};
 use crate::params::Study;
 use crate::vehicle::VehicleModel;
@@ -283,6 +284,24 @@ pub const SUPPLIES: &[(&str, &str)] = &[
     (
         "accumulator",
         "Ps cycles between the accumulator minimum and maximum (triangle wave)",
+    ),
+];
+
+/// The names of `sensors.set`, in the order of [`SensorSet::ALL`].
+pub const SENSOR_SETS: &[(&str, &str)] = &[
+    (
+        "travel-body",
+        "suspension travel (LVDT) and body acceleration",
+    ),
+    ("travel", "suspension travel alone"),
+    ("travel-axle", "suspension travel and axle acceleration"),
+    (
+        "travel-body-axle",
+        "suspension travel, body and axle acceleration",
+    ),
+    (
+        "body-axle",
+        "body and axle acceleration (no travel: the body's absolute motion is unobservable)",
     ),
 ];
 
@@ -914,6 +933,94 @@ pub static KEYS: &[Key] = &[
         "X0, amplitude of the sinusoidal road of the nonlinear runs",
         "Figure 4.1 b (X0 = 4.1 mm, 8.2 mm peak to peak)",
         road.amplitude
+    ),
+    Key {
+        key: "sensors.set",
+        unit: "",
+        description: "The signals the Kalman filter of the LQG law measures",
+        source: "toolkit default (not in the thesis; the rig measures travel and body acceleration, Figure 3.5)",
+        kind: KeyKind::Choice(SENSOR_SETS),
+        get: |s: &Study| s.sensors.set.index() as f64,
+        set: |s: &mut Study, v: f64| {
+            s.sensors.set = SensorSet::from_index(v as usize).unwrap_or(SensorSet::TravelBody)
+        },
+    },
+    key!(
+        "sensors.body_accel_noise",
+        "m/s²/√Hz",
+        "ρ_b, one-sided noise density of the body accelerometer",
+        "toolkit default: a ±2 g MEMS accelerometer, 22.5 µg/√Hz (ADXL355 data sheet class)",
+        sensors.body_acceleration_noise
+    ),
+    key!(
+        "sensors.body_accel_bandwidth",
+        "Hz",
+        "bandwidth of the body accelerometer (at most half the sample rate)",
+        "toolkit default (anti-alias filter of the converter)",
+        sensors.body_acceleration_bandwidth_hz
+    ),
+    key!(
+        "sensors.axle_accel_noise",
+        "m/s²/√Hz",
+        "ρ_a, one-sided noise density of the axle accelerometer",
+        "toolkit default: a ±50 g MEMS accelerometer, 25 µg/√Hz (ADXL1002 data sheet class)",
+        sensors.axle_acceleration_noise
+    ),
+    key!(
+        "sensors.axle_accel_bandwidth",
+        "Hz",
+        "bandwidth of the axle accelerometer (at most half the sample rate)",
+        "toolkit default (anti-alias filter of the converter)",
+        sensors.axle_acceleration_bandwidth_hz
+    ),
+    key!(
+        "sensors.travel_noise",
+        "m/√Hz",
+        "ρ_t, one-sided noise density of the suspension-travel sensor (LVDT)",
+        "toolkit default: an LVDT with 5 µm r.m.s. noise in 200 Hz",
+        sensors.travel_noise
+    ),
+    key!(
+        "sensors.travel_bandwidth",
+        "Hz",
+        "bandwidth of the suspension-travel sensor (at most half the sample rate)",
+        "toolkit default (anti-alias filter of the converter)",
+        sensors.travel_bandwidth_hz
+    ),
+    key!(
+        "sensors.sample_rate",
+        "Hz",
+        "sample rate of the controller's converters (at least twice every bandwidth)",
+        "toolkit default",
+        sensors.sample_rate_hz
+    ),
+    key!(
+        "estimation.road_psd",
+        "m³",
+        "Gd(n0) at n0 = 0.1 cycles/m of the ISO 8608 road (waviness 2) the Kalman filter is designed for",
+        "toolkit default: class C geometric mean (ISO 8608)",
+        estimation.road_psd_m3
+    ),
+    key!(
+        "estimation.speed",
+        "m/s",
+        "speed of the design road: its velocity is white of intensity q = 2π² n0² Gd(n0) V",
+        "toolkit default",
+        estimation.speed_m_per_s
+    ),
+    key!(
+        "estimation.force_noise",
+        "N/√Hz",
+        "ρ_f, one-sided density of the actuator's white force error (> 0: it excites the body's absolute velocity)",
+        "toolkit default (about 19 N r.m.s. in 1–15 Hz)",
+        estimation.force_noise
+    ),
+    key!(
+        "estimation.ltr_force_noise",
+        "N/√Hz",
+        "ρ_q of loop-transfer recovery: the filter is designed for W + q² B Bᵀ, q² = ρ_q²/2 (0 = no recovery)",
+        "Doyle & Stein (1979); toolkit default 0",
+        estimation.ltr_force_noise
     ),
 ];
 

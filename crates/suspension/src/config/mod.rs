@@ -615,6 +615,8 @@ pub fn key_applies(dotted: &str, model: crate::vehicle::VehicleModel) -> bool {
     let section = dotted.split_once('.').map_or(dotted, |(s, _)| s);
     let quarter_only = (section == "vehicle" && dotted != "vehicle.model")
         || section == "frequency_shaped"
+        || section == "sensors"
+        || section == "estimation"
         || dotted == "sub_optimal.spring_stiffness"
         || dotted == "baseline.passive_damping";
     let whole_only = matches!(section, "body" | "geometry" | "front" | "rear")
