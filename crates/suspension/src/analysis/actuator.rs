@@ -56,6 +56,11 @@ pub fn desired_force(
         Controller::Skyhook => baseline(LinearBaseline::Skyhook),
         Controller::Groundhook => baseline(LinearBaseline::Groundhook),
         Controller::Hybrid => baseline(LinearBaseline::Hybrid),
+        Controller::Lqg => {
+            return Err(AnalysisError::EstimatorNotSimulated {
+                controller: controller.name(),
+            })
+        }
         Controller::SemiActiveSkyhook | Controller::SemiActiveClipped => {
             return Err(AnalysisError::NotThroughActuator {
                 controller: controller.name(),

@@ -306,10 +306,16 @@ pub enum Controller {
     SemiActiveSkyhook,
     /// Semi-active clipped (continuous) skyhook damper.
     SemiActiveClipped,
+    /// LQG: the standard LQR on the steady-state Kalman filter's estimate from the
+    /// sensors `sensors.*` (estimation module). Not in [`Controller::ALL`] (it needs the
+    /// sensor model; [`Controller::NAMED`] has it).
+    Lqg,
 }
 
 impl Controller {
-    /// Every controller, in display order.
+    /// Every controller of the full-state and baseline families, in display order: what
+    /// `all` means on the command line. The LQG law is named on its own
+    /// ([`Controller::NAMED`]).
     pub const ALL: [Controller; 10] = [
         Controller::Optimal,
         Controller::SubOptimal,
@@ -321,6 +327,21 @@ impl Controller {
         Controller::Hybrid,
         Controller::SemiActiveSkyhook,
         Controller::SemiActiveClipped,
+    ];
+
+    /// Every controller that has a name, [`Controller::ALL`] then the LQG law.
+    pub const NAMED: [Controller; 11] = [
+        Controller::Optimal,
+        Controller::SubOptimal,
+        Controller::FiveSignal,
+        Controller::FrequencyShaped,
+        Controller::Passive,
+        Controller::Skyhook,
+        Controller::Groundhook,
+        Controller::Hybrid,
+        Controller::SemiActiveSkyhook,
+        Controller::SemiActiveClipped,
+        Controller::Lqg,
     ];
 
     /// The CLI name.
@@ -336,6 +357,7 @@ impl Controller {
             Controller::Hybrid => "hybrid",
             Controller::SemiActiveSkyhook => "semi-active-skyhook",
             Controller::SemiActiveClipped => "semi-active-clipped",
+            Controller::Lqg => "lqg",
         }
     }
 
@@ -375,15 +397,16 @@ impl FromStr for Controller {
             "frequencyshaped" | "fs" => "frequency-shaped",
             "semi-active" | "on-off" => "semi-active-skyhook",
             "clipped" => "semi-active-clipped",
+            "kalman" | "lqr-kalman" => "lqg",
             other => other,
         };
-        Controller::ALL
+        Controller::NAMED
             .iter()
             .copied()
             .find(|c| c.name() == alias)
             .ok_or_else(|| UnknownController {
                 name: s.to_string(),
-                accepted: Controller::ALL
+                accepted: Controller::NAMED
                     .iter()
                     .map(|c| c.name())
                     .collect::<Vec<_>>()

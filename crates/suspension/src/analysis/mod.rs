@@ -20,6 +20,7 @@ pub mod compare;
 pub mod frequency;
 pub mod hydraulic_runs;
 pub mod identification;
+pub mod margins;
 pub mod parallel;
 pub mod periodic;
 pub mod spectral;
@@ -194,6 +195,19 @@ pub enum AnalysisError {
     /// The hydraulic model refused its data or state.
     #[error("{0}")]
     Hydraulic(#[from] crate::hydraulic::HydraulicError),
+    /// The Kalman filter or the LQG law could not be designed.
+    #[error("LQG: {0}")]
+    Estimation(#[from] crate::estimation::EstimationError),
+    /// The LQG law asked to drive the nonlinear hydraulic model, which has no estimator.
+    #[error(
+        "the {controller} controller needs its Kalman filter, which the hydraulic model does \
+         not simulate; analyse it through the ideal actuator (`freq`, `step`, `compare`, \
+         `margins`)"
+    )]
+    EstimatorNotSimulated {
+        /// Its name.
+        controller: &'static str,
+    },
     /// The controller is nonlinear and has no linear closed loop.
     #[error(
         "the {controller} controller is nonlinear: it has no transfer function; \
@@ -247,6 +261,7 @@ pub fn linear_closed_loop(
         Controller::Skyhook => baseline(LinearBaseline::Skyhook)?,
         Controller::Groundhook => baseline(LinearBaseline::Groundhook)?,
         Controller::Hybrid => baseline(LinearBaseline::Hybrid)?,
+        Controller::Lqg => crate::estimation::design_lqg(study, report)?.closed_loop(study)?,
         Controller::SemiActiveSkyhook | Controller::SemiActiveClipped => {
             return Err(AnalysisError::Nonlinear {
                 controller: controller.name(),
