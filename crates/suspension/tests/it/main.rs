@@ -21,6 +21,7 @@ mod analysis_valve_sizing;
 mod baseline_semi_active;
 mod budget;
 mod comfort;
+mod estimation;
 mod hydraulic_car;
 mod hydraulic_force_loop;
 mod hydraulic_linearise;
