@@ -3,8 +3,7 @@
 use suspension::analysis::frequency::frequency_response;
 use suspension::analysis::stochastic::stochastic_metrics;
 use suspension::estimation::{
-    design_lqg, design_lqg_with, steady_state_kalman, EstimationError, MeasurementModel,
-    SensorSet,
+    design_lqg, design_lqg_with, steady_state_kalman, EstimationError, MeasurementModel, SensorSet,
 };
 use suspension::lqr::design;
 use suspension::{linear_closed_loop, Controller, DMatrix, Output, Study};
@@ -36,7 +35,11 @@ fn kalman_gain_matches_scipy() {
             if want == 0.0 {
                 assert!(l[(i, j)].abs() < 1e-9, "L[{i}][{j}] = {}", l[(i, j)]);
             } else {
-                assert!(rel(l[(i, j)], want) < 1e-6, "L[{i}][{j}] = {} vs {want}", l[(i, j)]);
+                assert!(
+                    rel(l[(i, j)], want) < 1e-6,
+                    "L[{i}][{j}] = {} vs {want}",
+                    l[(i, j)]
+                );
             }
         }
     }
@@ -47,7 +50,11 @@ fn kalman_gain_matches_scipy() {
 /// size of its terms.
 #[test]
 fn filter_riccati_residual_in_original_coordinates() {
-    for set in [SensorSet::TravelBody, SensorSet::Travel, SensorSet::TravelBodyAxle] {
+    for set in [
+        SensorSet::TravelBody,
+        SensorSet::Travel,
+        SensorSet::TravelBodyAxle,
+    ] {
         let mut study = Study::THESIS_RIG;
         study.sensors.set = set;
         let model =
@@ -92,9 +99,18 @@ fn separation_principle() {
     let error = &a - &lqg.filter.gain * &lqg.measurement.output_matrix;
     let mut want: Vec<_> = suspension::linalg::eigenvalues(&error).unwrap();
     for (p, e) in lqg.filter.error_poles.iter().zip(sorted(want.clone())) {
-        assert!((p.as_complex() - e).norm() < 1e-9 * e.norm().max(1.0), "{p:?} {e}");
+        assert!(
+            (p.as_complex() - e).norm() < 1e-9 * e.norm().max(1.0),
+            "{p:?} {e}"
+        );
     }
-    want.extend(report.standard.closed_loop_poles.iter().map(|p| p.as_complex()));
+    want.extend(
+        report
+            .standard
+            .closed_loop_poles
+            .iter()
+            .map(|p| p.as_complex()),
+    );
     let want = sorted(want);
     assert_eq!(lqg.closed_loop_poles.len(), 8);
     for (p, e) in lqg.closed_loop_poles.iter().zip(&want) {
@@ -120,7 +136,12 @@ fn observability_of_each_sensor_set() {
         let r = design_lqg(&study, &report);
         match set {
             SensorSet::BodyAxle => match r {
-                Err(EstimationError::Undetectable { re, im, sensors, pbh_ratio }) => {
+                Err(EstimationError::Undetectable {
+                    re,
+                    im,
+                    sensors,
+                    pbh_ratio,
+                }) => {
                     assert!(re.abs() < 1e-9 && im.abs() < 1e-9, "{re} {im}");
                     assert!(pbh_ratio < 1e-8);
                     assert_eq!(sensors, "body_acceleration, axle_acceleration");
@@ -146,7 +167,11 @@ fn lqg_closed_loop_works_with_the_analyses() {
     assert!(cl.is_stable());
     assert!(cl.road_velocity_input.iter().skip(4).all(|&g| g == 0.0));
     let fr = frequency_response(&cl, &[0.5, 1.0, 5.0, 10.0], &Output::ALL).unwrap();
-    assert!(fr.values.iter().flatten().all(|v| v.re.is_finite() && v.im.is_finite()));
+    assert!(fr
+        .values
+        .iter()
+        .flatten()
+        .all(|v| v.re.is_finite() && v.im.is_finite()));
     let m = stochastic_metrics(&cl, 1e-3).unwrap();
     assert!(m.body_acceleration_rms > 0.0 && m.body_acceleration_rms.is_finite());
     assert!("lqg".parse::<Controller>().unwrap() == Controller::Lqg);
@@ -165,7 +190,9 @@ fn lqg_closed_loop_works_with_the_analyses() {
 fn lqg_approaches_the_lqr_as_the_sensor_noise_vanishes() {
     let report = design(&Study::THESIS_RIG).unwrap();
     let lqr = linear_closed_loop(Controller::Optimal, &Study::THESIS_RIG, &report).unwrap();
-    let grid: Vec<f64> = (0..200).map(|i| 0.1 * 300f64.powf(i as f64 / 199.0)).collect();
+    let grid: Vec<f64> = (0..200)
+        .map(|i| 0.1 * 300f64.powf(i as f64 / 199.0))
+        .collect();
     let outputs = [
         Output::BodyAcceleration,
         Output::SuspensionTravel,

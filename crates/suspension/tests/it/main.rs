@@ -12,6 +12,7 @@ mod analysis_frequency;
 mod analysis_hydraulic_runs;
 mod analysis_hydraulic_startup;
 mod analysis_identification;
+mod analysis_margins;
 mod analysis_parallel;
 mod analysis_periodic;
 mod analysis_spectral;
