@@ -21,7 +21,8 @@
 //!   such κ > 1, the lower the largest κ < 1 (none: 0, −∞ dB), in dB 20 log10 κ.
 //! * **Phase margin**: at each gain crossover ω_c (|L(jω_c)| = 1) the phase change that
 //!   reaches −1, PM = 180° + ∠L(jω_c) wrapped to (−180°, 180°]; the margin is the one of
-//!   smallest magnitude, with its delay margin PM/ω_c (s).
+//!   smallest magnitude. The delay margin is min_i PM_i/ω_i over every crossover (s),
+//!   PM_i taken in (0°, 360°), since a delay only lags.
 //! * **Disk margin** (Seiler, Packard & Gahinet 2020, eq 13–15; Blight, Dailey & Gangsaas
 //!   1994 for σ = 0): the largest α for which the loop stays stable for every complex
 //!   gain f in the disk D(α, σ) = {(1 + δ(1 − σ)/2) / (1 − δ(1 + σ)/2) : |δ| < α},
@@ -223,8 +224,6 @@ pub struct PhaseMargin {
     pub degrees: f64,
     /// ω_c / 2π (Hz).
     pub frequency_hz: f64,
-    /// The delay that uses up the margin, PM (rad) / ω_c (s); `None` when PM ≤ 0.
-    pub delay_margin_s: Option<f64>,
 }
 
 /// The disk margin of skew σ (module documentation, M.2).
@@ -260,6 +259,9 @@ pub struct StabilityMargins {
     pub gain_margin_lower: Option<GainMargin>,
     /// The phase margin of smallest magnitude; `None` when |L| never crosses 1.
     pub phase_margin: Option<PhaseMargin>,
+    /// The smallest delay e^{−sτ} that destabilises the loop (s): min over the gain
+    /// crossovers of PM_i (rad, taken in (0, 2π)) / ω_i; `None` without a crossover.
+    pub delay_margin_s: Option<f64>,
     /// The symmetric disk margin (σ = 0).
     pub disk_margin: DiskMargin,
     /// Every phase crossover (Hz), ascending.
@@ -584,6 +586,7 @@ pub fn stability_margins(l: &LoopTransfer) -> Result<StabilityMargins, AnalysisE
         }
     }
     let mut phase: Option<PhaseMargin> = None;
+    let mut delay: Option<f64> = None;
     for &w in &gain_w {
         let Some(v) = l.at(w) else { continue };
         // 180° + ∠L in (−180°, 180°].
@@ -594,8 +597,13 @@ pub fn stability_margins(l: &LoopTransfer) -> Result<StabilityMargins, AnalysisE
         let m = PhaseMargin {
             degrees: pm,
             frequency_hz: w / two_pi,
-            delay_margin_s: (pm > 0.0).then(|| pm.to_radians() / w),
         };
+        // A delay only lags: it reaches −1 after a lag of PM (mod 360°, in (0°, 360°)).
+        let lag = if pm > 0.0 { pm } else { pm + 360.0 };
+        let tau = lag.to_radians() / w;
+        if delay.is_none_or(|d| tau < d) {
+            delay = Some(tau);
+        }
         if phase.is_none_or(|p| pm.abs() < p.degrees.abs()) {
             phase = Some(m);
         }
@@ -604,6 +612,7 @@ pub fn stability_margins(l: &LoopTransfer) -> Result<StabilityMargins, AnalysisE
         gain_margin_upper: upper,
         gain_margin_lower: lower,
         phase_margin: phase,
+        delay_margin_s: delay,
         disk_margin: disk_of(l, &s, 0.0),
         phase_crossovers_hz: phase_w.iter().map(|w| w / two_pi).collect(),
         gain_crossovers_hz: gain_w.iter().map(|w| w / two_pi).collect(),

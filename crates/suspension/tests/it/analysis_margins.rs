@@ -323,3 +323,29 @@ fn an_unstable_loop_is_an_error() {
     );
     assert!((pm.frequency_hz - 8f64.sqrt() / (2.0 * std::f64::consts::PI)).abs() < 1e-12);
 }
+
+/// The delay margin: the loop with the delay τ, L(jω) e^{−jωτ}, reaches −1 at the
+/// crossover that sets it (checked on the refined crossovers): |L| = 1 there and
+/// ∠L − ω τ ≡ −180°; and no crossover gives a smaller delay.
+#[test]
+fn the_delay_margin_is_the_smallest_destabilising_delay() {
+    let study = Study::THESIS_RIG;
+    let report = design(&study).unwrap();
+    for c in laws() {
+        let l = loop_transfer(c, &study, &report).unwrap();
+        let m = stability_margins(&l).unwrap();
+        let tau = m.delay_margin_s.unwrap();
+        let mut hit = false;
+        for f in &m.gain_crossovers_hz {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let v = l_at(&l, w).unwrap();
+            assert!((v.norm() - 1.0).abs() < 1e-9, "{c}: |L| = {}", v.norm());
+            let lag = (v.arg() + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI);
+            let t = lag / w;
+            assert!(t >= tau * (1.0 - 1e-12), "{c}: {t} < {tau}");
+            let delayed = v * Complex::from_polar(1.0, -w * tau);
+            hit |= (delayed + 1.0).norm() < 1e-9;
+        }
+        assert!(hit, "{c}: no crossover reaches −1 with τ = {tau}");
+    }
+}
