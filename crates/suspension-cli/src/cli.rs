@@ -154,6 +154,11 @@ pub enum Command {
     #[command(long_about = SWEEP_LONG_ABOUT, after_help = SWEEP_EXAMPLES)]
     Sweep(SweepArgs),
 
+    /// Stability margins of every linear law at the force input: gain margins, phase
+    /// margin, disk margin, with their frequencies; the LQG law with its Kalman filter.
+    #[command(long_about = MARGINS_LONG_ABOUT, after_help = MARGINS_EXAMPLES)]
+    Margins(MarginsArgs),
+
     /// The linearised force loop of the hydraulic actuator: flow gain, equivalent series
     /// damping against the body's critical damping, and the gain that avoids lock-up.
     #[command(name = "force-loop", long_about = FORCE_LOOP_LONG_ABOUT, after_help = FORCE_LOOP_EXAMPLES)]
@@ -1327,6 +1332,54 @@ pub struct SweepArgs {
 }
 
 // ------------------------------------------------------------------------ force-loop
+
+const MARGINS_LONG_ABOUT: &str = "\
+Stability margins of each linear law with the loop broken at the force input u, the whole
+force between the masses (an ideal actuator delivers it, as the LQR is designed), in the
+negative-feedback convention L(s) = −k (sI − A)⁻¹ b for a state feedback u = k x, and
+L(s) = −K_c(s) P(s) for the LQG law (the standard LQR on the steady-state Kalman filter's
+estimate from the sensors sensors.*, designed for the road and force error estimation.*;
+loop-transfer recovery with estimation.ltr_force_noise > 0). The sub-optimal and
+five-signal laws are taken as their equivalent state feedbacks.
+
+  gain margins   the factors κ > 1 and κ < 1 nearest 1 at which κ L reaches −1 (dB;
+                 none: ±inf), at the phase crossovers
+  phase margin   180° + ∠L at the gain crossover |L| = 1 where it is smallest, with the
+                 delay margin PM/ω_c
+  disk margin    α = 2 / max|S − T| (Seiler, Packard & Gahinet 2020, symmetric disk):
+                 every gain in [(2 − α)/(2 + α), (2 + α)/(2 − α)] together with a phase
+                 change up to 2 atan(α/2) keeps the loop stable
+
+The LQR guarantees a gain margin of [−6 dB, +inf) and 60° (Safonov & Athans 1977); the
+LQG law has no guaranteed margins (Doyle 1978): try --set sensors.set=travel. The
+crossovers come from a logarithmic sweep (200 points per decade, three decades beyond
+the loop's poles) refined by bisection. --json prints every quantity with snake_case
+keys that end in their unit.";
+
+const MARGINS_EXAMPLES: &str = "\
+Examples:
+  suspension margins
+  suspension margins --controller optimal,lqg --set sensors.set=travel
+  suspension margins --controller lqg --set sensors.set=travel --set estimation.ltr_force_noise=1e4
+  suspension margins --json | jq '.laws[] | {controller, phase_margin}'";
+
+/// Arguments of `suspension margins`.
+#[derive(Debug, Args)]
+pub struct MarginsArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// The controllers, comma separated: optimal, sub-optimal, five-signal,
+    /// frequency-shaped, passive, skyhook, groundhook, hybrid, lqg; `all` for every
+    /// linear law but the LQG.
+    #[arg(long, value_name = "NAMES", default_value = "all,lqg")]
+    pub controller: String,
+
+    /// Write one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
 
 const FORCE_LOOP_LONG_ABOUT: &str = "\
 The force loop of the hydraulic actuator linearised at null (docs/model.md section 3.6; thesis

@@ -8,9 +8,9 @@ use suspension::analysis::Controller;
 use suspension::lqr::design;
 use suspension::lqr::DesignReport;
 
-/// The accepted controller names, comma separated.
+/// The accepted controller names, comma separated (`lqg` last: `all` leaves it out).
 pub fn controller_names(linear_only: bool) -> String {
-    Controller::ALL
+    Controller::NAMED
         .iter()
         .filter(|c| !(linear_only && c.is_nonlinear()))
         .map(|c| c.name())

@@ -216,6 +216,22 @@ pub fn analysis_error(config: &Config, e: &AnalysisError) -> CliError {
                 "the loop comes from the configuration: check the [weights], [frequency_shaped] and [baseline] values (`suspension config`)",
             )
         }
+        AnalysisError::Estimation(suspension::estimation::EstimationError::Parameter(p)) => {
+            if crate::config::find_key(&p.key).is_some() {
+                config.parameter_error(p)
+            } else {
+                CliError::input(crate::config::parameter_message(p))
+            }
+        }
+        AnalysisError::Estimation(_) => CliError::input(e.to_string()).with_hint(
+            "the Kalman filter comes from the [sensors] and [estimation] values: measure the suspension travel (sensors.set = \"travel-body\") and keep every noise > 0 (`suspension config --list`)",
+        ),
+        AnalysisError::EstimatorNotSimulated { .. } => CliError::input(e.to_string()).with_hint(
+            hint_for(
+                &[("--controller", "the hydraulic actuator runs the state-feedback laws: --controller optimal, sub-optimal, five-signal, frequency-shaped, passive, skyhook, groundhook or hybrid")],
+                "the hydraulic actuator runs the state-feedback laws: optimal, sub-optimal, five-signal, frequency-shaped, passive, skyhook, groundhook or hybrid",
+            ),
+        ),
         AnalysisError::Nonlinear { .. } => CliError::input(e.to_string()).with_hint(format!(
             "the linear controllers are: {}",
             controller_names(true)

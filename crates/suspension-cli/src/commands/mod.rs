@@ -10,6 +10,7 @@ pub mod fit;
 pub mod force_loop;
 pub mod freq;
 pub mod man;
+pub mod margins;
 pub mod report;
 pub mod riccati;
 pub mod road;

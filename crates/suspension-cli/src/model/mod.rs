@@ -20,6 +20,7 @@ pub mod design;
 pub mod fit;
 pub mod force_loop;
 pub mod freq;
+pub mod margins;
 pub mod riccati;
 pub mod road;
 pub mod simulate;
@@ -48,6 +49,7 @@ pub fn documents() -> Vec<(&'static str, Schema)> {
         ("simulate", simulate::schema()),
         ("sweep", sweep::schema()),
         ("force-loop", force_loop::schema()),
+        ("margins", margins::schema()),
         ("size-valve", size_valve::schema()),
         ("fit", fit::schema()),
         ("config", config::schema()),

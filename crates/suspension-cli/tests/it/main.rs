@@ -17,6 +17,7 @@ mod cli_fit;
 mod cli_force_loop;
 mod cli_freq;
 mod cli_golden;
+mod cli_margins;
 mod cli_measured;
 mod cli_reliability;
 mod cli_report;

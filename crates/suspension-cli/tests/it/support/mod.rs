@@ -67,7 +67,7 @@ impl Run {
 }
 
 /// The subcommands of the binary.
-pub const COMMANDS: [&str; 17] = [
+pub const COMMANDS: [&str; 18] = [
     "report",
     "design",
     "freq",
@@ -77,6 +77,7 @@ pub const COMMANDS: [&str; 17] = [
     "riccati",
     "simulate",
     "sweep",
+    "margins",
     "force-loop",
     "size-valve",
     "fit",
