@@ -36,6 +36,8 @@ continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnosti
   simulate     one run of a controller through the hydraulic actuator (or an ideal one):
                the thesis's step test, a road step, a sine or an ISO road
   sweep        repeat a hydraulic run for several values of any configuration key
+  margins      gain, phase and disk margins of every linear law at the force input,
+               the LQG law (Kalman filter from the sensors) among them
   force-loop   the linearised force loop: flow gain, equivalent damping, lock-up
   size-valve   the servo valve the actuator needs (no lock-up, bandwidth, flow), checked
                by simulation on the 1–15 Hz sweep
@@ -50,13 +52,13 @@ continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnosti
 Every quantity is SI: masses in kg, stiffnesses in N/m, forces in N, poles in rad/s,
 frequencies in Hz, speeds in m/s.
 
-Configuration (report, design, freq, step, compare, simulate, sweep, force-loop,
-size-valve, fit, synthesize, config): the preset `thesis-rig` (the thesis's quarter car)
+Configuration (report, design, freq, step, compare, simulate, sweep, margins,
+force-loop, size-valve, fit, synthesize, config): the preset `thesis-rig` (the thesis's quarter car)
 sets every key, or `--preset passenger-car` (a full car); a TOML file given with --config
 overrides it key by key; each --set KEY=VALUE overrides both, in order. The key
 vehicle.model (quarter, half, full) chooses the vehicle: report, design, freq, step,
 compare, simulate, size-valve and config work on the half and full car too; sweep,
-force-loop, fit and synthesize take the quarter car of the vehicle.* keys (for
+margins, force-loop, fit and synthesize take the quarter car of the vehicle.* keys (for
 passenger-car, its front-left corner). `suspension config --list` lists every key with
 its unit.
 

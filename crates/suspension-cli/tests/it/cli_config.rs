@@ -173,15 +173,47 @@ fn study_keys(s: &Study) -> Vec<(&'static str, &'static str, f64)> {
             b.semi_active_max_damping,
         ),
         ("road", "amplitude", s.road.amplitude),
+        (
+            "sensors",
+            "body_accel_noise",
+            s.sensors.body_acceleration_noise,
+        ),
+        (
+            "sensors",
+            "body_accel_bandwidth",
+            s.sensors.body_acceleration_bandwidth_hz,
+        ),
+        (
+            "sensors",
+            "axle_accel_noise",
+            s.sensors.axle_acceleration_noise,
+        ),
+        (
+            "sensors",
+            "axle_accel_bandwidth",
+            s.sensors.axle_acceleration_bandwidth_hz,
+        ),
+        ("sensors", "travel_noise", s.sensors.travel_noise),
+        ("sensors", "travel_bandwidth", s.sensors.travel_bandwidth_hz),
+        ("sensors", "sample_rate", s.sensors.sample_rate_hz),
+        ("estimation", "road_psd", s.estimation.road_psd_m3),
+        ("estimation", "speed", s.estimation.speed_m_per_s),
+        ("estimation", "force_noise", s.estimation.force_noise),
+        (
+            "estimation",
+            "ltr_force_noise",
+            s.estimation.ltr_force_noise,
+        ),
     ]
 }
 
 /// The named-choice keys and their thesis-rig values (every option off).
-const CHOICE_KEYS: [(&str, &str, &str); 4] = [
+const CHOICE_KEYS: [(&str, &str, &str); 5] = [
     ("vehicle", "model", "quarter"),
     ("hydraulic", "leakage_form", "mass-conserving"),
     ("hydraulic", "velocity_estimation", "ideal"),
     ("hydraulic", "supply", "constant"),
+    ("sensors", "set", "travel-body"),
 ];
 
 fn choice(table: &toml::Table, section: &str, key: &str) -> String {
