@@ -36,6 +36,8 @@
 //! * [`analysis`]: closed loops of every controller, frequency and time responses,
 //!   invariant points, stochastic ride metrics, spectral integrals with error control,
 //!   comparisons, hydraulic runs, valve sizing.
+//! * [`estimation`]: the sensors, the steady-state Kalman filter (the dual CARE) and the
+//!   LQG law with loop-transfer recovery.
 //! * [`hydraulic`]: the nonlinear electro-hydraulic rig model, its linearisation and
 //!   stability at rest.
 //! * [`baseline`]: passive, skyhook, groundhook, hybrid and semi-active reference laws.
