@@ -7,6 +7,8 @@
 //! * [`stochastic`]: RMS metrics on a white road velocity by one Lyapunov solve, with the
 //!   ISO 2631-1 weighting, and the same metrics from simulated signals.
 //! * [`compare`]: one row of metrics per controller on an ISO 8608 road.
+//! * [`margins`]: gain, phase, delay and disk margins of every linear law at the force
+//!   input, the LQG law's included.
 //! * [`spectral`]: integrals over frequency with error control (adaptive Gauss–Kronrod in
 //!   ln f with power-law tails), for exact RMS values where no Lyapunov equation applies.
 //! * [`periodic`]: the sinusoidal steady state of a nonlinear model, detected period by
