@@ -38,6 +38,8 @@ continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnosti
   sweep        repeat a hydraulic run for several values of any configuration key
   batch        one job (freq, freq:hydraulic, step, compare) per run over a grid or a
                seeded sample of key values, one JSON line per run, sharded with --shard
+  margins      gain, phase and disk margins of every linear law at the force input,
+               the LQG law (Kalman filter from the sensors) among them
   force-loop   the linearised force loop: flow gain, equivalent damping, lock-up
   size-valve   the servo valve the actuator needs (no lock-up, bandwidth, flow), checked
                by simulation on the 1–15 Hz sweep
@@ -52,13 +54,13 @@ continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnosti
 Every quantity is SI: masses in kg, stiffnesses in N/m, forces in N, poles in rad/s,
 frequencies in Hz, speeds in m/s.
 
-Configuration (report, design, freq, step, compare, simulate, sweep, batch, force-loop,
-size-valve, fit, synthesize, config): the preset `thesis-rig` (the thesis's quarter car)
-sets every key, or `--preset passenger-car` (a full car); a TOML file given with --config
-overrides it key by key; each --set KEY=VALUE overrides both, in order. The key
+Configuration (report, design, freq, step, compare, simulate, sweep, batch, margins,
+force-loop, size-valve, fit, synthesize, config): the preset `thesis-rig` (the thesis's
+quarter car) sets every key, or `--preset passenger-car` (a full car); a TOML file given
+with --config overrides it key by key; each --set KEY=VALUE overrides both, in order. The key
 vehicle.model (quarter, half, full) chooses the vehicle: report, design, freq, step,
 compare, simulate, size-valve and config work on the half and full car too; sweep,
-force-loop, fit and synthesize take the quarter car of the vehicle.* keys (for
+margins, force-loop, fit and synthesize take the quarter car of the vehicle.* keys (for
 passenger-car, its front-left corner); batch runs the quarter car only. `suspension
 config --list` lists every key with its unit.
 
@@ -160,6 +162,11 @@ pub enum Command {
     /// sample, one JSON line per run, in shards that concatenate to the whole.
     #[command(long_about = BATCH_LONG_ABOUT, after_help = BATCH_EXAMPLES)]
     Batch(BatchArgs),
+
+    /// Stability margins of every linear law at the force input: gain margins, phase
+    /// margin, disk margin, with their frequencies; the LQG law with its Kalman filter.
+    #[command(long_about = MARGINS_LONG_ABOUT, after_help = MARGINS_EXAMPLES)]
+    Margins(MarginsArgs),
 
     /// The linearised force loop of the hydraulic actuator: flow gain, equivalent series
     /// damping against the body's critical damping, and the gain that avoids lock-up.
@@ -1543,6 +1550,54 @@ pub struct BatchArgs {
 }
 
 // ------------------------------------------------------------------------ force-loop
+
+const MARGINS_LONG_ABOUT: &str = "\
+Stability margins of each linear law with the loop broken at the force input u, the whole
+force between the masses (an ideal actuator delivers it, as the LQR is designed), in the
+negative-feedback convention L(s) = −k (sI − A)⁻¹ b for a state feedback u = k x, and
+L(s) = −K_c(s) P(s) for the LQG law (the standard LQR on the steady-state Kalman filter's
+estimate from the sensors sensors.*, designed for the road and force error estimation.*;
+loop-transfer recovery with estimation.ltr_force_noise > 0). The sub-optimal and
+five-signal laws are taken as their equivalent state feedbacks.
+
+  gain margins   the factors κ > 1 and κ < 1 nearest 1 at which κ L reaches −1 (dB;
+                 none: ±inf), at the phase crossovers
+  phase margin   180° + ∠L at the gain crossover |L| = 1 where it is smallest, with the
+                 delay margin PM/ω_c
+  disk margin    α = 2 / max|S − T| (Seiler, Packard & Gahinet 2020, symmetric disk):
+                 every gain in [(2 − α)/(2 + α), (2 + α)/(2 − α)] together with a phase
+                 change up to 2 atan(α/2) keeps the loop stable
+
+The LQR guarantees a gain margin of [−6 dB, +inf) and 60° (Safonov & Athans 1977); the
+LQG law has no guaranteed margins (Doyle 1978): try --set sensors.set=travel. The
+crossovers come from a logarithmic sweep (200 points per decade, three decades beyond
+the loop's poles) refined by bisection. --json prints every quantity with snake_case
+keys that end in their unit.";
+
+const MARGINS_EXAMPLES: &str = "\
+Examples:
+  suspension margins
+  suspension margins --controller optimal,lqg --set sensors.set=travel
+  suspension margins --controller lqg --set sensors.set=travel --set estimation.ltr_force_noise=1e4
+  suspension margins --json | jq '.laws[] | {controller, phase_margin}'";
+
+/// Arguments of `suspension margins`.
+#[derive(Debug, Args)]
+pub struct MarginsArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// The controllers, comma separated: optimal, sub-optimal, five-signal,
+    /// frequency-shaped, passive, skyhook, groundhook, hybrid, lqg; `all` for every
+    /// linear law but the LQG.
+    #[arg(long, value_name = "NAMES", default_value = "all,lqg")]
+    pub controller: String,
+
+    /// Write one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
 
 const FORCE_LOOP_LONG_ABOUT: &str = "\
 The force loop of the hydraulic actuator linearised at null (docs/model.md section 3.6; thesis

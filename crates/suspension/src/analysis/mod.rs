@@ -7,6 +7,8 @@
 //! * [`stochastic`]: RMS metrics on a white road velocity by one Lyapunov solve, with the
 //!   ISO 2631-1 weighting, and the same metrics from simulated signals.
 //! * [`compare`]: one row of metrics per controller on an ISO 8608 road.
+//! * [`margins`]: gain, phase, delay and disk margins of every linear law at the force
+//!   input, the LQG law's included.
 //! * [`spectral`]: integrals over frequency with error control (adaptive Gauss–Kronrod in
 //!   ln f with power-law tails), for exact RMS values where no Lyapunov equation applies.
 //! * [`periodic`]: the sinusoidal steady state of a nonlinear model, detected period by
@@ -20,6 +22,7 @@ pub mod compare;
 pub mod frequency;
 pub mod hydraulic_runs;
 pub mod identification;
+pub mod margins;
 pub mod parallel;
 pub mod periodic;
 pub mod spectral;
@@ -194,6 +197,19 @@ pub enum AnalysisError {
     /// The hydraulic model refused its data or state.
     #[error("{0}")]
     Hydraulic(#[from] crate::hydraulic::HydraulicError),
+    /// The Kalman filter or the LQG law could not be designed.
+    #[error("LQG: {0}")]
+    Estimation(#[from] crate::estimation::EstimationError),
+    /// The LQG law asked to drive the nonlinear hydraulic model, which has no estimator.
+    #[error(
+        "the {controller} controller needs its Kalman filter, which the hydraulic model does \
+         not simulate; analyse it through the ideal actuator (`freq`, `step`, `compare`, \
+         `margins`)"
+    )]
+    EstimatorNotSimulated {
+        /// Its name.
+        controller: &'static str,
+    },
     /// The controller is nonlinear and has no linear closed loop.
     #[error(
         "the {controller} controller is nonlinear: it has no transfer function; \
@@ -247,6 +263,7 @@ pub fn linear_closed_loop(
         Controller::Skyhook => baseline(LinearBaseline::Skyhook)?,
         Controller::Groundhook => baseline(LinearBaseline::Groundhook)?,
         Controller::Hybrid => baseline(LinearBaseline::Hybrid)?,
+        Controller::Lqg => crate::estimation::design_lqg(study, report)?.closed_loop(study)?,
         Controller::SemiActiveSkyhook | Controller::SemiActiveClipped => {
             return Err(AnalysisError::Nonlinear {
                 controller: controller.name(),

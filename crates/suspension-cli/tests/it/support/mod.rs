@@ -67,7 +67,7 @@ impl Run {
 }
 
 /// The subcommands of the binary.
-pub const COMMANDS: [&str; 18] = [
+pub const COMMANDS: [&str; 19] = [
     "report",
     "design",
     "freq",
@@ -78,6 +78,7 @@ pub const COMMANDS: [&str; 18] = [
     "simulate",
     "sweep",
     "batch",
+    "margins",
     "force-loop",
     "size-valve",
     "fit",
