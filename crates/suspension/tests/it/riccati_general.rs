@@ -116,6 +116,7 @@ fn carex_set_with_e_and_s_solves_the_generalised_equation() {
     // of the generalised equation, recomputed here, at the level of the reduced solve
     // (the reduction by E⁻¹ with κ₁(E) ≈ 1.3 adds a few ulps), and a stable closed loop.
     let mut solved = 0;
+    let mut tried = 0;
     for ex in test_set().into_iter().filter(|e| e.n() <= 64) {
         let (n, m) = (ex.n(), ex.m());
         for (e, s) in [
@@ -123,6 +124,7 @@ fn carex_set_with_e_and_s_solves_the_generalised_equation() {
             (None, Some(s_of(n, m))),
             (Some(e_of(n)), Some(s_of(n, m))),
         ] {
+            tried += 1;
             let Ok(sol) = solve_care_general(
                 &ex.a,
                 &ex.b,
@@ -161,10 +163,13 @@ fn carex_set_with_e_and_s_solves_the_generalised_equation() {
                 .all(|p| p.re < 0.0));
         }
     }
-    // 66 of the 78 combinations are solved (measured); the other 12 are refused with
-    // Hamiltonian eigenvalues on the imaginary axis (Q − SR⁻¹Sᵀ indefinite with r ≪ 1, or
-    // E moving a weakly damped mode); scipy 1.17.1 refuses 11 of those 12 as well.
-    assert!(solved >= 66, "only {solved} solved");
+    // 24 examples of n ≤ 64, three combinations each. 60 of the 72 are solved (measured);
+    // the other 12 (CAREX 1.6, 2.4 at 1e−7, 2.8 at 1e−6, 2.9 and 3.2 with S; 2.5 at 1e−2
+    // and 1e−4 with E) are refused with Hamiltonian eigenvalues on the imaginary axis
+    // (Q − SR⁻¹Sᵀ indefinite with r ≪ 1, or E moving a weakly damped mode); scipy 1.17.1
+    // refuses 11 of those 12 as well.
+    assert_eq!(tried, 72, "the test set changed");
+    assert!(solved >= 60, "only {solved} of {tried} solved");
 }
 
 #[test]
