@@ -194,7 +194,7 @@ impl LyapunovSolver {
 }
 
 /// Diagonal blocks (start, size) of a quasi upper-triangular matrix.
-fn diagonal_blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
+pub(crate) fn diagonal_blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
     let n = t.nrows();
     let mut blocks = Vec::with_capacity(n);
     let mut i = 0;

@@ -9,6 +9,7 @@ pub mod hessenberg;
 pub mod lyapunov;
 #[cfg(feature = "serde")]
 pub(crate) mod serialization;
+pub mod stein;
 
 use nalgebra::{Complex, DMatrix};
 
