@@ -223,6 +223,25 @@ pub(crate) fn relative_asymmetry(m: &DMatrix<f64>) -> f64 {
 /// σ_min[A − λI, B] ≤ 1e3·n·ε·‖A‖_F. So `{a: 1e200, b: 1}` or `{a: 1, b: 1e-200}` are
 /// stabilisable (the unscaled ratio σ_min/‖[A, B]‖ called them not).
 pub(crate) fn stabilisability_error(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Option<CareError> {
+    uncontrollable_mode(a, b, |lambda, scale, tol| lambda.re >= -tol * scale).map(
+        |(lambda, ratio)| CareError::NotStabilisable {
+            re: lambda.re,
+            im: lambda.im,
+            pbh_ratio: ratio,
+        },
+    )
+}
+
+/// The first eigenvalue λ of A selected by `unstable(λ, ‖A‖_F, tol)` (‖A‖_F of the
+/// balanced pair) whose PBH matrix [A − λI, B] is rank deficient,
+/// with σ_min[A − λI, B] / ‖A‖_F; the balancing, scaling and decidability rules are those
+/// of [`stabilisability_error`]. The continuous test selects Re λ ≥ −tol·‖A‖; the
+/// discrete one (`riccati::discrete`) |λ| ≥ 1 − tol.
+pub(crate) fn uncontrollable_mode(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    unstable: impl Fn(nalgebra::Complex<f64>, f64, f64) -> bool,
+) -> Option<(nalgebra::Complex<f64>, f64)> {
     use nalgebra::Complex;
     let n = a.nrows();
     let m = b.ncols();
@@ -260,7 +279,7 @@ pub(crate) fn stabilisability_error(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Optio
     let decidable = smallest >= tol * scale;
     let ev = crate::linalg::eigenvalues(&a)?;
     for lambda in ev {
-        if lambda.re < -tol * scale {
+        if !unstable(lambda, scale, tol) {
             continue;
         }
         // Divided by the scale, so that the singular values are of order one.
@@ -280,11 +299,7 @@ pub(crate) fn stabilisability_error(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Optio
         let sv = pbh.singular_values();
         let ratio = sv.iter().copied().fold(f64::INFINITY, f64::min);
         if ratio <= tol && decidable {
-            return Some(CareError::NotStabilisable {
-                re: lambda.re,
-                im: lambda.im,
-                pbh_ratio: ratio,
-            });
+            return Some((lambda, ratio));
         }
     }
     None

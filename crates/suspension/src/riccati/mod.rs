@@ -31,6 +31,7 @@
 // `solve_care`; not part of the suspension API. Its own doc says so.
 pub mod carex;
 mod checks;
+pub mod discrete;
 mod newton;
 mod prescale;
 mod scaling;
