@@ -137,6 +137,7 @@ pub mod quarter_car;
 pub mod random;
 pub mod riccati;
 pub mod road;
+pub mod sampled;
 pub mod vehicle;
 
 pub use nalgebra;
