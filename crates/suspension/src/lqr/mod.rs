@@ -27,6 +27,7 @@ pub mod frequency_shaped;
 pub mod labels;
 pub mod performance;
 pub mod poles;
+pub mod sampled;
 pub mod standard;
 pub mod sub_optimal;
 pub mod thesis;

@@ -229,3 +229,53 @@ fn bad_sample_times_and_delays_are_errors_and_poles_map_to_the_s_plane() {
     assert!((s - Complex::new(-3.0, 4.0)).norm() < 1e-12);
     assert!(s_plane_pole(Complex::new(0.0, 0.0), h).is_none());
 }
+
+#[test]
+fn the_thesis_lqr_study_over_rates_and_delays() {
+    use suspension::lqr::sampled::{sampled_study, SampledStudyError};
+    let study = suspension::Study::THESIS_RIG;
+    let rates = [1000.0, 500.0, 100.0, 20.0];
+    let out = sampled_study(&study, &rates, &[0.0]).unwrap();
+    let j = out.continuous_performance_index;
+    let mut last_increase = 0.0;
+    for c in &out.cases {
+        // The sampled design is stable at every rate, never better than the continuous
+        // LQR, never worse than emulation, and its J equals x̂(0)ᵀ X_d x̂(0).
+        let d = &c.designed;
+        assert!(d.stable && d.spectral_radius < 1.0);
+        let jd = d.performance_index.unwrap();
+        assert!(jd > j, "{}", c.sample_rate_hz);
+        if let Some(je) = c.emulation.performance_index {
+            assert!(jd <= je * (1.0 + 1e-12), "{}", c.sample_rate_hz);
+        }
+        // The loss grows as the rate falls.
+        let inc = d.increase_percent.unwrap();
+        assert!(inc > last_increase);
+        last_increase = inc;
+        // s = ln(z)/h maps the poles back (the CARE's poles at 1 kHz within O(h)).
+        for p in &d.poles {
+            let z = Complex::new(p.z_re, p.z_im);
+            let s = Complex::new(p.s_re_rad_per_s.unwrap(), p.s_im_rad_per_s.unwrap());
+            assert!(((s * c.sample_time_s).exp() - z).norm() < 1e-14);
+        }
+    }
+    // At 1 kHz the design is within 0.012 % of the continuous J (X_d − X = O(h²)).
+    assert!(out.cases[0].designed.increase_percent.unwrap() < 0.012);
+    // The whole-sample delay at 100 Hz: the delay state's gain is reported (5 entries).
+    let out = sampled_study(&study, &[100.0], &[0.01]).unwrap();
+    assert_eq!(out.cases[0].designed.gain.len(), 5);
+    assert!(out.cases[0].designed.stable);
+    // Bad input is a typed error before any work.
+    for (rates, delays) in [
+        (vec![0.0], vec![0.0]),
+        (vec![-5.0], vec![0.0]),
+        (vec![f64::NAN], vec![0.0]),
+    ] {
+        let e = sampled_study(&study, &rates, &delays).unwrap_err();
+        assert!(matches!(e, SampledStudyError::SampleRate { .. }), "{e}");
+    }
+    let e = sampled_study(&study, &[1000.0], &[2e-3]).unwrap_err();
+    assert!(matches!(e, SampledStudyError::Delay { .. }), "{e}");
+    let e = sampled_study(&study, &[], &[0.0]).unwrap_err();
+    assert!(matches!(e, SampledStudyError::Cases { .. }), "{e}");
+}
