@@ -33,6 +33,8 @@ continuous-time algebraic Riccati equation (CARE) solver with accuracy diagnosti
   compare      RMS ride metrics of every controller on an ISO 8608 random road
   road         a seeded ISO 8608 road profile as a time series, and its spectrum
   riccati      solve any CARE given as JSON
+  sampled      the LQR run at sample rates with a computation delay: emulation against
+               the discrete (DARE) design, poles, stability and cost
   simulate     one run of a controller through the hydraulic actuator (or an ideal one):
                the thesis's step test, a road step, a sine or an ISO road
   sweep        repeat a hydraulic run for several values of any configuration key
@@ -88,6 +90,8 @@ Examples:
   suspension force-loop                      why the rig locks up, and the gain that cures it
   suspension size-valve                      the valve that cures it, checked by simulation
   suspension riccati --input care.json       solve Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q = 0
+  suspension sampled --rates 1000,200,50 --delays 0,0.001
+                                             the LQR sampled: stability and cost
   suspension config --list                   every configuration key with its unit
   suspension design --preset passenger-car   the full car's centralised LQR and every law
   suspension freq --preset passenger-car --input anti-phase --speed 20
@@ -143,6 +147,11 @@ pub enum Command {
     /// Solve a continuous-time algebraic Riccati equation given as JSON.
     #[command(long_about = RICCATI_LONG_ABOUT, after_help = RICCATI_EXAMPLES)]
     Riccati(RiccatiArgs),
+
+    /// The standard LQR as a sampled controller: stability and performance against the
+    /// sample rate and the computation delay (emulation and the DARE design).
+    #[command(long_about = SAMPLED_LONG_ABOUT, after_help = SAMPLED_EXAMPLES)]
+    Sampled(SampledArgs),
 
     /// One run of a controller through the hydraulic actuator model (or an ideal
     /// actuator): time series, peaks, the integrator used.
@@ -340,6 +349,60 @@ pub struct DesignArgs {
     /// Configuration.
     #[command(flatten)]
     pub config: ConfigArgs,
+
+    /// Write one JSON object (SI units; floats as shortest round-trip decimals).
+    #[arg(long)]
+    pub json: bool,
+}
+
+const SAMPLED_LONG_ABOUT: &str = "\
+Run the standard LQR of the quarter car as a discrete-time controller: the state is
+sampled every h = 1/f_s seconds, the input is applied after a computation delay τ
+(0 ≤ τ ≤ h) and held (zero-order hold). For every sample rate and delay, two laws on the
+exact discrete equivalent of the plant and of the continuous cost:
+
+  emulation   the continuous gain K applied at the samples (u[k] = K x̂[k])
+  designed    the sampled LQR: the discrete Riccati equation (DARE) of the sampled plant
+              with the sampled cost (Van Loan 1978), the law that minimises the continuous
+              cost among ZOH inputs; with a delay its state is [x̂; u[k−1]] and its gain
+              has a fifth entry on the previous input
+
+Each row gives the spectral radius max|z| of the closed loop (< 1 stable) and the step
+performance index J, the continuous cost ∫ ( r u² + q1 (x1 − x0)² + q2 (x1 − x2)² ) dt of
+the sampled loop after a unit road step (exact, from a Stein equation; no ½ factor), with
+its increase over the continuous LQR's J (%). With one rate and one delay the designed
+gain and both laws' closed-loop poles follow, in z and as s = ln(z)/h (rad/s).
+
+--json: {\"continuous_gain\", \"continuous_performance_index\", \"cases\": [{\"sample_rate_hz\",
+\"sample_time_s\", \"delay_s\", \"emulation\", \"designed\": {\"gain\", \"poles\": [{\"z_re\",
+\"z_im\", \"modulus\", \"s_re_rad_per_s\", \"s_im_rad_per_s\"}], \"spectral_radius\",
+\"stable\", \"performance_index\", \"increase_percent\"}, \"dare\"}]}.
+
+A rate that is not a finite number > 0 Hz, or a delay outside 0 s to 1/rate, stops with exit
+status 2.";
+
+const SAMPLED_EXAMPLES: &str = "\
+Examples:
+  suspension sampled
+  suspension sampled --rates 1000 --delays 0.0005
+  suspension sampled --rates 1000,500,200,100,50,20 --delays 0,0.001 --json";
+
+/// Arguments of `suspension sampled`.
+#[derive(Debug, Args)]
+pub struct SampledArgs {
+    /// Configuration.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+
+    /// Sample rates f_s (Hz), comma-separated.
+    #[arg(long, value_name = "HZ,..", value_delimiter = ',',
+          default_values_t = vec![1000.0, 500.0, 200.0, 100.0, 50.0, 20.0])]
+    pub rates: Vec<f64>,
+
+    /// Computation delays τ (s), comma-separated; each must be from 0 s to 1/rate for
+    /// every rate.
+    #[arg(long, value_name = "S,..", value_delimiter = ',', default_values_t = vec![0.0])]
+    pub delays: Vec<f64>,
 
     /// Write one JSON object (SI units; floats as shortest round-trip decimals).
     #[arg(long)]

@@ -13,6 +13,7 @@ pub mod man;
 pub mod report;
 pub mod riccati;
 pub mod road;
+pub mod sampled;
 pub mod schema;
 pub mod simulate;
 pub mod simulate_vehicle;

@@ -22,6 +22,7 @@ pub mod force_loop;
 pub mod freq;
 pub mod riccati;
 pub mod road;
+pub mod sampled;
 pub mod simulate;
 pub mod size_valve;
 pub mod step;
@@ -42,6 +43,7 @@ pub fn documents() -> Vec<(&'static str, Schema)> {
     vec![
         ("design", design::schema()),
         ("riccati", riccati::schema()),
+        ("sampled", sampled::schema()),
         ("freq", freq::schema()),
         ("step", step::schema()),
         ("compare", compare::schema()),

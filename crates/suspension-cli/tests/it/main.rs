@@ -23,6 +23,7 @@ mod cli_report;
 mod cli_riccati;
 mod cli_road;
 mod cli_road_tracks;
+mod cli_sampled;
 mod cli_schema;
 mod cli_simulate;
 mod cli_simulate_vehicle;

@@ -843,6 +843,14 @@ fn schemas_are_checked_in() {
     let schemas: Vec<(&str, Value)> = vec![
         ("design_report", schema_of::<DesignReport>()),
         ("care_solution", schema_of::<CareSolution>()),
+        (
+            "dare_solution",
+            schema_of::<suspension::riccati::discrete::DareSolution>(),
+        ),
+        (
+            "sampled_study",
+            schema_of::<suspension::lqr::sampled::SampledStudy>(),
+        ),
         ("frequency_response", schema_of::<FrequencyResponse>()),
         (
             "invariant_point",

@@ -67,7 +67,7 @@ impl Run {
 }
 
 /// The subcommands of the binary.
-pub const COMMANDS: [&str; 17] = [
+pub const COMMANDS: [&str; 18] = [
     "report",
     "design",
     "freq",
@@ -75,6 +75,7 @@ pub const COMMANDS: [&str; 17] = [
     "compare",
     "road",
     "riccati",
+    "sampled",
     "simulate",
     "sweep",
     "force-loop",
