@@ -29,10 +29,14 @@
 //! * [`config`]: dotted keys ([`config::KEYS`]), presets, TOML layers, `KEY=VALUE`
 //!   overrides, validation.
 //! * [`quarter_car`]: the two-mass quarter-car model and its LQR coordinates.
-//! * [`lqr`]: the thesis's LQR designs, performance indices and closed-loop poles.
-//! * [`riccati`]: the CARE solver ([`solve_care`]); [`riccati::carex`] holds the CAREX
-//!   benchmark data its tests use.
-//! * [`linalg`]: dense kernels, the Lyapunov solver, the matrix exponential.
+//! * [`lqr`]: the thesis's LQR designs, performance indices and closed-loop poles;
+//!   [`lqr::sampled`] runs the standard LQR at sample rates with a computation delay.
+//! * [`riccati`]: the CARE solver ([`solve_care`]) and the DARE solver
+//!   ([`riccati::discrete`]); [`riccati::carex`] holds the CAREX benchmark data its tests
+//!   use.
+//! * [`sampled`]: the exact discrete equivalent of a plant and a continuous cost under a
+//!   zero-order hold with a computation delay (the sampled LQR).
+//! * [`linalg`]: dense kernels, the Lyapunov and Stein solvers, the matrix exponential.
 //! * [`analysis`]: closed loops of every controller, frequency and time responses,
 //!   invariant points, stochastic ride metrics, spectral integrals with error control,
 //!   comparisons, hydraulic runs, valve sizing.
