@@ -53,12 +53,12 @@ Every quantity is SI: masses in kg, stiffnesses in N/m, forces in N, poles in ra
 frequencies in Hz, speeds in m/s.
 
 Configuration (report, design, freq, step, compare, simulate, sweep, force-loop,
-size-valve, fit, synthesize, config): the preset `thesis-rig` (the thesis's quarter car)
-sets every key, or `--preset passenger-car` (a full car); a TOML file given with --config
-overrides it key by key; each --set KEY=VALUE overrides both, in order. The key
-vehicle.model (quarter, half, full) chooses the vehicle: report, design, freq, step,
+size-valve, fit, synthesize, sampled, config): the preset `thesis-rig` (the thesis's
+quarter car) sets every key, or `--preset passenger-car` (a full car); a TOML file given
+with --config overrides it key by key; each --set KEY=VALUE overrides both, in order. The
+key vehicle.model (quarter, half, full) chooses the vehicle: report, design, freq, step,
 compare, simulate, size-valve and config work on the half and full car too; sweep,
-force-loop, fit and synthesize take the quarter car of the vehicle.* keys (for
+force-loop, fit, synthesize and sampled take the quarter car of the vehicle.* keys (for
 passenger-car, its front-left corner). `suspension config --list` lists every key with
 its unit.
 

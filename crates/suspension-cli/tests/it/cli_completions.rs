@@ -227,7 +227,7 @@ fn man_out_writes_one_page_per_command() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("a directory for the pages");
     let out = ok(&["man", "--out", dir.to_str().expect("a UTF-8 path")]);
-    assert!(out.starts_with("Wrote 18 man pages"), "{out}");
+    assert!(out.starts_with("Wrote 19 man pages"), "{out}");
     let mut names = vec!["suspension".to_string()];
     names.extend(clap_commands().iter().map(|c| format!("suspension-{c}")));
     for name in &names {
