@@ -15,6 +15,7 @@ pub mod margins;
 pub mod report;
 pub mod riccati;
 pub mod road;
+pub mod sampled;
 pub mod schema;
 pub mod simulate;
 pub mod simulate_vehicle;

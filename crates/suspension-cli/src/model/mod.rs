@@ -24,6 +24,7 @@ pub mod freq;
 pub mod margins;
 pub mod riccati;
 pub mod road;
+pub mod sampled;
 pub mod simulate;
 pub mod size_valve;
 pub mod step;
@@ -44,6 +45,7 @@ pub fn documents() -> Vec<(&'static str, Schema)> {
     vec![
         ("design", design::schema()),
         ("riccati", riccati::schema()),
+        ("sampled", sampled::schema()),
         ("freq", freq::schema()),
         ("step", step::schema()),
         ("compare", compare::schema()),
