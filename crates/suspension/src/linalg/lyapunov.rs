@@ -295,6 +295,25 @@ fn solve_small_sylvester(
             }
         }
     }
+    solve_kronecker_block(m, v, dim, q, f64::EPSILON * scale).map_err(|best| {
+        LyapunovError::Singular {
+            min_separation: best,
+        }
+    })
+}
+
+/// Solve the (p q) × (p q) system `m z = v` (dim = p q ≤ 4) by Gaussian elimination with
+/// complete pivoting and return z as the p × q block Y with vec Y = z (row-major,
+/// Y[a][b] = z[a q + b]): the small Kronecker systems of the Lyapunov and Stein
+/// solvers' 1 × 1 and 2 × 2 diagonal blocks. A pivot not above `threshold` is
+/// `Err(pivot)`: the block's operator is singular to working accuracy.
+pub(crate) fn solve_kronecker_block(
+    mut m: [[f64; 4]; 4],
+    mut v: [f64; 4],
+    dim: usize,
+    q: usize,
+    threshold: f64,
+) -> Result<[[f64; 2]; 2], f64> {
     let mut col_perm = [0usize, 1, 2, 3];
     for k in 0..dim {
         // complete pivoting
@@ -308,10 +327,8 @@ fn solve_small_sylvester(
                 }
             }
         }
-        if !(best > f64::EPSILON * scale) {
-            return Err(LyapunovError::Singular {
-                min_separation: best,
-            });
+        if !(best > threshold) {
+            return Err(best);
         }
         m.swap(k, pr);
         v.swap(k, pr);

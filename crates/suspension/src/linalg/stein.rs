@@ -234,54 +234,9 @@ fn solve_small_stein(
             m[r][r] -= 1.0;
         }
     }
-    let mut col_perm = [0usize, 1, 2, 3];
-    for k in 0..dim {
-        let (mut pr, mut pc, mut best) = (k, k, -1.0);
-        for (i, row) in m.iter().enumerate().take(dim).skip(k) {
-            for (j, &e) in row.iter().enumerate().take(dim).skip(k) {
-                if e.abs() > best {
-                    best = e.abs();
-                    pr = i;
-                    pc = j;
-                }
-            }
-        }
-        if !(best > 16.0 * f64::EPSILON * scale) {
-            return Err(SteinError::Singular {
-                min_separation: best.max(0.0),
-            });
-        }
-        m.swap(k, pr);
-        v.swap(k, pr);
-        if pc != k {
-            for row in m.iter_mut() {
-                row.swap(k, pc);
-            }
-            col_perm.swap(k, pc);
-        }
-        for i in k + 1..dim {
-            let f = m[i][k] / m[k][k];
-            if f != 0.0 {
-                let pivot_row = m[k];
-                for (e, pv) in m[i].iter_mut().zip(pivot_row.iter()).take(dim).skip(k) {
-                    *e -= f * pv;
-                }
-                v[i] -= f * v[k];
-            }
-        }
-    }
-    let mut z = [0.0_f64; 4];
-    for k in (0..dim).rev() {
-        let mut s = v[k];
-        for j in k + 1..dim {
-            s -= m[k][j] * z[j];
-        }
-        z[k] = s / m[k][k];
-    }
-    let mut sol = [[0.0_f64; 2]; 2];
-    for k in 0..dim {
-        let var = col_perm[k];
-        sol[var / q][var % q] = z[k];
-    }
-    Ok(sol)
+    super::lyapunov::solve_kronecker_block(m, v, dim, q, 16.0 * f64::EPSILON * scale).map_err(
+        |best| SteinError::Singular {
+            min_separation: best.max(0.0),
+        },
+    )
 }
