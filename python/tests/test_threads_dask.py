@@ -97,17 +97,22 @@ def test_dask_reruns_a_killed_workers_chunks(client):
 
     local = sp.batch(STUDY, vary=VARY, n=2000, seed=5, job="freq", points=15)
     pids = client.run(os.getpid)  # {worker address: its process id}
-    victim = sorted(pids.values())[0]
+    victim_address, victim = min(pids.items(), key=lambda item: item[1])
     killed_at = []
 
-    def kill_one_later():
-        time.sleep(0.5)
-        # SIGKILL of one worker process mid-run: its nanny starts a new one and the
-        # scheduler reruns the tasks the dead worker held.
+    def kill_one_when_busy():
+        # SIGKILL of one worker process mid-run, as soon as the scheduler has given it a
+        # chunk (not after a fixed sleep, which an idle fast machine can outlast): its
+        # nanny starts a new one and the scheduler reruns the tasks the dead worker held.
+        deadline = time.perf_counter() + 60
+        while time.perf_counter() < deadline:
+            if client.processing().get(victim_address):
+                break
+            time.sleep(0.005)
         os.kill(victim, signal.SIGKILL)
         killed_at.append(time.perf_counter())
 
-    killer = threading.Thread(target=kill_one_later)
+    killer = threading.Thread(target=kill_one_when_busy)
     killer.start()
     remote = sp.batch(STUDY, vary=VARY, n=2000, seed=5, job="freq", points=15,
                       client=client, chunks=40)
