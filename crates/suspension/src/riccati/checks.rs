@@ -171,21 +171,30 @@ fn near_zero_note(near_zero: bool, h_norm: f64) -> String {
 /// 16 digits is symmetric to a few ulps; anything larger is a modelling error.
 pub(crate) const SYMMETRY_TOLERANCE: f64 = 1e-12;
 
-pub(crate) fn check_finite(name: &'static str, m: &DMatrix<f64>) -> Result<(), CareError> {
+/// The first entry of `m` (column by column) that is not finite: (row, column, value).
+/// Shared by the CARE's and the DARE's input checks, each with its own error type.
+pub(crate) fn first_non_finite(m: &DMatrix<f64>) -> Option<(usize, usize, f64)> {
     for j in 0..m.ncols() {
         for i in 0..m.nrows() {
             let v = m[(i, j)];
             if !v.is_finite() {
-                return Err(CareError::NonFinite {
-                    matrix: name,
-                    row: i,
-                    col: j,
-                    value: v,
-                });
+                return Some((i, j, v));
             }
         }
     }
-    Ok(())
+    None
+}
+
+pub(crate) fn check_finite(name: &'static str, m: &DMatrix<f64>) -> Result<(), CareError> {
+    match first_non_finite(m) {
+        Some((row, col, value)) => Err(CareError::NonFinite {
+            matrix: name,
+            row,
+            col,
+            value,
+        }),
+        None => Ok(()),
+    }
 }
 
 pub(crate) fn check_shape(
@@ -194,7 +203,7 @@ pub(crate) fn check_shape(
     rows: usize,
     cols: usize,
 ) -> Result<(), CareError> {
-    if m.nrows() != rows || m.ncols() != cols {
+    if m.shape() != (rows, cols) {
         return Err(CareError::DimensionMismatch {
             matrix: name,
             rows: m.nrows(),

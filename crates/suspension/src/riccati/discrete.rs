@@ -796,20 +796,15 @@ fn stein_separation(ac: &DMatrix<f64>) -> Option<f64> {
 }
 
 fn check_finite(name: &'static str, m: &DMatrix<f64>) -> Result<(), DareError> {
-    for j in 0..m.ncols() {
-        for i in 0..m.nrows() {
-            let v = m[(i, j)];
-            if !v.is_finite() {
-                return Err(DareError::NonFinite {
-                    matrix: name,
-                    row: i,
-                    col: j,
-                    value: v,
-                });
-            }
-        }
+    match super::checks::first_non_finite(m) {
+        Some((row, col, value)) => Err(DareError::NonFinite {
+            matrix: name,
+            row,
+            col,
+            value,
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 fn check_shape(
