@@ -15,7 +15,7 @@
 use super::parallel::parallel_map;
 use super::periodic::{
     run_propagator_to_periodic, shoot_to_periodic, PeriodicOptions, PeriodicResponse,
-    PeriodicSignal, Propagator, Shooting, ShootingOptions, ShootingReport,
+    PeriodicSignal, Propagator, Shooting, ShootingIntegrator, ShootingOptions, ShootingReport,
 };
 use super::AnalysisError;
 use crate::budget::Estimate;
@@ -356,6 +356,17 @@ fn absolute_tolerances(model: &HydraulicModel, rtol: f64) -> Vec<f64> {
     typical.iter().map(|t| rtol * t).collect()
 }
 
+/// The adaptive integrators' options for `settings` (the per-state absolute tolerances
+/// are [`absolute_tolerances`]).
+fn adaptive_options(settings: &RunSettings) -> AdaptiveOptions {
+    AdaptiveOptions {
+        relative_tolerance: settings.relative_tolerance,
+        absolute_tolerance: 1e-12,
+        max_steps: 10_000_000,
+        ..AdaptiveOptions::default()
+    }
+}
+
 enum Engine {
     Rk4(FixedStepRk4),
     Adaptive(DormandPrince),
@@ -378,12 +389,7 @@ impl ModelPropagator<'_> {
     ) -> Result<ModelPropagator<'a>, AnalysisError> {
         let n = model.state_layout().dimension;
         let atol = absolute_tolerances(model, settings.relative_tolerance);
-        let options = AdaptiveOptions {
-            relative_tolerance: settings.relative_tolerance,
-            absolute_tolerance: 1e-12,
-            max_steps: 10_000_000,
-            ..AdaptiveOptions::default()
-        };
+        let options = adaptive_options(settings);
         let engine = match plan.kind {
             IntegratorKind::Rk4 => Engine::Rk4(FixedStepRk4::new(
                 n,
@@ -905,8 +911,8 @@ pub struct HydraulicPoint {
     /// Function evaluations spent.
     pub function_evaluations: usize,
     /// The Newton shooting that found the orbit (its iterations, closure and largest
-    /// Floquet multiplier); `None` when the run integrated until periodic (a plan other
-    /// than RK4, or shooting gave up).
+    /// Floquet multiplier); `None` when the run integrated until periodic (the adaptive
+    /// Dormand–Prince plan, a supply that is not constant, or shooting gave up).
     pub shooting: Option<ShootingReport>,
 }
 
@@ -1160,21 +1166,28 @@ fn sine_point(
             }
         }
     };
-    // Shooting first (RK4 plans: the sensitivities share RK4's discrete map; a constant
-    // supply: shooting needs a model periodic at the road's period), then, if it gives
-    // up, integration until periodic from the best start it found.
+    // Shooting first (RK4 plans: the sensitivities share RK4's discrete map; stiff plans:
+    // RODAS4 with its own sensitivities; a constant supply: shooting needs a model
+    // periodic at the road's period), then, if it gives up, integration until periodic
+    // from the best start it found.
     let mut start = x0.to_vec();
     let (mut shooting_periods, mut shooting_evaluations) = (0usize, 0usize);
     let mut shot: Option<PeriodicResponse> = None;
-    if let (true, true, IntegratorKind::Rk4, Some(h)) = (
-        periodic.shooting,
-        model.has_constant_supply(),
-        plan.kind,
-        plan.rk4_step_s,
-    ) {
+    let integrator = match (plan.kind, plan.rk4_step_s) {
+        (IntegratorKind::Rk4, Some(h)) => Some(ShootingIntegrator::Rk4 { step_s: h }),
+        (IntegratorKind::Stiff, _) => Some(ShootingIntegrator::Rodas4 {
+            options: adaptive_options(settings),
+            absolute_tolerances: Some(absolute_tolerances(&model, settings.relative_tolerance)),
+            max_steps_per_run: settings.max_steps_per_run,
+        }),
+        _ => None,
+    };
+    if let (true, true, Some(integrator)) =
+        (periodic.shooting, model.has_constant_supply(), integrator)
+    {
         let outcome = shoot_to_periodic(
             &mut model,
-            h,
+            &integrator,
             x0,
             f,
             &signals,

@@ -123,7 +123,7 @@ pub struct PeriodicOptions {
     /// Samples per period at which the integrator stops exactly (≥ 8).
     pub samples_per_period: usize,
     /// Try Newton shooting first ([`shoot_to_periodic`]) where the caller's integrator
-    /// allows it (fixed-step RK4 with an analytic Jacobian), falling back on integrating
+    /// allows it (fixed-step RK4 or RODAS4, with an analytic Jacobian), falling back on integrating
     /// until periodic when it gives up; `false`: integrate until periodic only.
     pub shooting: bool,
 }
@@ -538,8 +538,8 @@ struct FrozenSensitivity<'a, S: OdeJacobian + ?Sized> {
     y: Vec<f64>,
     jacobian: Vec<f64>,
     work: crate::ode::Rk4Workspace,
+    /// Work of [`crate::ode::rk4_tangent`] (2 n²).
     horner: Vec<f64>,
-    product: Vec<f64>,
     evaluations: usize,
 }
 
@@ -554,8 +554,7 @@ impl<'a, S: OdeJacobian + ?Sized> FrozenSensitivity<'a, S> {
             y: vec![0.0; n * (n + 1)],
             jacobian: vec![0.0; n * n],
             work: crate::ode::Rk4Workspace::new(n),
-            horner: vec![0.0; n * n],
-            product: vec![0.0; n * n],
+            horner: vec![0.0; 2 * n * n],
             evaluations: 0,
         }
     }
@@ -580,24 +579,7 @@ impl<'a, S: OdeJacobian + ?Sized> FrozenSensitivity<'a, S> {
         crate::ode::rk4_step(self.system, self.t_s, x, h, &mut self.work)?;
         self.evaluations += 4;
         // Horner: W = Φ; for c in [1/4, 1/3, 1/2, 1]: W = Φ + c h J W. Then Φ = W.
-        self.horner.copy_from_slice(phi);
-        for c in [0.25, 1.0 / 3.0, 0.5, 1.0] {
-            let ch = c * h;
-            for i in 0..n {
-                let out = &mut self.product[i * n..(i + 1) * n];
-                out.copy_from_slice(&phi[i * n..(i + 1) * n]);
-                for (k, &jik) in self.jacobian[i * n..(i + 1) * n].iter().enumerate() {
-                    if jik != 0.0 {
-                        let f = ch * jik;
-                        for (o, w) in out.iter_mut().zip(&self.horner[k * n..(k + 1) * n]) {
-                            *o += f * w;
-                        }
-                    }
-                }
-            }
-            std::mem::swap(&mut self.horner, &mut self.product);
-        }
-        phi.copy_from_slice(&self.horner);
+        crate::ode::rk4_tangent(&self.jacobian, h, phi, &mut self.horner, n);
         if phi.iter().any(|v| !v.is_finite()) {
             return Err(OdeError::NonFiniteState {
                 time_s: self.t_s,
@@ -665,6 +647,131 @@ impl<S: OdeJacobian + ?Sized> Propagator for FrozenSensitivity<'_, S> {
     }
     fn state(&self) -> &[f64] {
         &self.y
+    }
+}
+
+/// The integrator of [`shoot_to_periodic`]: each period is integrated by it from t = 0,
+/// with the sensitivities when the iteration needs them and without otherwise; both
+/// integrate the same discrete map of the state.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShootingIntegrator {
+    /// Fixed-step RK4 in equal steps of at most `step_s` (s) between the samples, the
+    /// sensitivities by RK4's stability function with J frozen over each step.
+    Rk4 {
+        /// The largest step (s).
+        step_s: f64,
+    },
+    /// Adaptive RODAS4 (stiff systems), the sensitivities by the same step on the
+    /// variational equations ([`Rodas4::set_tangent`]).
+    Rodas4 {
+        /// Its options (tolerances, step limits).
+        options: crate::ode::AdaptiveOptions,
+        /// One absolute tolerance per state (units of each state); `None`: the options'
+        /// scalar one.
+        absolute_tolerances: Option<Vec<f64>>,
+        /// At most this many step attempts over all the periods of the iteration (a bound
+        /// on the work of a run: [`AnalysisError::Integration`] with
+        /// [`OdeError::RunStepBudgetExceeded`] beyond it, and the caller falls back);
+        /// `None`: only the options' `max_steps` per sample interval.
+        max_steps_per_run: Option<usize>,
+    },
+}
+
+/// RODAS4 with or without the sensitivities, as a [`Propagator`] of x (n) or of x
+/// followed by Φ row by row (n + n²).
+struct StiffSensitivity<'a, S: OdeJacobian + ?Sized> {
+    system: &'a mut S,
+    stepper: Rodas4,
+    n: usize,
+    /// x then Φ row by row, while the tangent is on.
+    y: Vec<f64>,
+    with_tangent: bool,
+    max_steps: Option<usize>,
+    /// Step attempts of the periods before the current one.
+    spent: usize,
+}
+
+impl<'a, S: OdeJacobian + ?Sized> StiffSensitivity<'a, S> {
+    fn new(
+        system: &'a mut S,
+        options: crate::ode::AdaptiveOptions,
+        absolute_tolerances: Option<&[f64]>,
+        max_steps: Option<usize>,
+    ) -> Result<Self, OdeError> {
+        let n = system.dimension();
+        let mut stepper = Rodas4::new(n, options)?;
+        if let Some(atol) = absolute_tolerances {
+            stepper.set_absolute_tolerances(atol)?;
+        }
+        Ok(Self {
+            system,
+            stepper,
+            n,
+            y: vec![0.0; n * (n + 1)],
+            with_tangent: false,
+            max_steps,
+            spent: 0,
+        })
+    }
+
+    /// Switch the sensitivities on or off for the next [`Propagator::reset`].
+    fn set_tangent(&mut self, on: bool) {
+        if on != self.with_tangent {
+            self.stepper.set_tangent(on);
+            self.with_tangent = on;
+        }
+    }
+
+    fn gather(&mut self) {
+        let n = self.n;
+        self.y[..n].copy_from_slice(self.stepper.state());
+        if let Some(phi) = self.stepper.tangent() {
+            self.y[n..].copy_from_slice(phi);
+        }
+    }
+}
+
+impl<S: OdeJacobian + ?Sized> Propagator for StiffSensitivity<'_, S> {
+    fn dimension(&self) -> usize {
+        if self.with_tangent {
+            self.n * (self.n + 1)
+        } else {
+            self.n
+        }
+    }
+    fn reset(&mut self, y0: &[f64]) -> Result<(), OdeError> {
+        let n = self.n;
+        if y0.len() != self.dimension() {
+            return Err(OdeError::DimensionMismatch {
+                what: "state",
+                expected: self.dimension(),
+                found: y0.len(),
+            });
+        }
+        // Φ(0) = I: a shooting period always starts its sensitivities afresh.
+        let stats = self.stepper.statistics();
+        self.spent += stats.accepted_steps + stats.rejected_steps;
+        self.stepper.reset(0.0, &y0[..n])?;
+        self.gather();
+        Ok(())
+    }
+    fn advance_to(&mut self, t_s: f64) -> Result<(), OdeError> {
+        self.stepper.integrate_to_with_jacobian(self.system, t_s)?;
+        if let Some(limit) = self.max_steps {
+            let stats = self.stepper.statistics();
+            if self.spent + stats.accepted_steps + stats.rejected_steps > limit {
+                return Err(OdeError::RunStepBudgetExceeded { time_s: t_s, limit });
+            }
+        }
+        self.gather();
+        Ok(())
+    }
+    fn state(&self) -> &[f64] {
+        if self.with_tangent {
+            &self.y
+        } else {
+            self.stepper.state()
+        }
     }
 }
 
@@ -774,10 +881,16 @@ pub enum Shooting {
 /// ```
 ///
 /// with the monodromy matrix M = ∂Φ_T/∂x from the variational equations
-/// Φ̇ = J Φ, Φ(0) = I, integrated along each period with the state by fixed-step RK4
-/// (step at most `rk4_step_s`, the same sample times as [`run_propagator_to_periodic`],
-/// so both integrate the same discrete map). λ = 1, halved (down to 1/8) while the
-/// closure does not fall: the spool clamp makes the map only piecewise smooth.
+/// Φ̇ = J Φ, Φ(0) = I, integrated along each period with the state by `integrator`
+/// ([`ShootingIntegrator`]): fixed-step RK4 (the same sample times as
+/// [`run_propagator_to_periodic`], so both integrate the same discrete map), or, for a
+/// stiff system, adaptive RODAS4 with the same step applied to Φ
+/// ([`Rodas4::set_tangent`]; each period starts afresh from t = 0 with the automatic
+/// first step, so the period map is a function of x alone). Both freeze J over a step,
+/// so M errs by O(h) and Newton converges linearly at that small rate (Broyden's
+/// updates between the periods with sensitivities make up most of it). λ = 1, halved
+/// (down to 1/8) while the closure does not fall: the spool clamp makes the map only
+/// piecewise smooth.
 ///
 /// The system must be periodic in time at the excitation's period, f(t + T, x) = f(t, x):
 /// every period is integrated from t = 0. (A model with another time dependence, such
@@ -793,7 +906,7 @@ pub enum Shooting {
 #[allow(clippy::too_many_arguments)]
 pub fn shoot_to_periodic<S, F>(
     system: &mut S,
-    rk4_step_s: f64,
+    integrator: &ShootingIntegrator,
     x0: &[f64],
     frequency_hz: f64,
     signals: &[PeriodicSignal],
@@ -815,9 +928,34 @@ where
     check_run(options, frequency_hz, n, signals)?;
     let period = 1.0 / frequency_hz;
     let m = options.samples_per_period;
-    let mut plain_stepper =
-        crate::ode::FixedStepRk4::new(n, rk4_step_s).map_err(AnalysisError::Integration)?;
-    let mut variational = FrozenSensitivity::new(system, rk4_step_s);
+    // One engine per call, on the stack: the size difference of the variants is moot.
+    #[allow(clippy::large_enum_variant)]
+    enum Engine<'a, S: OdeJacobian + ?Sized> {
+        Rk4 {
+            variational: FrozenSensitivity<'a, S>,
+            plain: crate::ode::FixedStepRk4,
+        },
+        Stiff(StiffSensitivity<'a, S>),
+    }
+    let mut engine = match integrator {
+        ShootingIntegrator::Rk4 { step_s } => Engine::Rk4 {
+            plain: crate::ode::FixedStepRk4::new(n, *step_s).map_err(AnalysisError::Integration)?,
+            variational: FrozenSensitivity::new(system, *step_s),
+        },
+        ShootingIntegrator::Rodas4 {
+            options,
+            absolute_tolerances,
+            max_steps_per_run,
+        } => Engine::Stiff(
+            StiffSensitivity::new(
+                system,
+                *options,
+                absolute_tolerances.as_deref(),
+                *max_steps_per_run,
+            )
+            .map_err(AnalysisError::Integration)?,
+        ),
+    };
     let mut evaluations = 0usize;
     let mut periods = 0usize;
     // One period from `x`, with its sensitivities when `sensitivities`:
@@ -843,40 +981,60 @@ where
         // `run_propagator_to_periodic` (the start is the previous period's end).
         let mut forward = |_: usize, t: f64, xs: &[f64]| on_sample(k, t, xs);
         // Each period starts at t = 0: the excitation is T-periodic.
-        let pp = if sensitivities {
-            variational.reset(&prev).map_err(ode_error)?;
-            let pp = one_period(
-                &mut variational,
-                0,
-                period,
-                m,
-                signals,
-                n,
-                &mut prev,
-                Some(&mut magnitudes),
-                &mut forward,
-            )?;
-            *evaluations += variational.evaluations;
-            pp
-        } else {
-            let mut prop = StepperPropagator {
-                system: &mut *variational.system,
-                stepper: &mut plain_stepper,
-            };
-            prop.reset(&prev).map_err(ode_error)?;
-            let pp = one_period(
-                &mut prop,
-                0,
-                period,
-                m,
-                signals,
-                n,
-                &mut prev,
-                Some(&mut magnitudes),
-                &mut forward,
-            )?;
-            *evaluations += prop.stepper.statistics().function_evaluations;
-            pp
+        let pp = match &mut engine {
+            Engine::Rk4 { variational, .. } if sensitivities => {
+                variational.reset(&prev).map_err(ode_error)?;
+                let pp = one_period(
+                    variational,
+                    0,
+                    period,
+                    m,
+                    signals,
+                    n,
+                    &mut prev,
+                    Some(&mut magnitudes),
+                    &mut forward,
+                )?;
+                *evaluations += variational.evaluations;
+                pp
+            }
+            Engine::Rk4 { variational, plain } => {
+                let mut prop = StepperPropagator {
+                    system: &mut *variational.system,
+                    stepper: plain,
+                };
+                prop.reset(&prev).map_err(ode_error)?;
+                let pp = one_period(
+                    &mut prop,
+                    0,
+                    period,
+                    m,
+                    signals,
+                    n,
+                    &mut prev,
+                    Some(&mut magnitudes),
+                    &mut forward,
+                )?;
+                *evaluations += prop.stepper.statistics().function_evaluations;
+                pp
+            }
+            Engine::Stiff(stiff) => {
+                stiff.set_tangent(sensitivities);
+                stiff.reset(&prev).map_err(ode_error)?;
+                let pp = one_period(
+                    stiff,
+                    0,
+                    period,
+                    m,
+                    signals,
+                    n,
+                    &mut prev,
+                    Some(&mut magnitudes),
+                    &mut forward,
+                )?;
+                *evaluations += stiff.stepper.statistics().function_evaluations;
+                pp
+            }
         };
         let end = prev[..n].to_vec();
         let monodromy = sensitivities.then(|| nalgebra::DMatrix::from_row_slice(n, n, &prev[n..]));

@@ -36,6 +36,8 @@
 pub mod dormand_prince;
 pub mod rk4;
 pub mod rosenbrock;
+mod small;
+pub(crate) use small::rk4_tangent;
 
 pub use dormand_prince::{
     integrate_adaptive, integrate_adaptive_at, AdaptiveOptions, DormandPrince,

@@ -525,23 +525,10 @@ pub(crate) fn lu_factor(a: &mut [f64], n: usize, pivots: &mut [usize]) -> bool {
     true
 }
 
-/// Solve A y = b in place (b becomes y) from [`lu_factor`]'s output.
+/// Solve A y = b in place (b becomes y) from [`lu_factor`]'s output (a kernel compiled
+/// per dimension up to 18: [`super::small`]).
 pub(crate) fn lu_solve(lu: &[f64], n: usize, pivots: &[usize], b: &mut [f64]) {
-    for (k, &p) in pivots.iter().enumerate().take(n) {
-        if p != k {
-            b.swap(k, p);
-        }
-    }
-    for i in 0..n {
-        let row = &lu[i * n..i * n + i];
-        let s: f64 = row.iter().zip(&b[..i]).map(|(l, y)| l * y).sum();
-        b[i] -= s;
-    }
-    for i in (0..n).rev() {
-        let row = &lu[i * n + i + 1..i * n + n];
-        let s: f64 = row.iter().zip(&b[i + 1..]).map(|(u, y)| u * y).sum();
-        b[i] = (b[i] - s) / lu[i * n + i];
-    }
+    super::small::lu_solve(lu, n, pivots, b);
 }
 
 /// Root mean square of the values (0 for none).
@@ -591,6 +578,21 @@ pub struct Rodas4 {
     statistics: IntegrationStatistics,
     stiff_statistics: StiffStatistics,
     initialized: bool,
+    /// Whether the last attempt's iteration matrix was factorised by the system
+    /// ([`OdeJacobian::factor_iteration_matrix`]) rather than in `matrix`.
+    structured: bool,
+    /// The sensitivity ∂x(t)/∂x(t0) since the last reset, when enabled
+    /// ([`Rodas4::set_tangent`]).
+    tangent: Option<Box<Tangent>>,
+}
+
+/// The sensitivity matrix Φ (row-major) and the stages of its step, all n × n.
+#[derive(Debug, Clone)]
+struct Tangent {
+    phi: Vec<f64>,
+    u: [Vec<f64>; 6],
+    stage: Vec<f64>,
+    column: Vec<f64>,
 }
 
 impl Rodas4 {
@@ -625,7 +627,110 @@ impl Rodas4 {
             statistics: IntegrationStatistics::default(),
             stiff_statistics: StiffStatistics::default(),
             initialized: false,
+            structured: false,
+            tangent: None,
         })
+    }
+
+    /// Propagate (or stop propagating) the sensitivity Φ(t) = ∂x(t)/∂x(t0) alongside the
+    /// state, from Φ(t0) = I at the next [`reset`](Stepper::reset) (and now, if enabled
+    /// here). Each accepted step applies the same RODAS4 step, with the step's iteration
+    /// matrix, to the variational equations Φ' = J Φ with J frozen at the step's start:
+    ///
+    /// ```text
+    ///     E U_i = J (Φ + Σ_{j<i} a_ij U_j) + Σ_{j<i} (c_ij / h) U_j,   Φ_new = Φ + Σ_{j≤4} a_5j U_j + U_5 + U_6
+    /// ```
+    ///
+    /// That is the derivative of the step's map x ↦ x_new but for the change of J (and
+    /// ∂f/∂t) over the step and with x: O(h) per unit time, like any frozen-Jacobian
+    /// sensitivity, and L-stable as the method is (the stiff directions are damped, not
+    /// amplified). Shooting methods need no more: Newton's iteration with this matrix
+    /// converges linearly at a rate of the same order. The step-size control never looks
+    /// at Φ, so the states integrated with and without it are the same to the bit. The
+    /// cost is n more solves and n products with J per stage.
+    pub fn set_tangent(&mut self, enabled: bool) {
+        if !enabled {
+            self.tangent = None;
+            return;
+        }
+        let n = self.x.len();
+        let zeros = || vec![0.0; n * n];
+        let mut tangent = Tangent {
+            phi: zeros(),
+            u: std::array::from_fn(|_| zeros()),
+            stage: zeros(),
+            column: vec![0.0; n],
+        };
+        for k in 0..n {
+            tangent.phi[k * n + k] = 1.0;
+        }
+        self.tangent = Some(Box::new(tangent));
+    }
+
+    /// Φ(t) = ∂x(t)/∂x(t0) since the last reset when enabled by
+    /// [`set_tangent`](Rodas4::set_tangent), row-major: ∂x_i/∂x0_k at `[i n + k]`.
+    pub fn tangent(&self) -> Option<&[f64]> {
+        self.tangent.as_ref().map(|t| t.phi.as_slice())
+    }
+
+    /// Apply the accepted attempt of length `h` to Φ (see [`set_tangent`]); the attempt's
+    /// J and factorisation are still current. All n columns at once, by rows (the
+    /// products and the triangular solves run along contiguous rows of n). Returns false
+    /// if Φ is no longer finite.
+    fn step_tangent<L: Linearisation>(&mut self, model: &mut L, h: f64) -> bool {
+        let Some(tangent) = self.tangent.as_mut() else {
+            return true;
+        };
+        let n = self.x.len();
+        let jacobian = &self.jacobian;
+        let Tangent {
+            phi,
+            u,
+            stage,
+            column,
+        } = &mut **tangent;
+        for s in 0..6 {
+            let (done, rest) = u.split_at_mut(s);
+            let out = &mut rest[0];
+            // The stage's argument Φ + Σ a_sj U_j, then J times it plus Σ (c_sj / h) U_j.
+            stage.copy_from_slice(phi);
+            for (j, uj) in done.iter().enumerate() {
+                let a = A[s][j];
+                if a != 0.0 {
+                    for (g, v) in stage.iter_mut().zip(uj.iter()) {
+                        *g += a * v;
+                    }
+                }
+            }
+            out.fill(0.0);
+            for (j, uj) in done.iter().enumerate() {
+                let c = C[s][j] / h;
+                if c != 0.0 {
+                    for (o, v) in out.iter_mut().zip(uj.iter()) {
+                        *o += c * v;
+                    }
+                }
+            }
+            super::small::add_product(out, 1.0, jacobian, stage, n);
+            if self.structured {
+                for k in 0..n {
+                    for i in 0..n {
+                        column[i] = out[i * n + k];
+                    }
+                    model.solve(column);
+                    for i in 0..n {
+                        out[i * n + k] = column[i];
+                    }
+                }
+            } else {
+                super::small::lu_solve_rows(&self.matrix, n, &self.pivots, out);
+            }
+        }
+        // Φ_new = (Φ + Σ_{j<5} a_5j U_j) + U_6: the last stage's argument plus U_6.
+        for ((p, g), v) in phi.iter_mut().zip(stage.iter()).zip(u[5].iter()) {
+            *p = g + v;
+        }
+        phi.iter().all(|v| v.is_finite())
     }
 
     /// The options.
@@ -776,7 +881,7 @@ impl Rodas4 {
         let Some(err) = self.attempt(model, h, t_new) else {
             return Err(failed);
         };
-        if first_non_finite(&self.x_new).is_some() {
+        if first_non_finite(&self.x_new).is_some() || !self.step_tangent(model, h) {
             return Err(failed);
         }
         self.accept(t_new);
@@ -939,6 +1044,7 @@ impl Rodas4 {
         let diagonal = 1.0 / (h * GAMMA);
         self.stiff_statistics.lu_decompositions += 1;
         let structured = model.factor(diagonal, &self.jacobian);
+        self.structured = structured;
         if !structured {
             for (e, j) in self.matrix.iter_mut().zip(&self.jacobian) {
                 *e = -j;
@@ -1050,6 +1156,12 @@ impl Rodas4 {
                     // The step was shortened to hit the stop: keep the untested proposal.
                     next = next.max(proposal);
                 }
+                if !self.step_tangent(model, h) {
+                    return Err(OdeError::NonFiniteState {
+                        time_s: self.t_s,
+                        step_s: h,
+                    });
+                }
                 self.previous_step = Some((h, err.max(ERROR_FLOOR)));
                 self.accept(t_new);
                 self.last_rejected = false;
@@ -1127,6 +1239,13 @@ impl Stepper for Rodas4 {
         self.statistics = IntegrationStatistics::default();
         self.stiff_statistics = StiffStatistics::default();
         self.initialized = true;
+        if let Some(t) = self.tangent.as_mut() {
+            let n = x0.len();
+            t.phi.fill(0.0);
+            for k in 0..n {
+                t.phi[k * n + k] = 1.0;
+            }
+        }
         Ok(())
     }
 

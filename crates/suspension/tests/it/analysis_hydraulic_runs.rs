@@ -492,3 +492,72 @@ fn shooting_finds_the_orbit_that_integration_until_periodic_settles_on() {
     }
     assert!(saturated_points > 0, "no point clamped the spool command");
 }
+
+#[test]
+fn stiff_shooting_agrees_with_rk4_shooting_and_with_settling() {
+    // Csp·Kf = 150e−9 (Figures 5.3/5.4): the automatic plan is RODAS4, and the sweep
+    // shoots with RODAS4's own sensitivities. Against two independent routes:
+    // - RK4 at half its stability limit, shooting on its own map (another integrator):
+    //   RODAS4 at rtol 1e−6 leaves the amplitudes within ~1e−6 relative (RunSettings),
+    //   i.e. ~1e−5 dB, and both close their orbits to 1e−8, so 1e−4 dB (the sweep's
+    //   tolerance) holds with a margin of ten; the Floquet moduli agree to the O(h) of the
+    //   frozen Jacobians (measured 1e−10; allowed 1e−6);
+    // - RODAS4 integrated until periodic at 1e−8 dB (no shooting): the same method at
+    //   other step sequences, so again ~1e−5 dB.
+    // Shooting needs at most 4 periods where the settling runs need at least 5.
+    let mut study = Study::THESIS_RIG;
+    study.actuator.flow_coefficient = 150e-9 / study.actuator.spool_gain;
+    let law = sub_optimal(&study);
+    let grid = [1.0, 3.3, 8.0, 15.0];
+    let sweep = |settings: &RunSettings, options: &PeriodicOptions| {
+        hydraulic_frequency_response(&study, law, &grid, settings, options, 2, |_, _| {}).unwrap()
+    };
+    let stiff = sweep(&RunSettings::DEFAULT, &PeriodicOptions::DEFAULT);
+    let rk4 = sweep(
+        &RunSettings {
+            integrator: IntegratorRequest::Rk4 { step_s: None },
+            ..RunSettings::DEFAULT
+        },
+        &PeriodicOptions::DEFAULT,
+    );
+    let settled = sweep(
+        &RunSettings::DEFAULT,
+        &PeriodicOptions {
+            tolerance_db: 1e-8,
+            shooting: false,
+            ..PeriodicOptions::DEFAULT
+        },
+    );
+    for ((a, b), c) in stiff.iter().zip(&rk4).zip(&settled) {
+        let f = a.frequency_hz;
+        assert_eq!(a.plan_kind, IntegratorKind::Stiff, "{f} Hz");
+        assert_eq!(b.plan_kind, IntegratorKind::Rk4, "{f} Hz");
+        let (sa, sb) = (a.shooting.as_ref(), b.shooting.as_ref());
+        let (Some(sa), Some(sb)) = (sa, sb) else {
+            panic!("{f} Hz: shooting gave up: {a:?} / {b:?}");
+        };
+        assert!(
+            a.periods <= 4 && c.periods >= 5,
+            "{f} Hz: {} vs {}",
+            a.periods,
+            c.periods
+        );
+        assert!(
+            (sa.largest_floquet_modulus - sb.largest_floquet_modulus).abs() < 1e-6,
+            "{f} Hz: |μ| {} (RODAS4) vs {} (RK4)",
+            sa.largest_floquet_modulus,
+            sb.largest_floquet_modulus
+        );
+        for other in [b, c] {
+            for (x, y, what) in [
+                (a.body_db, other.body_db, "body"),
+                (a.axle_db, other.axle_db, "axle"),
+            ] {
+                assert!(
+                    (x - y).abs() < 1e-4,
+                    "{f} Hz {what}: {x} dB (RODAS4 shooting) vs {y} dB"
+                );
+            }
+        }
+    }
+}

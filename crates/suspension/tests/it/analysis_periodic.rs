@@ -321,7 +321,9 @@ fn a_slow_transient_is_projected_from_its_decay_rate() {
 
 // ---- Newton shooting (analysis::periodic::shoot_to_periodic) ----
 
-use suspension::analysis::periodic::{shoot_to_periodic, Shooting, ShootingOptions};
+use suspension::analysis::periodic::{
+    shoot_to_periodic, Shooting, ShootingIntegrator, ShootingOptions,
+};
 use suspension::ode::OdeJacobian;
 
 impl OdeJacobian for PassiveOnSine {
@@ -412,7 +414,7 @@ fn shooting_a_linear_loop_gives_its_transfer_function_and_floquet_multipliers() 
         let h = 1.0 / (f * 256.0);
         let r = shoot_to_periodic(
             &mut system,
-            h,
+            &ShootingIntegrator::Rk4 { step_s: h },
             &[0.0; 4],
             f,
             &[AXLE, BODY],
@@ -491,7 +493,7 @@ fn shooting_a_nonlinear_loop_finds_the_orbit_integration_settles_on() {
         };
         let shot = shoot_to_periodic(
             &mut make(),
-            h,
+            &ShootingIntegrator::Rk4 { step_s: h },
             &[0.0; 4],
             f,
             &[AXLE, BODY],

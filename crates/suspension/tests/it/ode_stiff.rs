@@ -1069,3 +1069,103 @@ fn max_steps_and_min_step_are_errors() {
         "{e}"
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// The sensitivity ∂x(t)/∂x(0) (Rodas4::set_tangent).
+
+/// Fixed steps from x0 with the tangent on: the state and Φ(t_end) (row-major).
+fn fixed_steps_with_tangent<S: OdeJacobian>(
+    system: &mut S,
+    x0: &[f64],
+    t_end: f64,
+    steps: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut stepper = Rodas4::new(x0.len(), AdaptiveOptions::default()).unwrap();
+    stepper.set_tangent(true);
+    stepper.reset(0.0, x0).unwrap();
+    let h = t_end / steps as f64;
+    for _ in 0..steps {
+        stepper.fixed_step_with_jacobian(system, h).unwrap();
+    }
+    (
+        stepper.state().to_vec(),
+        stepper.tangent().unwrap().to_vec(),
+    )
+}
+
+#[test]
+fn tangent_of_a_linear_system_is_the_step_map_applied_to_the_identity() {
+    // For x' = A x the frozen Jacobian is exact: each column of Φ is the RODAS4 map
+    // applied to a unit vector, so Φ equals the states integrated from e_0 and e_1 (the
+    // same operations grouped otherwise: rounding of the stages, which cancel to the
+    // damped stiff component, a few hundred ε a step, so 1e−12 over 8–64 steps), and Φ
+    // converges to V e^{Λt} V⁻¹ with the method's order 4 (observed 4.0 ± 0.3).
+    let t = 1.0;
+    let (c0, c1) = (
+        stiff_linear_exact([1.0, 0.0], t),
+        stiff_linear_exact([0.0, 1.0], t),
+    );
+    let exact = [c0[0], c1[0], c0[1], c1[1]];
+    let mut errors = Vec::new();
+    for n in [8, 16, 32, 64] {
+        let (_, phi) = fixed_steps_with_tangent(&mut stiff_linear(), &[1.0, 0.0], t, n);
+        let e0 = fixed_steps(&mut stiff_linear(), &[1.0, 0.0], t, n);
+        let e1 = fixed_steps(&mut stiff_linear(), &[0.0, 1.0], t, n);
+        let columns = [e0[0], e1[0], e0[1], e1[1]];
+        assert!(
+            max_abs_difference(&phi, &columns) < 1e-12,
+            "{n} steps: Φ {phi:?} against the map's columns {columns:?}"
+        );
+        errors.push(max_abs_difference(&phi, &exact));
+    }
+    for w in errors.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!((order - 4.0).abs() < 0.3, "orders from {errors:?}");
+    }
+}
+
+#[test]
+fn tangent_of_a_nonlinear_system_converges_with_order_one() {
+    // x' = −x², x(0) = x0: x = x0/(1 + x0 t), ∂x/∂x0 = 1/(1 + x0 t)², 1/4 at x0 = t = 1.
+    // J frozen at each step's start errs by O(h) (module documentation of RODAS4's
+    // tangent): the observed orders are 1.0 ± 0.1, and the error halves with h.
+    let exact = [0.25];
+    let (orders, errors) = observed_orders(
+        |n| fixed_steps_with_tangent(&mut Riccati, &[1.0], 1.0, n).1,
+        &exact,
+    );
+    for p in &orders {
+        assert!((p - 1.0).abs() < 0.1, "orders {orders:?} from {errors:?}");
+    }
+    // The states are those of the stepper without the tangent, to the bit: the step-size
+    // control never looks at Φ.
+    let options = tolerances(1e-8, 1e-10);
+    let run = |tangent: bool| {
+        let mut stepper = Rodas4::new(2, options).unwrap();
+        stepper.set_tangent(tangent);
+        stepper.reset(0.0, &[2.0, 0.0]).unwrap();
+        let mut system = VanDerPol { mu: 50.0 };
+        let mut states = Vec::new();
+        for k in 1..=20 {
+            stepper
+                .integrate_to_with_jacobian(&mut system, k as f64 * 0.5)
+                .unwrap();
+            states.extend_from_slice(stepper.state());
+        }
+        (
+            states,
+            stepper.statistics(),
+            stepper.tangent().map(<[f64]>::to_vec),
+        )
+    };
+    let (with, with_stats, phi) = run(true);
+    let (without, without_stats, none) = run(false);
+    assert_eq!(with, without);
+    assert_eq!(with_stats, without_stats);
+    assert!(none.is_none());
+    let phi = phi.unwrap();
+    assert!(phi.iter().all(|v| v.is_finite()), "{phi:?}");
+    // Along Van der Pol's limit cycle the flow contracts across it (det Φ = e^{∫ tr J}
+    // < 1) and keeps the direction along it: Φ is finite and not zero.
+    assert!(phi.iter().any(|v| v.abs() > 1e-6), "{phi:?}");
+}
