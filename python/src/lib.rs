@@ -165,11 +165,48 @@ fn cli_error(py: Python<'_>, e: &suspension_cli::CliError) -> PyErr {
 #[derive(Clone)]
 struct PyStudy {
     config: Configuration,
+    /// The configuration the CLI builds of [`PyStudy::cli_args`] (the same study, with
+    /// the `--set` list of those arguments): the `configuration` of a document and the
+    /// origins of an error's hint. Built on first use, once per study (a study is
+    /// immutable: `set` makes a new one).
+    canonical: std::sync::OnceLock<Configuration>,
 }
 
 fn validated(py: Python<'_>, config: Configuration) -> PyResult<PyStudy> {
     config.validate().map_err(|e| parameter_error(py, &e))?;
-    Ok(PyStudy { config })
+    Ok(PyStudy {
+        config,
+        canonical: std::sync::OnceLock::new(),
+    })
+}
+
+impl PyStudy {
+    /// [`PyStudy::canonical`], built now if it was not.
+    fn canonical(&self) -> Result<&Configuration, ConfigError> {
+        if let Some(c) = self.canonical.get() {
+            return Ok(c);
+        }
+        let mut config = preset_configuration(self.config.preset)?;
+        for arg in self.set_args() {
+            config.apply_set(&arg)?;
+        }
+        Ok(self.canonical.get_or_init(|| config))
+    }
+
+    /// `KEY=VALUE` of every key whose value differs from the preset's (the `--set`
+    /// arguments of [`PyStudy::cli_args`]).
+    fn set_args(&self) -> Vec<String> {
+        let Ok(base) = preset_base(self.config.preset) else {
+            return Vec::new();
+        };
+        KEYS.iter()
+            .filter_map(|key| {
+                let v = key.raw(&self.config.study);
+                (v.to_bits() != key.raw(&base).to_bits())
+                    .then(|| format!("{}={}", key.key, set_text(key, v)))
+            })
+            .collect()
+    }
 }
 
 fn value_object(py: Python<'_>, v: Value<'static>) -> Py<PyAny> {
@@ -326,18 +363,13 @@ impl PyStudy {
 
     /// The CLI arguments that give the same study bit for bit: `--preset NAME`, then
     /// `--set KEY=VALUE` for every key whose value differs from the preset's.
-    fn cli_args(&self) -> PyResult<Vec<String>> {
-        let base = preset_base(self.config.preset)
-            .map_err(|e| PyTypeError::new_err(format!("preset {}: {e}", self.config.preset)))?;
+    fn cli_args(&self) -> Vec<String> {
         let mut args = vec!["--preset".to_string(), self.config.preset.to_string()];
-        for key in KEYS {
-            let v = key.raw(&self.config.study);
-            if v.to_bits() != key.raw(&base).to_bits() {
-                args.push("--set".to_string());
-                args.push(format!("{}={}", key.key, set_text(key, v)));
-            }
+        for set in self.set_args() {
+            args.push("--set".to_string());
+            args.push(set);
         }
-        Ok(args)
+        args
     }
 
     /// Rebuild from `cli_args`' overrides (for pickling).
@@ -351,12 +383,7 @@ impl PyStudy {
     }
 
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        let sets: Vec<String> = self
-            .cli_args()?
-            .chunks(2)
-            .skip(1)
-            .filter_map(|c| c.get(1).cloned())
-            .collect();
+        let sets = self.set_args();
         let ctor = py.get_type::<PyStudy>().getattr("_from_sets")?;
         let inner = PyTuple::new(py, [obj(py, self.config.preset), obj(py, sets)])?;
         PyTuple::new(py, [ctor.unbind(), inner.into_any().unbind()])
@@ -378,18 +405,13 @@ impl PyStudy {
         h.finish()
     }
 
-    fn __repr__(&self) -> PyResult<String> {
-        let args = self.cli_args()?;
-        let sets: Vec<String> = args
-            .chunks(2)
-            .skip(1)
-            .filter_map(|c| c.get(1).map(|s| format!("{s:?}")))
-            .collect();
-        Ok(format!(
+    fn __repr__(&self) -> String {
+        let sets: Vec<String> = self.set_args().iter().map(|s| format!("{s:?}")).collect();
+        format!(
             "Study(preset={:?}, set=[{}])",
             self.config.preset,
             sets.join(", ")
-        ))
+        )
     }
 }
 
@@ -442,24 +464,69 @@ fn json_to_py(py: Python<'_>, v: &serde_json::Value) -> PyResult<Py<PyAny>> {
     })
 }
 
-/// The document of `design --json` for a quarter-car study, built without a command
-/// line from the configuration the CLI would build of `cli_args` (so it equals the
-/// command's output, its `configuration.set` included); `None` for a half or full car.
-#[pyfunction]
-fn design_document(py: Python<'_>, study: &Bound<'_, PyAny>) -> PyResult<Option<Py<PyAny>>> {
-    let s = study.extract::<PyRef<'_, PyStudy>>()?;
-    let args = s.cli_args()?;
-    let mut config = preset_configuration(s.config.preset).map_err(|e| config_error(py, &e))?;
-    for pair in args.chunks(2).skip(1) {
-        if let Some(arg) = pair.get(1) {
-            config.apply_set(arg).map_err(|e| config_error(py, &e))?;
+/// The designs of one study (`suspension_cli::documents::Design`: the library's
+/// `design`), computed by [`design`]; each key of the `design --json` document is built
+/// from them when it is read ([`PyDesign::section`]), the LQOF law only for `lqof`.
+#[pyclass(frozen, module = "suspension._core", name = "DesignHandle")]
+struct PyDesign {
+    study: Py<PyStudy>,
+    design: suspension_cli::documents::Design,
+}
+
+#[pymethods]
+impl PyDesign {
+    /// The top-level keys of the `design --json` document, in its order.
+    #[staticmethod]
+    fn keys() -> Vec<&'static str> {
+        suspension_cli::documents::Design::KEYS.to_vec()
+    }
+
+    /// The value under `key` of the `design --json` document, as Python objects (dict,
+    /// list, float, int, str, bool, None), built now (GIL released); `KeyError` for a
+    /// key it does not have.
+    fn section(&self, py: Python<'_>, key: &str) -> PyResult<Py<PyAny>> {
+        let config = self
+            .study
+            .get()
+            .canonical()
+            .map_err(|e| config_error(py, &e))?;
+        match py.detach(|| self.design.section(config, key)) {
+            Some(Ok(v)) => json_to_py(py, &v),
+            Some(Err(e)) => Err(cli_error(py, &e)),
+            None => Err(pyo3::exceptions::PyKeyError::new_err(key.to_string())),
         }
     }
-    drop(s);
-    match py.detach(|| suspension_cli::documents::design(config)) {
+}
+
+/// Every LQR design of a quarter-car study (`suspension::design`, the work of `design
+/// --json` before the LQOF law and the document), GIL released; `None` for a half or
+/// full car, whose document only the command builds.
+#[pyfunction]
+fn design(py: Python<'_>, study: &Bound<'_, PyAny>) -> PyResult<Option<PyDesign>> {
+    let bound = study.cast::<PyStudy>()?;
+    let s = bound.get();
+    let computed = py.detach(|| {
+        let start = std::time::Instant::now();
+        let computed = suspension_cli::documents::Design::compute(&s.config.study);
+        DESIGN_COMPUTE_NS.fetch_add(
+            u64::try_from(start.elapsed().as_nanos()).unwrap_or(u64::MAX),
+            std::sync::atomic::Ordering::Relaxed,
+        );
+        computed
+    });
+    match computed {
         None => Ok(None),
-        Some(Ok(value)) => Ok(Some(json_to_py(py, &value)?)),
-        Some(Err(e)) => Err(cli_error(py, &e)),
+        Some(Ok(design)) => Ok(Some(PyDesign {
+            study: bound.clone().unbind(),
+            design,
+        })),
+        Some(Err(e)) => {
+            let config = s.canonical().map_err(|c| config_error(py, &c))?.clone();
+            Err(cli_error(
+                py,
+                &suspension_cli::documents::design_error(config, &e),
+            ))
+        }
     }
 }
 
@@ -774,19 +841,142 @@ fn freq<'py>(
     Ok(out)
 }
 
-/// The Rust `design` alone, `repeat` times, with the GIL released: the seconds per
-/// call (for measuring the binding's overhead; nothing is returned to Python).
+// ------------------------------------------------------------------------------ report
+
+/// `suspension report` of `study` written to the directory `out` (made if missing) on
+/// `threads` threads (`None`: every core), GIL released: the page `out/index.html` and,
+/// unless `single_file`, its data `out/data/<id>.csv`. Returns what was written: the
+/// paths, the counts, the sizes (bytes), the summary's findings and the time (s).
+#[pyfunction]
+#[pyo3(signature = (study, out, single_file = false, threads = None))]
+fn report<'py>(
+    py: Python<'py>,
+    study: &Bound<'py, PyAny>,
+    out: std::path::PathBuf,
+    single_file: bool,
+    threads: Option<i64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = study.cast::<PyStudy>()?.get();
+    let threads = match threads {
+        None => None,
+        Some(n) => match u32::try_from(n) {
+            Ok(n) if (1..=4096).contains(&n) => Some(n),
+            _ => {
+                return Err(raise(
+                    py,
+                    "ConfigError",
+                    format!("threads = {n}: a count from 1 to 4096, or None for every core"),
+                    &[],
+                ))
+            }
+        },
+    };
+    if out.as_os_str().is_empty() || out.as_os_str() == "-" {
+        return Err(raise(
+            py,
+            "ConfigError",
+            format!(
+                "out = {:?}: the directory to write the report to",
+                out.display().to_string()
+            ),
+            &[],
+        ));
+    }
+    let config = s.canonical().map_err(|e| config_error(py, &e))?.clone();
+    // The CLI command that writes the same page (the provenance section shows it).
+    let mut command = format!("suspension report --out {}", out.display());
+    if single_file {
+        command.push_str(" --single-file");
+    }
+    if let Some(n) = threads {
+        command.push_str(&format!(" --threads {n}"));
+    }
+    for arg in s.cli_args() {
+        command.push(' ');
+        command.push_str(&arg);
+    }
+    let written = py
+        .detach(|| {
+            suspension_cli::report::write(config, &out, threads, single_file, command.clone())
+        })
+        .map_err(|e| {
+            let unwritable =
+                e.kind == suspension_cli::ErrorKind::Input && e.message.starts_with("cannot ");
+            if unwritable {
+                raise(
+                    py,
+                    "OutputError",
+                    e.message.clone(),
+                    &[
+                        ("path", obj(py, out.display().to_string())),
+                        ("hint", obj(py, e.hint.clone())),
+                    ],
+                )
+            } else {
+                cli_error(py, &e)
+            }
+        })?;
+    let path = |p: &std::path::Path| p.display().to_string();
+    let d = PyDict::new(py);
+    d.set_item("page", written.page.as_deref().map(path))?;
+    d.set_item(
+        "data_files",
+        written
+            .data_files
+            .iter()
+            .map(|p| path(p))
+            .collect::<Vec<_>>(),
+    )?;
+    d.set_item("sections", written.sections)?;
+    d.set_item("appendices", written.appendices)?;
+    d.set_item("figures", written.figures)?;
+    d.set_item("page_bytes", written.page_bytes)?;
+    d.set_item("data_bytes", written.data_bytes)?;
+    let findings = PyList::empty(py);
+    for (section, f) in &written.findings {
+        let item = PyDict::new(py);
+        item.set_item("section", *section)?;
+        item.set_item("lead", &f.lead)?;
+        item.set_item("text", &f.text)?;
+        item.set_item("link", &f.link)?;
+        item.set_item("label", &f.label)?;
+        findings.append(item)?;
+    }
+    d.set_item("findings", findings)?;
+    d.set_item("elapsed_s", written.elapsed_s)?;
+    d.set_item("command", command)?;
+    Ok(d)
+}
+
+/// The Rust work behind [`design`] alone (`suspension_cli::documents::Design::compute`:
+/// `suspension::design`), `repeat` times, with the GIL released: the
+/// seconds per call (for measuring the binding's overhead; nothing is returned to
+/// Python, no document is built).
 #[pyfunction]
 fn _time_design(py: Python<'_>, study: &Bound<'_, PyAny>, repeat: usize) -> PyResult<f64> {
     let study = study_of(study)?;
     let seconds = py.detach(|| {
         let start = std::time::Instant::now();
         for _ in 0..repeat.max(1) {
-            std::hint::black_box(lqr_design(std::hint::black_box(&study)).is_ok());
+            let computed = suspension_cli::documents::Design::compute(std::hint::black_box(&study));
+            std::hint::black_box(computed.is_some_and(|r| r.is_ok()));
         }
         start.elapsed().as_secs_f64() / repeat.max(1) as f64
     });
     Ok(seconds)
+}
+
+/// Nanoseconds spent in `Design::compute` by [`design`] calls since the last
+/// [`_design_compute_seconds`] (two clock reads a call, ~50 ns: the binding's overhead is
+/// then the Python-side time of the same calls minus this sum, free of the noise of
+/// comparing two separate loops).
+static DESIGN_COMPUTE_NS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// The seconds [`design`] calls spent in the Rust computation since the last call of this
+/// function (which resets the sum): for measuring the binding's overhead.
+#[pyfunction]
+fn _design_compute_seconds() -> f64 {
+    DESIGN_COMPUTE_NS.swap(0, std::sync::atomic::Ordering::Relaxed) as f64 * 1e-9
 }
 
 /// The SI unit of one key (`None` for an unknown key).
@@ -836,8 +1026,11 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(state_space, m)?)?;
     m.add_function(wrap_pyfunction!(freq, m)?)?;
     m.add_function(wrap_pyfunction!(_time_design, m)?)?;
+    m.add_function(wrap_pyfunction!(_design_compute_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(key_unit, m)?)?;
     m.add_function(wrap_pyfunction!(gain_labels, m)?)?;
-    m.add_function(wrap_pyfunction!(design_document, m)?)?;
+    m.add_class::<PyDesign>()?;
+    m.add_function(wrap_pyfunction!(design, m)?)?;
+    m.add_function(wrap_pyfunction!(report, m)?)?;
     Ok(())
 }

@@ -20,7 +20,8 @@ from __future__ import annotations
 import json
 import math
 import os
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from collections.abc import Mapping as _MappingABC
+from typing import Any, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -31,6 +32,7 @@ from ._errors import (
     BudgetError,
     CareError,
     ConfigError,
+    OutputError,
     ParameterError,
     SuspensionError,
 )
@@ -52,6 +54,7 @@ __all__ = [
     "force_loop",
     "size_valve",
     "fit",
+    "report",
     "batch",
     "normal",
     "uniform",
@@ -59,6 +62,7 @@ __all__ = [
     "grid",
     "Rows",
     "Response",
+    "Design",
     "OUTPUTS",
     "SuspensionError",
     "ParameterError",
@@ -66,6 +70,7 @@ __all__ = [
     "CareError",
     "AnalysisError",
     "BudgetError",
+    "OutputError",
     "__version__",
 ]
 
@@ -218,17 +223,81 @@ class Rows(list):
 # ------------------------------------------------------------------------ the bindings
 
 
-def design(study: Optional[Study] = None) -> Dict[str, Any]:
-    """Every LQR design of the study: the document of ``suspension design --json``
-    (standard LQR ``lqr``, ``sub_optimal``, ``five_signal``, ``frequency_shaped``, the
-    thesis's printed values and errata), gains as float arrays (thesis sign u = +K x̂,
-    x̂ = [x1 − x0, x2 − x0, x3, x4] in m, m, m/s, m/s; gains in N/m and N·s/m; their
-    labels under ``gain_labels``), poles as complex arrays (rad/s), performance indices
-    J = x̂(0)ᵀ P x̂(0) (dimensionless)."""
-    doc = _core.design_document(_study(study))  # quarter car: no command line to parse
-    doc = _arrays(doc if doc is not None else _command("design", study))
+class Design(_MappingABC):
+    """The designs of one study, read as the document of ``suspension design --json``.
+
+    A read-only :class:`~collections.abc.Mapping` from the document's keys (``lqr``,
+    ``sub_optimal``, ``five_signal``, ``frequency_shaped``, ``lqof``, ``vehicle``,
+    ``errata``, ``configuration``, ``schema_version``) and ``gain_labels`` to their
+    values, numeric lists as NumPy arrays exactly as before. The designs are computed
+    when :func:`design` is called; the document is built in Rust when a key is first
+    read, and each key's value is converted to Python on its first read and kept, so
+    reading ``laws["lqr"]["k"]`` pays for neither the other keys nor a JSON text.
+    ``dict(laws)`` or :meth:`to_dict` gives the whole document as a plain dict (what
+    ``design`` returned before); a ``Design`` pickles as that dict.
+    """
+
+    __slots__ = ("_handle", "_items", "_keys")
+
+    def __init__(self, handle: Any = None, items: Optional[Dict[str, Any]] = None) -> None:
+        self._handle = handle
+        self._items: Dict[str, Any] = {} if items is None else items
+        self._keys: Optional[List[str]] = None if handle is not None else list(self._items)
+
+    def __getitem__(self, key: str) -> Any:
+        try:
+            return self._items[key]
+        except KeyError:
+            if self._handle is None:
+                raise
+        if key == "gain_labels":
+            value = _core.gain_labels()
+        else:
+            value = _arrays(self._handle.section(key))  # KeyError for an unknown key
+        self._items[key] = value
+        return value
+
+    def _key_list(self) -> List[str]:
+        if self._keys is None:
+            self._keys = list(self._handle.keys()) + ["gain_labels"]
+        return self._keys
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._key_list())
+
+    def __len__(self) -> int:
+        return len(self._key_list())
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._key_list()
+
+    def to_dict(self) -> Dict[str, Any]:
+        """Every key's value, as one plain dict (the whole document converted)."""
+        return {k: self[k] for k in self._key_list()}
+
+    def __repr__(self) -> str:
+        return f"Design(keys={self._key_list()!r})"
+
+    def __reduce__(self):
+        return (dict, (self.to_dict(),))
+
+
+def design(study: Optional[Study] = None) -> Design:
+    """Every LQR design of the study, as the document of ``suspension design --json``
+    (a :class:`Design`, a read-only Mapping): standard LQR ``lqr``, ``sub_optimal``,
+    ``five_signal``, ``frequency_shaped``, ``lqof``, the thesis's printed values and
+    errata, gains as float arrays (thesis sign u = +K x̂, x̂ = [x1 − x0, x2 − x0, x3, x4]
+    in m, m, m/s, m/s; gains in N/m and N·s/m; their labels under ``gain_labels``),
+    poles as complex arrays (rad/s), performance indices J = x̂(0)ᵀ P x̂(0) (s).
+
+    The designs are computed here (GIL released); each key is converted to Python when
+    first read. A half or full car's document comes from the ``design`` command."""
+    handle = _core.design(_study(study))  # quarter car: no command line, no JSON text
+    if handle is not None:
+        return Design(handle)
+    doc = _arrays(_command("design", study))
     doc["gain_labels"] = _core.gain_labels()
-    return doc
+    return Design(None, doc)
 
 
 def freq(
@@ -390,6 +459,31 @@ def fit(study: Optional[Study] = None, **flags: Any) -> Dict[str, Any]:
     """``suspension fit --json``: identification of keys from measured data (``data``: a
     file path; ``keys``: the keys to fit)."""
     return _arrays(_command("fit", study, **flags))
+
+
+def report(
+    study: Optional[Study],
+    out: Union[str, "os.PathLike[str]"] = "report",
+    single_file: bool = False,
+    threads: Optional[int] = None,
+) -> Dict[str, Any]:
+    """``suspension report``: the whole thesis analysis of the study as one HTML page,
+    ``out/index.html`` (``out`` a directory, made if missing), with the data behind every
+    figure and table as ``out/data/<id>.csv`` (``single_file=True``: inside the page as
+    ``data:`` links, no ``data/``). ``threads``: the nonlinear sweeps' threads (1 to
+    4096; None: every core). The GIL is released while it runs (about a second).
+
+    Returns what was written: ``page`` (the page's path), ``data_files`` (the CSV paths,
+    in id order), ``sections``, ``appendices``, ``figures`` (counts), ``page_bytes``,
+    ``data_bytes`` (bytes), ``findings`` (the summary's lines, each a dict ``section``,
+    ``lead``, ``text``, ``link`` (the anchor on the page), ``label``), ``elapsed_s`` (s)
+    and ``command`` (the ``suspension report`` command line that writes the same page).
+
+    A directory that cannot be written raises :class:`OutputError` (``path``), before
+    any section is computed where that can be seen, and a failed write leaves no page."""
+    return _core.report(
+        _study(study), os.fspath(out), bool(single_file), None if threads is None else int(threads)
+    )
 
 
 # ------------------------------------------------------------------------------ batch

@@ -68,7 +68,33 @@ def freq(
     relative_tolerance: float = 1e-6, allow_unstable_step: bool = False,
     allow_large: bool = False, threads: int = 0,
 ) -> Dict[str, Any]: ...
+class DesignHandle:
+    """The designs of one quarter-car study (Rust): each key of the ``design --json``
+    document is built when read (the LQOF law only for ``lqof``). Wrapped by
+    ``suspension.Design``."""
+
+    @staticmethod
+    def keys() -> List[str]:
+        """The document's top-level keys, in its order."""
+    def section(self, key: str) -> Any:
+        """The document's value under ``key`` (dicts, lists, floats, ints, str, None);
+        KeyError for another key."""
+
+def design(study: Study) -> Optional[DesignHandle]:
+    """Every LQR design of a quarter-car study (GIL released); None for a half or full car."""
+
+def report(
+    study: Study, out: Union[str, "os.PathLike[str]"], single_file: bool = False,
+    threads: Optional[int] = None,
+) -> Dict[str, Any]:
+    """``suspension report`` to the directory ``out`` (GIL released): what was written
+    (paths, counts, sizes in bytes, findings, ``elapsed_s`` in s, ``command``)."""
+
 def gain_labels() -> Dict[str, List[Dict[str, str]]]: ...
 def key_unit(key: str) -> Optional[str]: ...
 def _time_design(study: Study, repeat: int) -> float:
-    """Seconds per Rust ``design`` call (GIL released), for measuring the binding's overhead."""
+    """Seconds per call of the Rust work behind ``design`` (``suspension::design``), in a
+    Rust loop with the GIL released, for measuring the binding's overhead."""
+def _design_compute_seconds() -> float:
+    """Seconds that ``design`` calls spent in the Rust computation since the last call
+    of this function (which resets the sum)."""

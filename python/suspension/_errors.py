@@ -77,6 +77,17 @@ class BudgetError(SuspensionError):
     """
 
 
+class OutputError(SuspensionError):
+    """A file or directory that cannot be written (``report``'s ``out``).
+
+    ``path``: the path as given; the message names the file that failed and the
+    system's reason, ``hint`` what to do. Nothing half-written is left behind (the report
+    writes temporaries and renames them into place last).
+    """
+
+    path: str
+
+
 __all__ = [
     "SuspensionError",
     "ParameterError",
@@ -84,4 +95,5 @@ __all__ = [
     "CareError",
     "AnalysisError",
     "BudgetError",
+    "OutputError",
 ]

@@ -41,23 +41,139 @@ pub mod parsers {
 /// the same code and values as the command's output.
 pub mod documents {
     use crate::error::CliError;
+    use suspension::lqr::{
+        design_lqof, DesignError, DesignReport, LqofDesign, OutputFeedbackError,
+    };
+
+    /// The designs behind `design --json` of a quarter car, computed once: the library's
+    /// [`suspension::design`] at once, the LQOF law that the document's `lqof` shows
+    /// when that key is first asked for. The document is built from them only when asked
+    /// for, whole ([`Design::document`]) or one key at a time ([`Design::section`]), so
+    /// a caller that reads a few numbers pays neither for the others nor for a JSON text.
+    pub struct Design {
+        study: suspension::Study,
+        report: DesignReport,
+        lqof: std::sync::OnceLock<Result<LqofDesign, OutputFeedbackError>>,
+    }
+
+    impl Design {
+        /// The top-level keys of the document, in the order `design --json` prints them.
+        pub const KEYS: [&'static str; 9] = crate::model::design::DESIGN_KEYS;
+
+        /// The designs of a validated quarter-car study, `None` for a half or full car
+        /// (whose document only the command builds): [`suspension::design`], the work of
+        /// `design --json` before the LQOF law and the document.
+        pub fn compute(study: &suspension::Study) -> Option<Result<Self, DesignError>> {
+            if suspension::vehicle::model::CarModel::new(&study.car).is_some() {
+                return None;
+            }
+            Some(suspension::design(study).map(|report| Self {
+                study: *study,
+                report,
+                lqof: std::sync::OnceLock::new(),
+            }))
+        }
+
+        /// The library's designs.
+        pub fn report(&self) -> &DesignReport {
+            &self.report
+        }
+
+        fn lqof(&self) -> &Result<LqofDesign, OutputFeedbackError> {
+            self.lqof
+                .get_or_init(|| design_lqof(&self.study, &self.report))
+        }
+
+        /// The document of `design --json` for `configuration` (the configuration these
+        /// designs were computed from: its sources and `--set` list are the document's
+        /// `configuration`).
+        ///
+        /// # Errors
+        /// The command's error for a configuration the CLI refuses, or an internal error
+        /// when the document cannot be serialised.
+        pub fn document(
+            &self,
+            configuration: suspension::Configuration,
+        ) -> Result<serde_json::Value, CliError> {
+            let config = crate::config::Config::from_configuration(configuration)?;
+            crate::model::design::design_json_with(&config, &self.report, self.lqof())
+        }
+
+        /// The value under `key` (one of [`Design::KEYS`], else `None`) of
+        /// [`Design::document`]'s document, built alone: equal to the whole document's.
+        /// The LQOF law is computed (once) only for `lqof`.
+        ///
+        /// # Errors
+        /// As [`Design::document`].
+        pub fn section(
+            &self,
+            configuration: &suspension::Configuration,
+            key: &str,
+        ) -> Option<Result<serde_json::Value, CliError>> {
+            if !Self::KEYS.contains(&key) {
+                return None;
+            }
+            let config = match crate::config::Config::from_configuration(configuration.clone()) {
+                Ok(c) => c,
+                Err(e) => return Some(Err(e)),
+            };
+            crate::model::design::design_json_key(&config, &self.report, key, || self.lqof())
+        }
+    }
+
+    /// The error `design` prints for `e`, for the study of `configuration`.
+    pub fn design_error(configuration: suspension::Configuration, e: &DesignError) -> CliError {
+        match crate::config::Config::from_configuration(configuration) {
+            Ok(config) => crate::error::design_error(&config, e),
+            Err(refused) => refused,
+        }
+    }
 
     /// The document of `design --json` for a quarter-car configuration, `None` for a half
     /// or full car (whose document only the command builds).
     pub fn design(
         configuration: suspension::Configuration,
     ) -> Option<Result<serde_json::Value, CliError>> {
-        let config = match crate::config::Config::from_configuration(configuration) {
-            Ok(c) => c,
-            Err(e) => return Some(Err(e)),
-        };
-        if crate::vehicle::car_model(&config).is_some() {
-            return None;
-        }
-        Some(
-            suspension::design(config.study())
-                .map_err(|e| crate::error::design_error(&config, &e))
-                .and_then(|report| crate::model::design::design_json(&config, &report)),
+        let computed = Design::compute(&configuration.study)?;
+        Some(match computed {
+            Ok(d) => d.document(configuration),
+            Err(e) => Err(design_error(configuration, &e)),
+        })
+    }
+}
+
+/// `suspension report` without a command line (for the Python package): the page of a
+/// [`suspension::Configuration`] written to a directory, and what was written.
+pub mod report {
+    pub use crate::commands::report::{Finding, Written};
+    use crate::error::CliError;
+
+    /// Write the report of `configuration` to `out` (a directory, made if missing; `-`:
+    /// the page returned as [`Written::html`]) on `threads` threads (`None`: every
+    /// core); `single_file`: the data inside the page, no `out/data/`. The page is the
+    /// one `suspension report` writes for the same configuration (its provenance section
+    /// shows `command`). No progress is printed.
+    ///
+    /// # Errors
+    /// The command's errors: a directory that cannot be written (naming the path), a
+    /// configuration the CLI refuses, a section that failed.
+    pub fn write(
+        configuration: suspension::Configuration,
+        out: &std::path::Path,
+        threads: Option<u32>,
+        single_file: bool,
+        command: String,
+    ) -> Result<Written, CliError> {
+        let started = std::time::Instant::now();
+        let config = crate::config::Config::from_configuration(configuration)?;
+        crate::commands::report::write_report(
+            &config,
+            out,
+            crate::flags::threads(threads),
+            single_file,
+            command,
+            started,
+            false,
         )
     }
 }

@@ -371,10 +371,73 @@ fn frequency_shaped_json<'a>(r: &'a DesignReport) -> FrequencyShapedJson<'a> {
 
 /// The whole report as one JSON object (SI units, see the README for each field).
 pub fn design_json(config: &Config, r: &DesignReport) -> Result<Value, CliError> {
+    design_json_with(config, r, &design_lqof(config.study(), r))
+}
+
+/// The top-level keys of the document, in the order `design --json` prints them (the
+/// serialised object's, sorted by name).
+pub const DESIGN_KEYS: [&str; 9] = [
+    "configuration",
+    "errata",
+    "five_signal",
+    "frequency_shaped",
+    "lqof",
+    "lqr",
+    "schema_version",
+    "sub_optimal",
+    "vehicle",
+];
+
+/// [`design_json`] with the LQOF law of the same study already computed (the Python
+/// package computes the designs once and builds the document only when it is read).
+pub fn design_json_with(
+    config: &Config,
+    r: &DesignReport,
+    lqof: &Result<LqofDesign, OutputFeedbackError>,
+) -> Result<Value, CliError> {
+    serde_json::to_value(document(config, r, LqofOrError::new(lqof)))
+        .map_err(|e| CliError::internal(format!("cannot serialise the design report: {e}")))
+}
+
+/// The value of one key of [`design_json`]'s document (one of [`DESIGN_KEYS`]; `None`
+/// for another), serialised alone: the same value as the whole document's under that
+/// key. `lqof` is called, for the LQOF law, only for the key `lqof`.
+pub fn design_json_key<'a>(
+    config: &Config,
+    r: &DesignReport,
+    key: &str,
+    lqof: impl FnOnce() -> &'a Result<LqofDesign, OutputFeedbackError>,
+) -> Option<Result<Value, CliError>> {
+    // Every other key's value is independent of the LQOF law: a placeholder stands in
+    // for it, never serialised.
+    let law = if key == "lqof" {
+        LqofOrError::new(lqof())
+    } else {
+        LqofOrError::Error {
+            error: String::new(),
+        }
+    };
+    let d = document(config, r, law);
+    let value = match key {
+        "schema_version" => serde_json::to_value(d.schema_version),
+        "configuration" => serde_json::to_value(&d.configuration),
+        "vehicle" => serde_json::to_value(&d.vehicle),
+        "lqr" => serde_json::to_value(&d.lqr),
+        "sub_optimal" => serde_json::to_value(&d.sub_optimal),
+        "five_signal" => serde_json::to_value(&d.five_signal),
+        "frequency_shaped" => serde_json::to_value(&d.frequency_shaped),
+        "errata" => serde_json::to_value(d.errata),
+        "lqof" => serde_json::to_value(&d.lqof),
+        _ => return None,
+    };
+    Some(value.map_err(|e| CliError::internal(format!("cannot serialise the design's {key}: {e}"))))
+}
+
+/// The document's typed record (borrowing the report).
+fn document<'a>(config: &'a Config, r: &'a DesignReport, lqof: LqofOrError<'a>) -> DesignJson<'a> {
     let v = &r.vehicle;
     let t = &r.thesis;
-    let lqof = design_lqof(config.study(), r);
-    let document = DesignJson {
+    DesignJson {
         schema_version: SCHEMA_VERSION,
         configuration: ConfigurationJson {
             sources: config.describe_sources(),
@@ -411,8 +474,6 @@ pub fn design_json(config: &Config, r: &DesignReport) -> Result<Value, CliError>
         },
         frequency_shaped: frequency_shaped_json(r),
         errata: t.errata,
-        lqof: LqofOrError::new(&lqof),
-    };
-    serde_json::to_value(document)
-        .map_err(|e| CliError::internal(format!("cannot serialise the design report: {e}")))
+        lqof,
+    }
 }

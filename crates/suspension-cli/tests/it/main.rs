@@ -37,4 +37,5 @@ mod cli_size_valve;
 mod cli_step;
 mod cli_sweep;
 mod cli_vehicle;
+mod documents;
 mod parsers_properties;

@@ -548,25 +548,104 @@ fn check_out_dir(dir: &Path) -> Result<(), CliError> {
     Ok(())
 }
 
+/// What one run of the report wrote, for the printed line and the Python package.
+pub struct Written {
+    /// The page (`DIR/index.html`), or `None` for `--out -`.
+    pub page: Option<PathBuf>,
+    /// The page's HTML when it went to standard output (`--out -`), else `None`.
+    pub html: Option<String>,
+    /// The data files written beside the page (`DIR/data/<id>.csv`), in id order; none
+    /// with `--single-file` or `--out -` (their CSV is in the page).
+    pub data_files: Vec<PathBuf>,
+    /// The numbered sections (the appendix not counted).
+    pub sections: usize,
+    /// The appendices.
+    pub appendices: usize,
+    /// The figures of the page.
+    pub figures: usize,
+    /// The page's size (bytes).
+    pub page_bytes: usize,
+    /// The data files' total size (bytes).
+    pub data_bytes: usize,
+    /// Every section's findings (the summary's lines), each with its section's id, in
+    /// the summary's order.
+    pub findings: Vec<(&'static str, Finding)>,
+    /// The wall-clock time of the whole run (s).
+    pub elapsed_s: f64,
+}
+
 /// Run `suspension report` and return the text to print.
 pub fn run(args: &ReportArgs) -> Result<String, CliError> {
     let started = Instant::now();
     check_out_dir(&args.out)?;
     let config = load(&args.config)?;
-    let design = design_report(&config)?;
     let command = std::iter::once("suspension".to_string())
         .chain(std::env::args().skip(1))
         .collect::<Vec<_>>()
         .join(" ");
-    let context = Context {
-        config: &config,
-        design: &design,
-        threads: threads(args.threads),
+    let w = write_report(
+        &config,
+        &args.out,
+        threads(args.threads),
+        args.single_file,
         command,
-        data: DataSink::new(args.single_file || args.out.as_os_str() == "-"),
+        started,
+        std::io::stderr().is_terminal(),
+    )?;
+    if let Some(html) = w.html {
+        return Ok(html);
+    }
+    let path = w.page.unwrap_or_else(|| args.out.join("index.html"));
+    Ok(format!(
+        "Wrote {} ({} sections, {} appendix, {} figures, {} kB){} in {} s.\n",
+        path.display(),
+        w.sections,
+        w.appendices,
+        w.figures,
+        w.page_bytes / 1024,
+        if w.data_files.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " and {} data files in {} ({} kB)",
+                w.data_files.len(),
+                args.out.join(DATA_DIR).display(),
+                w.data_bytes / 1024
+            )
+        },
+        fmt_sig(started.elapsed().as_secs_f64(), 3)
+    ))
+}
+
+/// The report of a validated `config` written to `out` (a directory, or `-` for the page
+/// as [`Written::html`]) on `threads` threads: what [`run`] does after reading the
+/// command line, for the Python package. `command` is the line the provenance section
+/// shows; `started` the instant the run began (the page states its time); `progress`:
+/// the count of finished sections on standard error (the CLI's, on a terminal).
+///
+/// # Errors
+/// A directory that cannot be written (the path and the system's reason), a design the
+/// study refuses, or a section that failed.
+pub fn write_report(
+    config: &Config,
+    out: &Path,
+    threads: usize,
+    single_file: bool,
+    command: String,
+    started: Instant,
+    progress: bool,
+) -> Result<Written, CliError> {
+    check_out_dir(out)?;
+    let design = design_report(config)?;
+    let context = Context {
+        config,
+        design: &design,
+        threads,
+        command,
+        data: DataSink::new(single_file || out.as_os_str() == "-"),
     };
-    let terminal = std::io::stderr().is_terminal();
-    let sections_to_run = sections_for(&config);
+    let terminal = progress;
+    let sections_to_run = sections_for(config);
     let total = sections_to_run.len();
     // The count of finished sections, under a lock with the progress line so the line
     // counts up in order whichever section finishes first.
@@ -606,38 +685,42 @@ pub fn run(args: &ReportArgs) -> Result<String, CliError> {
     let figures: usize = sections.iter().map(|s| s.figures).sum();
     let appendices = sections.iter().filter(|s| s.appendix()).count();
     let elapsed = started.elapsed().as_secs_f64();
-    let html = page(&config, &sections, elapsed);
+    let html = page(config, &sections, elapsed);
     let files = context.data.into_files()?;
-    if args.out.as_os_str() == "-" {
-        // The page is self-contained (its data as data: links): `--out -` writes it to
-        // standard output.
-        return Ok(html);
+    let mut findings = Vec::new();
+    for id in SUMMARY_ORDER {
+        for s in sections.iter().filter(|s| s.id == id) {
+            findings.extend(s.findings.iter().map(|f| (s.id, f.clone())));
+        }
     }
-    let written = if args.single_file {
-        &[][..]
-    } else {
-        &files[..]
-    };
-    let path = write_page(&args.out, &html, written)?;
-    let data_kb: usize = written.iter().map(|(_, csv)| csv.len()).sum::<usize>() / 1024;
-    Ok(format!(
-        "Wrote {} ({} sections, {} appendix, {} figures, {} kB){} in {} s.\n",
-        path.display(),
-        sections.len() - appendices,
+    let mut written = Written {
+        page: None,
+        html: None,
+        data_files: Vec::new(),
+        sections: sections.len() - appendices,
         appendices,
         figures,
-        html.len() / 1024,
-        if written.is_empty() {
-            String::new()
-        } else {
-            format!(
-                " and {} data files in {} ({data_kb} kB)",
-                written.len(),
-                args.out.join(DATA_DIR).display()
-            )
-        },
-        fmt_sig(started.elapsed().as_secs_f64(), 3)
-    ))
+        page_bytes: html.len(),
+        data_bytes: 0,
+        findings,
+        elapsed_s: 0.0,
+    };
+    if out.as_os_str() == "-" {
+        // The page is self-contained (its data as data: links): `--out -` writes it to
+        // standard output.
+        written.html = Some(html);
+        written.elapsed_s = started.elapsed().as_secs_f64();
+        return Ok(written);
+    }
+    let linked = if single_file { &[][..] } else { &files[..] };
+    written.page = Some(write_page(out, &html, linked)?);
+    written.data_bytes = linked.iter().map(|(_, csv)| csv.len()).sum();
+    written.data_files = linked
+        .iter()
+        .map(|(id, _)| out.join(DATA_DIR).join(format!("{id}.csv")))
+        .collect();
+    written.elapsed_s = started.elapsed().as_secs_f64();
+    Ok(written)
 }
 
 #[cfg(test)]
