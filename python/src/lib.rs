@@ -464,6 +464,75 @@ fn json_to_py(py: Python<'_>, v: &serde_json::Value) -> PyResult<Py<PyAny>> {
     })
 }
 
+/// A JSON number as a float (the value of a numeric list's entry), `None` for anything
+/// else (a bool is not a number here, as in Python's `_arrays`).
+fn json_number(v: &serde_json::Value) -> Option<f64> {
+    match v {
+        serde_json::Value::Number(n) => n.as_f64(),
+        _ => None,
+    }
+}
+
+/// A JSON value as Python objects with the package's arrays, the rules of
+/// `suspension._arrays` (which converts the JSON of the other commands): a non-empty list
+/// of numbers is a float array; a non-empty list of non-empty number lists of one length a
+/// 2-D float array; a `poles` list of {re, im, ...} records a complex array, the records
+/// kept (as JSON gave them) under `pole_details`; a list holding a `null` stays a list.
+fn json_to_arrays(py: Python<'_>, v: &serde_json::Value) -> PyResult<Py<PyAny>> {
+    use serde_json::Value as J;
+    match v {
+        J::Object(map) => {
+            let d = PyDict::new(py);
+            for (k, x) in map {
+                let poles = match x {
+                    J::Array(items) if k == "poles" && !items.is_empty() => items
+                        .iter()
+                        .map(|p| {
+                            let re = p.get("re").and_then(json_number)?;
+                            let im = p.get("im").and_then(json_number)?;
+                            Some(Complex64::new(re, im))
+                        })
+                        .collect::<Option<Vec<_>>>(),
+                    _ => None,
+                };
+                match poles {
+                    Some(poles) => {
+                        d.set_item(k, PyArray1::from_vec(py, poles))?;
+                        d.set_item("pole_details", json_to_py(py, x)?)?;
+                    }
+                    None => d.set_item(k, json_to_arrays(py, x)?)?,
+                }
+            }
+            Ok(d.into_any().unbind())
+        }
+        J::Array(items) if !items.is_empty() => {
+            if let Some(row) = items.iter().map(json_number).collect::<Option<Vec<f64>>>() {
+                return Ok(PyArray1::from_vec(py, row).into_any().unbind());
+            }
+            let rows = items
+                .iter()
+                .map(|r| match r {
+                    J::Array(r) if !r.is_empty() => {
+                        r.iter().map(json_number).collect::<Option<Vec<f64>>>()
+                    }
+                    _ => None,
+                })
+                .collect::<Option<Vec<Vec<f64>>>>();
+            if let Some(rows) = rows.filter(|rows| rows.iter().all(|r| r.len() == rows[0].len())) {
+                let matrix = PyArray2::from_vec2(py, &rows)
+                    .map_err(|e| PyTypeError::new_err(e.to_string()))?;
+                return Ok(matrix.into_any().unbind());
+            }
+            let list = PyList::empty(py);
+            for x in items {
+                list.append(json_to_arrays(py, x)?)?;
+            }
+            Ok(list.into_any().unbind())
+        }
+        other => json_to_py(py, other),
+    }
+}
+
 /// The designs of one study (`suspension_cli::documents::Design`: the library's
 /// `design`), computed by [`design`]; each key of the `design --json` document is built
 /// from them when it is read ([`PyDesign::section`]), the LQOF law only for `lqof`.
@@ -481,16 +550,19 @@ impl PyDesign {
         suspension_cli::documents::Design::KEYS.to_vec()
     }
 
-    /// The value under `key` of the `design --json` document, as Python objects (dict,
-    /// list, float, int, str, bool, None), built now (GIL released); `KeyError` for a
-    /// key it does not have.
-    fn section(&self, py: Python<'_>, key: &str) -> PyResult<Py<PyAny>> {
+    /// The value under `key` of the `design --json` document, built now (GIL released):
+    /// with `arrays`, numeric lists as NumPy arrays and poles as complex arrays (the
+    /// rules of `suspension._arrays`), else plain Python objects (dict, list, float, int,
+    /// str, bool, None). `KeyError` for a key the document does not have.
+    #[pyo3(signature = (key, arrays = true))]
+    fn section(&self, py: Python<'_>, key: &str, arrays: bool) -> PyResult<Py<PyAny>> {
         let config = self
             .study
             .get()
             .canonical()
             .map_err(|e| config_error(py, &e))?;
         match py.detach(|| self.design.section(config, key)) {
+            Some(Ok(v)) if arrays => json_to_arrays(py, &v),
             Some(Ok(v)) => json_to_py(py, &v),
             Some(Err(e)) => Err(cli_error(py, &e)),
             None => Err(pyo3::exceptions::PyKeyError::new_err(key.to_string())),

@@ -253,7 +253,7 @@ class Design(_MappingABC):
         if key == "gain_labels":
             value = _core.gain_labels()
         else:
-            value = _arrays(self._handle.section(key))  # KeyError for an unknown key
+            value = self._handle.section(key)  # with arrays; KeyError for an unknown key
         self._items[key] = value
         return value
 

@@ -76,9 +76,10 @@ class DesignHandle:
     @staticmethod
     def keys() -> List[str]:
         """The document's top-level keys, in its order."""
-    def section(self, key: str) -> Any:
-        """The document's value under ``key`` (dicts, lists, floats, ints, str, None);
-        KeyError for another key."""
+    def section(self, key: str, arrays: bool = True) -> Any:
+        """The document's value under ``key``: with ``arrays`` numeric lists as NumPy
+        arrays and poles as complex arrays (``pole_details`` the records), else plain
+        dicts, lists, floats, ints, str, None. KeyError for another key."""
 
 def design(study: Study) -> Optional[DesignHandle]:
     """Every LQR design of a quarter-car study (GIL released); None for a half or full car."""

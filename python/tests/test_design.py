@@ -63,3 +63,32 @@ def test_design_overhead_is_measured_against_the_same_rust_work():
     inner = _core._design_compute_seconds()
     assert 0 < inner <= total
     assert total - inner < inner, (total, inner)
+
+
+def identical(a, b, where="doc"):
+    """The same structure, types, dtypes, shapes and values."""
+    assert type(a) is type(b), (where, type(a), type(b))
+    if isinstance(a, dict):
+        assert list(a) == list(b), where
+        for k in a:
+            identical(a[k], b[k], f"{where}.{k}")
+    elif isinstance(a, list):
+        assert len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b)):
+            identical(x, y, f"{where}[{i}]")
+    elif isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and a.shape == b.shape, where
+        np.testing.assert_array_equal(a, b, err_msg=where)
+    else:
+        assert a == b, where
+
+
+def test_rust_arrays_follow_the_python_rules():
+    # The document's arrays are made in Rust (sections of a Design); the other commands'
+    # by suspension._arrays: both give the same objects of the same JSON.
+    from suspension import _arrays, _core
+
+    handle = _core.design(STUDY)
+    for key in handle.keys():
+        identical(_arrays(handle.section(key, arrays=False)), handle.section(key), key)
+    assert sp.design(STUDY)["lqr"]["poles"].dtype == complex

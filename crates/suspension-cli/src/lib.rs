@@ -54,6 +54,8 @@ pub mod documents {
         study: suspension::Study,
         report: DesignReport,
         lqof: std::sync::OnceLock<Result<LqofDesign, OutputFeedbackError>>,
+        /// The checked configuration of [`Design::section`], from its first call.
+        config: std::sync::OnceLock<Result<crate::config::Config, CliError>>,
     }
 
     impl Design {
@@ -71,6 +73,7 @@ pub mod documents {
                 study: *study,
                 report,
                 lqof: std::sync::OnceLock::new(),
+                config: std::sync::OnceLock::new(),
             }))
         }
 
@@ -101,7 +104,9 @@ pub mod documents {
 
         /// The value under `key` (one of [`Design::KEYS`], else `None`) of
         /// [`Design::document`]'s document, built alone: equal to the whole document's.
-        /// The LQOF law is computed (once) only for `lqof`.
+        /// The LQOF law is computed (once) only for `lqof`. `configuration` is the one
+        /// these designs were computed from, the same at every call: it is checked and
+        /// kept at the first.
         ///
         /// # Errors
         /// As [`Design::document`].
@@ -113,11 +118,17 @@ pub mod documents {
             if !Self::KEYS.contains(&key) {
                 return None;
             }
-            let config = match crate::config::Config::from_configuration(configuration.clone()) {
-                Ok(c) => c,
-                Err(e) => return Some(Err(e)),
-            };
-            crate::model::design::design_json_key(&config, &self.report, key, || self.lqof())
+            let config = self
+                .config
+                .get_or_init(|| crate::config::Config::from_configuration(configuration.clone()));
+            Some(match config {
+                Ok(config) => {
+                    crate::model::design::design_json_key(config, &self.report, key, || {
+                        self.lqof()
+                    })?
+                }
+                Err(e) => Err(e.clone()),
+            })
         }
     }
 
