@@ -10,9 +10,10 @@ exact linear responses, and the rig's nonlinear hydraulic actuator. SI units thr
 >>> fr = sp.freq(study, "optimal", np.linspace(1, 15, 57))
 >>> A, B, C, D = sp.state_space(study, "optimal")
 
-Results are plain dicts, lists and NumPy arrays: the dict of a command is the JSON
-document of the same ``suspension`` CLI command (``--json``), computed by the same code,
-with its numeric lists as arrays. Every function that computes releases the GIL.
+Results are plain dicts, lists and NumPy arrays: the dict of a command (for ``design``
+a read-only Mapping, :class:`Design`) is the JSON document of the same ``suspension``
+CLI command (``--json``), computed by the same code, with its numeric lists as arrays.
+``report`` writes the CLI's HTML report. Every function that computes releases the GIL.
 """
 
 from __future__ import annotations
@@ -229,10 +230,11 @@ class Design(_MappingABC):
     A read-only :class:`~collections.abc.Mapping` from the document's keys (``lqr``,
     ``sub_optimal``, ``five_signal``, ``frequency_shaped``, ``lqof``, ``vehicle``,
     ``errata``, ``configuration``, ``schema_version``) and ``gain_labels`` to their
-    values, numeric lists as NumPy arrays exactly as before. The designs are computed
-    when :func:`design` is called; the document is built in Rust when a key is first
-    read, and each key's value is converted to Python on its first read and kept, so
-    reading ``laws["lqr"]["k"]`` pays for neither the other keys nor a JSON text.
+    values, numeric lists as NumPy arrays (poles as complex arrays, their records under
+    ``pole_details``). The designs are computed when :func:`design` is called; a key's
+    value is built and converted to Python in Rust on its first read and kept, so
+    reading ``laws["lqr"]["k"]`` pays for neither the other keys nor a JSON text (the
+    LQOF law, the costliest part, is computed only when ``lqof`` is read).
     ``dict(laws)`` or :meth:`to_dict` gives the whole document as a plain dict (what
     ``design`` returned before); a ``Design`` pickles as that dict.
     """
