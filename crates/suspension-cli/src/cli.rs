@@ -703,9 +703,9 @@ groundhook, hybrid. Several, comma separated, are overlaid in the plot. Default:
 --actuator hydraulic: the same controllers through the rig's electro-hydraulic actuator
 (thesis chapter 4.2, the nonlinear model). At each frequency the model runs on the road
 x0 = X0 sin(2π f t) (X0 = road.amplitude, the thesis's 4.1 mm) to its periodic steady
-state: with RK4, Newton's method on the period map (shooting, the monodromy matrix from the
-variational equations) finds the orbit in a few periods and its Floquet multipliers say it
-attracts; otherwise, or where shooting gives up, the run integrates until the
+state: with RK4 or RODAS4, Newton's method on the period map (shooting, the monodromy
+matrix from the variational equations) finds the orbit in a few periods and its Floquet
+multipliers say it attracts; otherwise, or where shooting gives up, the run integrates until the
 cycle-to-cycle change of the peak-to-peak values, plus the change still to come, is below
 1e-4 dB. The magnitudes are 20 log10 of the peak-to-peak body and axle
 displacement over the road's (thesis eq 5.1). The frequencies run in parallel (--threads);

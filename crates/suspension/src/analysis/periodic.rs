@@ -790,6 +790,11 @@ const FLOQUET_CLOSURE: f64 = 1e-3;
 /// those on the orbit to 1e−8; a hardening spring at twice its linear force gives 1e−1.
 const FLOQUET_SECANT: f64 = 1e-3;
 
+/// The shortest fraction of a Newton step tried (halving from 1) before the iteration
+/// gives up: the spool clamp makes the map only piecewise smooth, and near the rig's
+/// lock-up a half step is sometimes needed.
+const MIN_STEP_FRACTION: f64 = 1.0 / 16.0;
+
 /// Settings of [`shoot_to_periodic`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShootingOptions {
@@ -889,8 +894,12 @@ pub enum Shooting {
 /// first step, so the period map is a function of x alone). Both freeze J over a step,
 /// so M errs by O(h) and Newton converges linearly at that small rate (Broyden's
 /// updates between the periods with sensitivities make up most of it). λ = 1, halved
-/// (down to 1/8) while the closure does not fall: the spool clamp makes the map only
-/// piecewise smooth.
+/// (down to 1/16) while the closure does not fall: the spool clamp makes the map only
+/// piecewise smooth. A step from a Broyden-updated matrix that does not reduce the
+/// closure sends the iteration back to its base for the sensitivities there; after the
+/// first such failure every period integrates its sensitivities (Newton's method proper,
+/// which converges near the rig's lock-up with the spool clamped, where the secant
+/// updates stall).
 ///
 /// The system must be periodic in time at the excitation's period, f(t + T, x) = f(t, x):
 /// every period is integrated from t = 0. (A model with another time dependence, such
@@ -1073,6 +1082,14 @@ where
     let mut step = DVector::<f64>::zeros(n);
     let mut lambda = 1.0_f64;
     let mut refresh = true;
+    // Whether `jacobian` is M − I of the base itself (no Broyden update since): a step
+    // from it that does not reduce the closure is shortened, never blamed on the matrix.
+    let mut fresh = false;
+    // Set at the first trial that does not reduce the closure (the map is far from
+    // linear along the path, as near the rig's lock-up with the spool clamped): from then
+    // on every period integrates its sensitivities, so each accepted iterate has its own
+    // M (Newton's method proper; Broyden's updates were measured to stall there).
+    let mut careful = false;
     let mut trial = x0.to_vec();
     // The closure of the iterate whose monodromy matrix is `monodromy`: M moves with the
     // iterate by about as much as the iterate is off the orbit.
@@ -1081,7 +1098,7 @@ where
     let mut secant_mismatch = 0.0_f64;
     for k in 0..shooting.max_iterations {
         periods += 1;
-        let sensitivities = refresh;
+        let sensitivities = refresh || careful;
         let (pp, end, m_now, closure) =
             match period_from(&trial, k, sensitivities, &mut on_sample, &mut evaluations) {
                 Ok(r) => r,
@@ -1089,7 +1106,7 @@ where
                     // An iterate the model cannot integrate (e.g. beyond a stop): shorten
                     // the step as for a closure that does not fall.
                     lambda *= 0.5;
-                    if lambda < 0.125 {
+                    if lambda < MIN_STEP_FRACTION {
                         return give_up(
                             &base,
                             format!("no iterate along the Newton step could be integrated ({e})"),
@@ -1173,6 +1190,7 @@ where
             match (m_now, jacobian.as_mut()) {
                 (Some(mm), _) => {
                     jacobian = Some(mm - DMatrix::<f64>::identity(n, n));
+                    fresh = true;
                     refresh = false;
                 }
                 (None, Some(b)) => {
@@ -1191,8 +1209,11 @@ where
                         let correction = miss / denominator;
                         *b += correction * dx.transpose();
                     }
-                    // Slow progress: integrate the sensitivities again at the next iterate.
-                    refresh = closure > 0.25 * base_closure;
+                    // Slow progress, or a step that had to be shortened (the map is far
+                    // from linear here): integrate the sensitivities again at the next
+                    // iterate.
+                    fresh = false;
+                    refresh = closure > 0.25 * base_closure || lambda < 1.0;
                 }
                 (None, None) => refresh = true,
             }
@@ -1222,7 +1243,10 @@ where
                 );
             };
             step = d;
-        } else if !sensitivities {
+        } else if {
+            careful = true;
+            !fresh
+        } {
             // The Broyden matrix misled: back to the base, with its sensitivities.
             refresh = true;
             trial.clone_from(&base);
@@ -1230,7 +1254,9 @@ where
             continue;
         } else {
             lambda *= 0.5;
-            if lambda < 0.125 {
+            // The trials along the step need no sensitivities: its matrix is at hand.
+            refresh = false;
+            if lambda < MIN_STEP_FRACTION {
                 return give_up(
                     &base,
                     format!(

@@ -561,3 +561,64 @@ fn stiff_shooting_agrees_with_rk4_shooting_and_with_settling() {
         }
     }
 }
+
+#[test]
+fn shooting_converges_at_the_lock_up_with_the_spool_clamped() {
+    // The second reading of the rig's valve (Kf × 3, Csp / 3: the report's Figure 5.8
+    // "same Csp·Kf" curve) clamps the spool command over part of each cycle near the
+    // lock-up peak; there the Broyden updates stalled and the runs fell back on 64–165
+    // settling periods. Newton with the sensitivities of every iterate after the first
+    // failed step converges (measured 9–12 periods), to the orbit that integration until
+    // periodic at 1e−8 dB settles on (the same RK4 map: within 1e−5 dB, as in
+    // `shooting_finds_the_orbit_that_integration_until_periodic_settles_on`).
+    let mut study = Study::THESIS_RIG;
+    study.actuator.spool_gain *= 3.0;
+    study.actuator.flow_coefficient /= 3.0;
+    let law = sub_optimal(&study);
+    let grid = [3.2, 3.25];
+    let sweep = |options: &PeriodicOptions| {
+        hydraulic_frequency_response(
+            &study,
+            law,
+            &grid,
+            &RunSettings::DEFAULT,
+            options,
+            2,
+            |_, _| {},
+        )
+        .unwrap()
+    };
+    let shot = sweep(&PeriodicOptions::DEFAULT);
+    let settled = sweep(&PeriodicOptions {
+        tolerance_db: 1e-8,
+        shooting: false,
+        ..PeriodicOptions::DEFAULT
+    });
+    for (a, b) in shot.iter().zip(&settled) {
+        let f = a.frequency_hz;
+        assert!(
+            a.spool_saturated_fraction > 0.0,
+            "{f} Hz: the spool never clamps"
+        );
+        let s = a
+            .shooting
+            .as_ref()
+            .unwrap_or_else(|| panic!("{f} Hz: {a:?}"));
+        assert!(
+            s.largest_floquet_modulus < 1.0 && a.periods <= 12,
+            "{f} Hz: {s:?}"
+        );
+        assert!(
+            a.periods < b.periods,
+            "{f} Hz: {} vs {}",
+            a.periods,
+            b.periods
+        );
+        for (x, y) in [(a.body_db, b.body_db), (a.axle_db, b.axle_db)] {
+            assert!(
+                (x - y).abs() < 1e-5,
+                "{f} Hz: {x} dB shooting vs {y} dB settled"
+            );
+        }
+    }
+}
