@@ -15,12 +15,17 @@
 //! velocity are jointly Gaussian, E|F (x4 − x3)| = (2 σ_F σ_v / π)(sqrt(1 − ρ²) + ρ asin ρ)
 //! exactly.
 
-use nalgebra::{DMatrix, RowDVector};
+use std::sync::OnceLock;
+
+use nalgebra::{DMatrix, DVector, RowDVector};
 
 use super::closed_loop::{LinearClosedLoop, Output};
 use super::AnalysisError;
 use crate::comfort::{self, Weighting};
-use crate::linalg::lyapunov::solve_lyapunov;
+use crate::linalg::lyapunov::{
+    solve_lyapunov, solve_quasi_triangular, solve_quasi_triangular_sylvester,
+};
+use crate::linalg::{quasi_triangular_eigenvalues, real_schur, symmetric_part};
 
 /// The ride metrics of one controller on one road (SI units).
 #[derive(Debug, Clone, PartialEq)]
@@ -167,9 +172,46 @@ pub fn gaussian_mean_abs_product(sx2: f64, sy2: f64, sxy: f64) -> f64 {
 }
 
 /// The ride metrics of a stable loop on a white road velocity of two-sided intensity
-/// `intensity` (m²/s), exactly (two Lyapunov solves: the loop, and the loop with the Wk
-/// filter).
+/// `intensity` (m²/s), exactly.
+///
+/// The loop augmented with the Wk filter is block lower triangular,
+/// `[A 0; b_w c_acc A_w]`, so its covariance is found block by block (the module's
+/// equation taken apart; Bartels & Stewart 1972 for each block):
+///
+/// ```text
+///     A P11 + P11 Aᵀ + q g gᵀ = 0                      (the loop, n × n)
+///     A_w P21 + P21 Aᵀ + b_w c_acc P11 = 0             (Sylvester, m × n)
+///     a_w² = d² c_acc P11 c_accᵀ + 2 (d c_w + hᵀ) P21 c_accᵀ,   h = G b_w,
+/// ```
+///
+/// where G, the observability Gramian of the filter (A_wᵀ G + G A_w + c_wᵀ c_w = 0), and
+/// the real Schur form of A_w are the filter's own and computed once per process. The
+/// last line is c_w P22 c_wᵀ = tr(G R) for A_w P22 + P22 A_wᵀ + R = 0,
+/// R = b_w c_acc P12 + P21 c_accᵀ b_wᵀ, so P22 is never formed. One real Schur form of
+/// the n × n loop then serves the stability test, P11 and P21, where the augmented route
+/// needed the eigenvalues of A and the Schur form of the (n + 8) × (n + 8) augmented
+/// matrix. A loop with an eigenvalue within 1e−8 max|A| of the imaginary axis, or one
+/// whose Schur form fails, takes the reference route
+/// [`stochastic_metrics_augmented`] (same values; its checks and errors decide).
 pub fn stochastic_metrics(
+    closed_loop: &LinearClosedLoop,
+    intensity: f64,
+) -> Result<RideMetrics, AnalysisError> {
+    check_intensity(intensity)?;
+    if let Some(m) =
+        covariance_by_blocks(closed_loop, intensity).and_then(|(p, weighted_variance)| {
+            metrics_from_covariance(closed_loop, &p, weighted_variance).ok()
+        })
+    {
+        return Ok(m);
+    }
+    stochastic_metrics_augmented(closed_loop, intensity)
+}
+
+/// The reference route of [`stochastic_metrics`]: the eigenvalues of A for stability,
+/// then one Lyapunov solve of the loop augmented with the Wk filter
+/// ([`augment_with_weighting`]), whose leading block is the loop's covariance.
+pub fn stochastic_metrics_augmented(
     closed_loop: &LinearClosedLoop,
     intensity: f64,
 ) -> Result<RideMetrics, AnalysisError> {
@@ -181,15 +223,102 @@ pub fn stochastic_metrics(
     let n = closed_loop.order();
     // The loop's own covariance is the leading block of the augmented one.
     let p = p_aug.view((0, 0), (n, n)).into_owned();
+    metrics_from_covariance(closed_loop, &p, quadratic(&p_aug, &c_w, &c_w))
+}
+
+/// A clearly stable loop's eigenvalues have real parts below −this · max|A| (a backward
+/// stable Schur form moves them by about ε·max|A| times their condition number; nearer
+/// the axis the reference route's own eigenvalues and its errors decide).
+const CLEARLY_STABLE: f64 = 1e-8;
+
+/// The Wk filter's factors shared by every loop: its real Schur form A_w = V S Vᵀ, b_w,
+/// c_w, d_w and h = G b_w (G its observability Gramian).
+struct FilterFactors {
+    v: DMatrix<f64>,
+    s: DMatrix<f64>,
+    b: DVector<f64>,
+    c: DVector<f64>,
+    d: f64,
+    h: DVector<f64>,
+}
+
+/// The factors of the Wk filter, computed on first use (`None` if they cannot be: the
+/// caller then takes the reference route).
+fn wk_factors() -> Option<&'static FilterFactors> {
+    static WK: OnceLock<Option<FilterFactors>> = OnceLock::new();
+    WK.get_or_init(|| {
+        let f = Weighting::Wk.state_space();
+        let (v, s) = real_schur(&f.a)?;
+        let c = DVector::from_iterator(f.c.len(), f.c.iter().copied());
+        let b = DVector::from_iterator(f.b.len(), f.b.iter().copied());
+        // solve_lyapunov solves Mᵀ X + X M + Q = 0: M = A_w gives the Gramian.
+        let gramian = solve_lyapunov(&f.a, &(&c * c.transpose())).ok()?;
+        let h = &gramian * &b;
+        Some(FilterFactors {
+            v,
+            s,
+            b,
+            c,
+            d: f.d,
+            h,
+        })
+    })
+    .as_ref()
+}
+
+/// The loop's covariance P11 and the variance of a_w by the block route of
+/// [`stochastic_metrics`], or `None` where it does not apply.
+fn covariance_by_blocks(
+    closed_loop: &LinearClosedLoop,
+    intensity: f64,
+) -> Option<(DMatrix<f64>, f64)> {
+    let f = wk_factors()?;
+    let a = &closed_loop.state_matrix;
+    let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if a.nrows() == 0 || !scale.is_finite() {
+        return None;
+    }
+    // Aᵀ = U T Uᵀ: the form solve_quasi_triangular takes (Tᵀ Y + Y T + Uᵀ Q U = 0 gives
+    // A P + P Aᵀ + Q = 0 with P = U Y Uᵀ), and Aᵀ's eigenvalues are A's.
+    let (u, t) = real_schur(&a.transpose())?;
+    if !quasi_triangular_eigenvalues(&t)
+        .iter()
+        .all(|l| l.re < -CLEARLY_STABLE * scale)
+    {
+        return None;
+    }
+    let g = &closed_loop.road_velocity_input;
+    let q = g * g.transpose() * intensity;
+    let y = solve_quasi_triangular(&t, &(u.tr_mul(&q) * &u)).ok()?;
+    let p = symmetric_part(&(&u * y * u.transpose()));
+    let (c_acc, _) = closed_loop.output_map(Output::BodyAcceleration);
+    // A_w P21 + P21 Aᵀ + C = 0, C = b_w (c_acc P11): with A_w = V S Vᵀ and Aᵀ = U T Uᵀ,
+    // P21 = V Y21 Uᵀ and S Y21 + Y21 T + Vᵀ C U = 0.
+    let c = &f.b * (&c_acc * &p);
+    let y21 = solve_quasi_triangular_sylvester(&f.s, &t, &(f.v.tr_mul(&c) * &u)).ok()?;
+    let p21 = &f.v * y21 * u.transpose();
+    let s = &p21 * c_acc.transpose();
+    let acceleration_variance = quadratic(&p, &c_acc, &c_acc);
+    let weighted_variance =
+        f.d * f.d * acceleration_variance + 2.0 * (f.d * f.c.dot(&s) + f.h.dot(&s));
+    Some((p, weighted_variance))
+}
+
+/// The metrics from the loop's covariance P and the variance of a_w.
+fn metrics_from_covariance(
+    closed_loop: &LinearClosedLoop,
+    p: &DMatrix<f64>,
+    weighted_variance: f64,
+) -> Result<RideMetrics, AnalysisError> {
     let var = |o: Output| {
         let (c, _) = closed_loop.output_map(o);
-        quadratic(&p, &c, &c)
+        quadratic(p, &c, &c)
     };
     let rms = |o: Output| var(o).max(0.0).sqrt();
     let (c_f, _) = closed_loop.output_map(Output::ActuatorForce);
     let (c_v, _) = closed_loop.output_map(Output::RelativeVelocity);
-    let sfv = quadratic(&p, &c_f, &c_v);
-    let weighted = quadratic(&p_aug, &c_w, &c_w).max(0.0).sqrt();
+    let sfv = quadratic(p, &c_f, &c_v);
+    let weighted = weighted_variance.max(0.0).sqrt();
     let metrics = RideMetrics {
         body_acceleration_rms: rms(Output::BodyAcceleration),
         weighted_acceleration_rms: weighted,

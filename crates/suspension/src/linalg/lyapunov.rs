@@ -1,6 +1,15 @@
 //! Continuous Lyapunov equation `Aᵀ X + X A + Q = 0` by the Bartels–Stewart method
 //! (Bartels & Stewart 1972, Comm. ACM 15(9)): real Schur form of A, then back
 //! substitution over the 1×1 and 2×2 diagonal blocks.
+//!
+//! The Sylvester equation `A X + X B + C = 0` (A m × m, B n × n) by the same method
+//! ([`solve_sylvester`]; Golub, Nash & Van Loan 1979, IEEE TAC 24(6), use a Hessenberg
+//! form for one factor, here both are real Schur forms): with A = V S Vᵀ and
+//! B = U T Uᵀ, Y = Vᵀ X U solves `S Y + Y T + Vᵀ C U = 0`, whose 1×1 and 2×2 blocks
+//! Y_ij are found from the last block row up and the first block column on,
+//! `S_ii Y_ij + Y_ij T_jj = −C̃_ij − Σ_{k>i} S_ik Y_kj − Σ_{l<j} Y_il T_lj`. It is
+//! uniquely solvable when no λ(A) + λ(B) is zero; a block whose pivot falls below
+//! ε·max(|S|, |T|) is `Singular`.
 
 use nalgebra::DMatrix;
 
@@ -261,6 +270,97 @@ pub(crate) fn solve_quasi_triangular(
                 for b in 0..qn {
                     y[(r0 + a, c0 + b)] = sol[a][b];
                     y[(c0 + b, r0 + a)] = sol[a][b];
+                }
+            }
+        }
+    }
+    Ok(y)
+}
+
+/// X with `A X + X B + C = 0` (A m × m, B n × n, C m × n, all finite) by Bartels–Stewart
+/// (module documentation).
+///
+/// # Errors
+/// `DimensionMismatch` (A or B not square, C not m × n), `NonFinite`, `SchurFailed`, or
+/// `Singular` when λ(A) + λ(B) ≈ 0 for some pair of eigenvalues.
+pub fn solve_sylvester(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+) -> Result<DMatrix<f64>, LyapunovError> {
+    let (m, n) = (a.nrows(), b.nrows());
+    if a.ncols() != m || b.ncols() != n || c.nrows() != m || c.ncols() != n {
+        return Err(LyapunovError::DimensionMismatch {
+            a_rows: a.nrows(),
+            a_cols: a.ncols(),
+            q_rows: c.nrows(),
+            q_cols: c.ncols(),
+        });
+    }
+    if a.iter()
+        .chain(b.iter())
+        .chain(c.iter())
+        .any(|v| !v.is_finite())
+    {
+        return Err(LyapunovError::NonFinite);
+    }
+    let (v, s) = super::real_schur(a).ok_or(LyapunovError::SchurFailed)?;
+    let (u, t) = super::real_schur(b).ok_or(LyapunovError::SchurFailed)?;
+    let c_tilde = v.tr_mul(c) * &u;
+    let y = solve_quasi_triangular_sylvester(&s, &t, &c_tilde)?;
+    Ok(v * y * u.transpose())
+}
+
+/// Y with `S Y + Y T + C = 0` for S (m × m) and T (n × n) quasi upper triangular (real
+/// Schur forms) and C m × n: the block back substitution of the module documentation.
+pub(crate) fn solve_quasi_triangular_sylvester(
+    s: &DMatrix<f64>,
+    t: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+) -> Result<DMatrix<f64>, LyapunovError> {
+    let (m, n) = (s.nrows(), t.nrows());
+    let row_blocks = diagonal_blocks(s);
+    let col_blocks = diagonal_blocks(t);
+    let scale = s
+        .iter()
+        .chain(t.iter())
+        .fold(0.0_f64, |acc, v| acc.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    let mut y = DMatrix::<f64>::zeros(m, n);
+    let block = |x: &DMatrix<f64>, r0: usize, p: usize| {
+        let at = |i: usize, j: usize| {
+            if i < p && j < p {
+                x[(r0 + i, r0 + j)]
+            } else {
+                0.0
+            }
+        };
+        [[at(0, 0), at(0, 1)], [at(1, 0), at(1, 1)]]
+    };
+    for &(r0, p) in row_blocks.iter().rev() {
+        // solve_small_sylvester solves T1ᵀ Y + Y T2 = rhs: T1 = S_iiᵀ.
+        let sii = block(s, r0, p);
+        let sii_t = [[sii[0][0], sii[1][0]], [sii[0][1], sii[1][1]]];
+        for &(c0, q) in &col_blocks {
+            let mut rhs = [[0.0_f64; 2]; 2];
+            for (a, rhs_row) in rhs.iter_mut().enumerate().take(p) {
+                let row = r0 + a;
+                for (b, rhs_ab) in rhs_row.iter_mut().enumerate().take(q) {
+                    let col = c0 + b;
+                    let mut acc = -c[(row, col)];
+                    for k in r0 + p..m {
+                        acc -= s[(row, k)] * y[(k, col)];
+                    }
+                    for l in 0..c0 {
+                        acc -= y[(row, l)] * t[(l, col)];
+                    }
+                    *rhs_ab = acc;
+                }
+            }
+            let sol = solve_small_sylvester(&sii_t, p, &block(t, c0, q), q, &rhs, scale)?;
+            for (a, sol_row) in sol.iter().enumerate().take(p) {
+                for (b, &v) in sol_row.iter().enumerate().take(q) {
+                    y[(r0 + a, c0 + b)] = v;
                 }
             }
         }

@@ -2,8 +2,10 @@
 //! integral, the step-integral equivalence of docs/model.md section 3.1, and the Wk-weighted value.
 
 use suspension::analysis::frequency::frequency_response;
+use suspension::analysis::robustness::{grid_plants, perturbed_closed_loop, RobustnessSettings};
 use suspension::analysis::stochastic::{
     gaussian_mean_abs_product, stationary_covariance, stochastic_metrics,
+    stochastic_metrics_augmented, RideMetrics,
 };
 use suspension::analysis::time::{time_response, RoadInput};
 use suspension::analysis::{linear_closed_loop, Controller, LinearClosedLoop, Output};
@@ -215,4 +217,86 @@ fn every_law_dissipates_the_power_the_road_puts_in() {
             "{c}: {power} W vs {expected} W"
         );
     }
+}
+
+/// The block route of `stochastic_metrics` (the loop's n × n Schur form, a Sylvester
+/// equation and the Wk filter's Gramian) against the reference route (the eigenvalues,
+/// then one Lyapunov solve of the loop augmented with the Wk filter): every linear law of
+/// both presets on every plant of the robustness grid. Both routes are backward stable
+/// solves of the same equations, so they agree to the conditioning of the Lyapunov
+/// operator times ε: 1e−10 relative for the loops of up to a dozen states. The preview
+/// law's 44-state delay chain is ill-conditioned: on the thesis rig both routes are
+/// within 1e−7 of the frequency-domain integral of `spectral_variance` (measured during
+/// development: a_w 1.504660515 by the integral, 1.504660515 by the blocks, 1.504660375
+/// augmented; travel 11.84414828, 11.84414830 and 11.84415189 mm), and the mean power, a
+/// cross moment with cancellation, differs by 1.1e−6 between them: 1e−5 for it.
+#[test]
+fn the_block_route_equals_the_augmented_lyapunov_solve() {
+    let fields = |m: &RideMetrics| {
+        [
+            m.body_acceleration_rms,
+            m.weighted_acceleration_rms,
+            m.suspension_travel_rms,
+            m.tyre_deflection_rms,
+            m.tyre_load_ratio_rms,
+            m.force_rms,
+            m.power_mean,
+            m.power_abs_mean,
+        ]
+    };
+    let mut compared = 0;
+    for study in [Study::THESIS_RIG, Study::PASSENGER_CAR] {
+        let report = design(&study).unwrap();
+        let plants = grid_plants(&RobustnessSettings::DEFAULT).unwrap();
+        for c in Controller::NAMED.iter().filter(|c| !c.is_nonlinear()) {
+            for p in &plants {
+                let l = perturbed_closed_loop(*c, &study, &report, p).unwrap();
+                let (fast, reference) = (
+                    stochastic_metrics(&l, 2.7e-3),
+                    stochastic_metrics_augmented(&l, 2.7e-3),
+                );
+                let (Ok(fast), Ok(reference)) = (fast.clone(), reference.clone()) else {
+                    assert_eq!(fast, reference, "{c} on {p:?}: the same error");
+                    continue;
+                };
+                let tolerance = if *c == Controller::Preview {
+                    1e-5
+                } else {
+                    1e-10
+                };
+                for (a, b) in fields(&fast).iter().zip(fields(&reference)) {
+                    assert!(
+                        (a - b).abs() <= tolerance * b.abs(),
+                        "{c} on {p:?}: {a} vs {b}"
+                    );
+                }
+                assert_eq!(fast.comfort, reference.comfort);
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared > 500, "only {compared} loops compared");
+}
+
+/// An unstable loop and a loop on the stability boundary get the reference route's
+/// errors.
+#[test]
+fn the_block_route_leaves_unstable_loops_to_the_reference_route() {
+    let study = Study::THESIS_RIG;
+    let mut l = loop_of(&study, Controller::Optimal);
+    l.state_matrix[(3, 3)] += 500.0;
+    let e = stochastic_metrics(&l, 1.0).unwrap_err();
+    assert_eq!(Err(e), stochastic_metrics_augmented(&l, 1.0));
+    // A spring with no damping on a free mass: eigenvalues ±j ω, marginal.
+    let mut m = loop_of(&study, Controller::Passive);
+    m.state_matrix.fill(0.0);
+    m.state_matrix[(0, 2)] = 1.0;
+    m.state_matrix[(2, 0)] = -4.0;
+    m.state_matrix[(1, 3)] = 1.0;
+    m.state_matrix[(3, 1)] = -9.0;
+    assert_eq!(
+        stochastic_metrics(&m, 1.0),
+        stochastic_metrics_augmented(&m, 1.0)
+    );
+    assert!(stochastic_metrics(&m, 1.0).is_err());
 }

@@ -109,3 +109,73 @@ fn badly_scaled_stable_matrix_is_not_declared_singular() {
         "Bartels–Stewart: {res:e} vs level {level:e}"
     );
 }
+
+/// The Sylvester solver against the defining equation and against a second algorithm,
+/// the dense Kronecker system (I ⊗ A + Bᵀ ⊗ I) vec X = −vec C solved by LU.
+#[test]
+fn sylvester_residual_and_kronecker_solve() {
+    use suspension::linalg::lyapunov::solve_sylvester;
+    let mut rng = Rng::new(11);
+    for (m, n) in [(1usize, 1usize), (2, 3), (8, 4), (8, 12), (5, 9), (13, 6)] {
+        // Shifted random matrices: complex eigenvalue pairs (2×2 Schur blocks) kept, every
+        // λ(A) + λ(B) well away from zero.
+        let mut a = rng.matrix(m, m);
+        let mut b = rng.matrix(n, n);
+        for i in 0..m {
+            a[(i, i)] -= m as f64 + 1.0;
+        }
+        for i in 0..n {
+            b[(i, i)] -= n as f64 + 1.0;
+        }
+        let c = rng.matrix(m, n);
+        let x = solve_sylvester(&a, &b, &c).unwrap();
+        let res = (&a * &x + &x * &b + &c).norm();
+        // Backward stable: residual ≈ (m + n) ε (‖A‖ + ‖B‖) ‖X‖.
+        let bound = 10.0 * (m + n) as f64 * f64::EPSILON * (a.norm() + b.norm()) * x.norm();
+        assert!(res <= bound, "{m}×{n}: residual {res:e} > {bound:e}");
+        let mut k = DMatrix::<f64>::zeros(m * n, m * n);
+        for j in 0..n {
+            for i in 0..m {
+                let row = j * m + i;
+                for l in 0..m {
+                    k[(row, j * m + l)] += a[(i, l)];
+                }
+                for l in 0..n {
+                    k[(row, l * m + i)] += b[(l, j)];
+                }
+            }
+        }
+        let rhs = suspension::DVector::from_iterator(m * n, c.iter().map(|v| -v));
+        let vec_x = k.lu().solve(&rhs).unwrap();
+        let kron = DMatrix::from_column_slice(m, n, vec_x.as_slice());
+        // Both routes are backward stable on a well-conditioned operator (separation ≥ 2):
+        // agreement to a few hundred ε relative.
+        let diff = (&x - &kron).norm();
+        assert!(
+            diff <= 1e-12 * x.norm(),
+            "{m}×{n}: routes differ by {diff:e}"
+        );
+    }
+}
+
+#[test]
+fn sylvester_errors() {
+    use suspension::linalg::lyapunov::solve_sylvester;
+    // λ(A) + λ(B) = 1 − 1 = 0: singular.
+    let a = DMatrix::from_element(1, 1, 1.0);
+    let b = DMatrix::from_element(1, 1, -1.0);
+    assert!(matches!(
+        solve_sylvester(&a, &b, &DMatrix::from_element(1, 1, 1.0)),
+        Err(LyapunovError::Singular { .. })
+    ));
+    assert!(matches!(
+        solve_sylvester(&a, &b, &DMatrix::zeros(2, 1)),
+        Err(LyapunovError::DimensionMismatch { .. })
+    ));
+    let mut c = DMatrix::from_element(1, 1, 1.0);
+    c[(0, 0)] = f64::INFINITY;
+    assert_eq!(
+        solve_sylvester(&-&a, &-&b, &c),
+        Err(LyapunovError::NonFinite)
+    );
+}
