@@ -29,7 +29,9 @@
 //! The benchmark is therefore reproducible from the configuration file alone.
 
 use super::closed_loop::Controller;
-use super::compare::{compare, ComparisonSettings, MetricsSource, SimulationSettings};
+use super::compare::{
+    compare, scale_metrics, ComparisonSettings, MetricsSource, SimulationSettings,
+};
 use super::margins::{loop_transfer, stability_margins, StabilityMargins};
 use super::parallel::parallel_map;
 use super::robustness::{
@@ -435,25 +437,6 @@ pub fn benchmark(
         robustness,
         rows,
     })
-}
-
-/// The metrics of unit intensity at intensity q: every RMS value times √q, the mean powers
-/// (second moments) times q. The comfort reaction is read again at the scaled a_w.
-fn scale_metrics(unit: &RideMetrics, q: f64) -> RideMetrics {
-    let r = q.sqrt();
-    let aw = unit.weighted_acceleration_rms * r;
-    RideMetrics {
-        body_acceleration_rms: unit.body_acceleration_rms * r,
-        weighted_acceleration_rms: aw,
-        comfort: crate::comfort::comfort_label(aw).unwrap_or_default(),
-        suspension_travel_rms: unit.suspension_travel_rms * r,
-        tyre_deflection_rms: unit.tyre_deflection_rms * r,
-        tyre_load_ratio_rms: unit.tyre_load_ratio_rms * r,
-        force_rms: unit.force_rms * r,
-        power_mean: unit.power_mean * q,
-        power_abs_mean: unit.power_abs_mean * q,
-        vibration_dose_value: None,
-    }
 }
 
 /// Two metrics closer than this relative difference are a tie. The exact metrics come

@@ -341,6 +341,72 @@ pub const SEMI_ACTIVE_INTEGRATOR: Integrator = Integrator::FixedStep {
     substeps_per_sample: 2,
 };
 
+/// The metrics of a loop whose every signal is √`intensity_ratio` times as large: each
+/// RMS value and the vibration dose value times √r, the mean powers (second moments)
+/// times r, the comfort reaction read again at the scaled a_w. `intensity_ratio` must be
+/// finite and > 0 (a zero, negative or non-finite ratio gives non-finite or meaningless
+/// values; [`rescaled_rows`] checks it).
+pub fn scale_metrics(metrics: &RideMetrics, intensity_ratio: f64) -> RideMetrics {
+    let r = intensity_ratio.sqrt();
+    let aw = metrics.weighted_acceleration_rms * r;
+    RideMetrics {
+        body_acceleration_rms: metrics.body_acceleration_rms * r,
+        weighted_acceleration_rms: aw,
+        comfort: crate::comfort::comfort_label(aw).unwrap_or_default(),
+        suspension_travel_rms: metrics.suspension_travel_rms * r,
+        tyre_deflection_rms: metrics.tyre_deflection_rms * r,
+        tyre_load_ratio_rms: metrics.tyre_load_ratio_rms * r,
+        force_rms: metrics.force_rms * r,
+        power_mean: metrics.power_mean * intensity_ratio,
+        power_abs_mean: metrics.power_abs_mean * intensity_ratio,
+        vibration_dose_value: metrics.vibration_dose_value.map(|v| v * r),
+    }
+}
+
+/// The rows [`compare`] gives on a road of `intensity_ratio` times the intensity of the
+/// road `rows` were computed on, at the same speed and with the same simulation settings,
+/// from those rows: exact, not an approximation.
+///
+/// - A linear law's exact row: q enters the Lyapunov equation only as a factor of its
+///   right-hand side, so the covariance scales with q and every RMS value with √q.
+/// - A simulated row: the white-velocity road of intensity r q with the same seed is
+///   √r times the road of intensity q, sample by sample ([`white_velocity_road`] draws
+///   σ = √(q/Δt) times the same normal numbers). A linear loop's response then scales by
+///   √r; so does a semi-active law's, which is positively homogeneous of degree one: its
+///   damping depends on the velocities only through their ratio (on–off: the sign of
+///   x4 (x4 − x3); clipped: c_sky x4 / (x4 − x3)), so the state (x, α x) of the scaled
+///   road is α times the state of the other at every RK4 stage.
+///
+/// Where √r is a power of two, as between ISO 8608 classes (each Gd(n0) four times the
+/// one before), every operation of the solve or the simulation scales exactly in binary
+/// floating point and the rows equal those of a direct run bit for bit (the vibration
+/// dose value, a fourth root, to rounding); otherwise to rounding.
+///
+/// # Errors
+/// A ratio that is not finite and > 0.
+pub fn rescaled_rows(
+    rows: &[ComparisonRow],
+    intensity_ratio: f64,
+) -> Result<Vec<ComparisonRow>, AnalysisError> {
+    if !(intensity_ratio.is_finite() && intensity_ratio > 0.0) {
+        return Err(ParameterError::new(
+            "road intensity ratio",
+            intensity_ratio,
+            "",
+            "a finite number > 0",
+        )
+        .into());
+    }
+    Ok(rows
+        .iter()
+        .map(|row| ComparisonRow {
+            controller: row.controller,
+            metrics: scale_metrics(&row.metrics, intensity_ratio),
+            source: row.source,
+        })
+        .collect())
+}
+
 /// Metrics of every controller in `controllers` on the road of `settings`.
 ///
 /// ```

@@ -236,3 +236,102 @@ fn streamed_semi_active_metrics_equal_the_stored_record_route() {
         }
     }
 }
+
+/// `rescaled_rows` against direct runs on the other roads: ISO classes are a factor 4
+/// apart in Gd(n0), so the rescaled rows equal the direct ones bit for bit (every
+/// operation of the Lyapunov solves and of the RK4 simulations scales exactly by a power
+/// of two; the vibration dose value, a fourth root by `powf`, to rounding, 1e−14
+/// relative); on a road 3 times as
+/// rough, to rounding (1e−12 relative). Every law of `Controller::ALL`, the semi-active
+/// ones simulated, the linear ones both exact and simulated.
+#[test]
+fn rescaled_rows_equal_direct_runs() {
+    use suspension::analysis::compare::rescaled_rows;
+    let study = Study::THESIS_RIG;
+    let report = design(&study).unwrap();
+    let simulation = SimulationSettings {
+        duration_s: 20.0,
+        time_step_s: 1e-3,
+        seed: 5,
+        warm_up_s: 2.0,
+    };
+    let on = |road: IsoRoad, simulate_linear: bool| ComparisonSettings {
+        road,
+        speed_m_per_s: 20.0,
+        simulation,
+        simulate_linear,
+    };
+    let c_road = IsoRoad::from_class(RoadClass::C);
+    let rough = IsoRoad::new(3.0 * c_road.displacement_psd_at_reference_m3, 2.0).unwrap();
+    for simulate_linear in [false, true] {
+        let base = compare(
+            &study,
+            &report,
+            &Controller::ALL,
+            &on(c_road, simulate_linear),
+        )
+        .unwrap();
+        let q = |r: IsoRoad| r.velocity_intensity(20.0).unwrap();
+        for (road, exact) in [
+            (IsoRoad::from_class(RoadClass::B), true),
+            (IsoRoad::from_class(RoadClass::D), true),
+            (rough, false),
+        ] {
+            let direct = compare(
+                &study,
+                &report,
+                &Controller::ALL,
+                &on(road, simulate_linear),
+            )
+            .unwrap();
+            let scaled = rescaled_rows(&base, q(road) / q(c_road)).unwrap();
+            for (d, s) in direct.iter().zip(&scaled) {
+                assert_eq!(d.controller, s.controller);
+                assert_eq!(d.source, s.source);
+                assert_eq!(d.metrics.comfort, s.metrics.comfort);
+                let pairs = [
+                    (
+                        d.metrics.body_acceleration_rms,
+                        s.metrics.body_acceleration_rms,
+                    ),
+                    (
+                        d.metrics.weighted_acceleration_rms,
+                        s.metrics.weighted_acceleration_rms,
+                    ),
+                    (
+                        d.metrics.suspension_travel_rms,
+                        s.metrics.suspension_travel_rms,
+                    ),
+                    (d.metrics.tyre_deflection_rms, s.metrics.tyre_deflection_rms),
+                    (d.metrics.tyre_load_ratio_rms, s.metrics.tyre_load_ratio_rms),
+                    (d.metrics.force_rms, s.metrics.force_rms),
+                    (d.metrics.power_mean, s.metrics.power_mean),
+                    (d.metrics.power_abs_mean, s.metrics.power_abs_mean),
+                ];
+                for (a, b) in pairs {
+                    if exact {
+                        assert_eq!(a, b, "{}: {a} vs {b}", d.controller);
+                    } else {
+                        assert!(
+                            (a - b).abs() <= 1e-12 * a.abs(),
+                            "{}: {a} vs {b}",
+                            d.controller
+                        );
+                    }
+                }
+                match (
+                    d.metrics.vibration_dose_value,
+                    s.metrics.vibration_dose_value,
+                ) {
+                    (None, None) => {}
+                    (Some(a), Some(b)) => {
+                        assert!((a - b).abs() <= 1e-14 * a, "{a} vs {b}")
+                    }
+                    other => panic!("{}: {other:?}", d.controller),
+                }
+            }
+        }
+    }
+    assert!(rescaled_rows(&[], 0.0).is_err());
+    assert!(rescaled_rows(&[], f64::NAN).is_err());
+}

@@ -9,7 +9,7 @@
 
 use suspension::analysis::actuator::desired_force;
 use suspension::analysis::compare::{
-    compare, ComparisonRow, ComparisonSettings, MetricsSource, SimulationSettings,
+    compare, rescaled_rows, ComparisonRow, ComparisonSettings, MetricsSource, SimulationSettings,
 };
 use suspension::analysis::frequency::{
     frequency_response, magnitude_db, per_road_velocity, FrequencyGrid, FrequencyResponse, Spacing,
@@ -895,17 +895,36 @@ pub fn comparison_section(ctx: &Context<'_>) -> Result<Section, CliError> {
         fmt_shortest(sim.warm_up_s),
     )));
 
-    // The three roads in parallel (each compare is a few tens of ms, mostly the two
-    // semi-active simulations).
-    let results: Vec<Result<Vec<ComparisonRow>, CliError>> = parallel_map(
-        &CLASSES,
+    // Every law once, on the main class, the laws in parallel (the two semi-active
+    // simulations are nearly all of the work); the other classes are those rows rescaled,
+    // which is exact (`rescaled_rows`: the classes' roads are the main road times a
+    // power of two, and every law's response scales with its road).
+    let per_law: Vec<Result<Vec<ComparisonRow>, CliError>> = parallel_map(
+        &controllers,
         ctx.threads.max(1),
-        |_, &class| {
-            compare(study, ctx.design, &controllers, &settings_for(class))
-                .map_err(|e| analysis_error(config, &e))
-        },
+        |_, &c| compare(study, ctx.design, &[c], &main).map_err(|e| analysis_error(config, &e)),
         |_, _| {},
     );
+    let main_rows: Result<Vec<ComparisonRow>, CliError> =
+        per_law.into_iter().try_fold(Vec::new(), |mut rows, r| {
+            rows.extend(r?);
+            Ok(rows)
+        });
+    let results: Vec<Result<Vec<ComparisonRow>, CliError>> = CLASSES
+        .iter()
+        .map(|&class| {
+            let rows = main_rows.clone()?;
+            if class == MAIN_CLASS {
+                return Ok(rows);
+            }
+            let ratio = settings_for(class)
+                .road
+                .velocity_intensity(SPEED_M_PER_S)
+                .map_err(|e| road_error(&e))?
+                / q;
+            rescaled_rows(&rows, ratio).map_err(|e| analysis_error(config, &e))
+        })
+        .collect();
     let mut by_class: Vec<(RoadClass, Vec<ComparisonRow>)> = Vec::new();
     for (class, r) in CLASSES.iter().zip(results) {
         match r {
