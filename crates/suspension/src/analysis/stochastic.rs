@@ -190,7 +190,11 @@ pub fn gaussian_mean_abs_product(sx2: f64, sy2: f64, sxy: f64) -> f64 {
 /// R = b_w c_acc P12 + P21 c_accᵀ b_wᵀ, so P22 is never formed. One real Schur form of
 /// the n × n loop then serves the stability test, P11 and P21, where the augmented route
 /// needed the eigenvalues of A and the Schur form of the (n + 8) × (n + 8) augmented
-/// matrix. A loop with an eigenvalue within 1e−8 max|A| of the imaginary axis, or one
+/// matrix. A loop with states that the others do not drive (the preview law's delay
+/// chain, 40 of its 44 states) is taken apart the same way once more
+/// ([`covariance_with_upstream`]): that block's Schur forms and covariance do not depend
+/// on the car, and are reused from one plant of a robustness study to the next.
+/// A loop with an eigenvalue within 1e−8 max|A| of the imaginary axis, or one
 /// whose Schur form fails, takes the reference route
 /// [`stochastic_metrics_augmented`] (same values; its checks and errors decide).
 pub fn stochastic_metrics(
@@ -278,6 +282,10 @@ fn covariance_by_blocks(
     if a.nrows() == 0 || !scale.is_finite() {
         return None;
     }
+    let upstream = upstream_states(a);
+    if !upstream.is_empty() {
+        return covariance_with_upstream(closed_loop, intensity, f, scale, &upstream);
+    }
     // Aᵀ = U T Uᵀ: the form solve_quasi_triangular takes (Tᵀ Y + Y T + Uᵀ Q U = 0 gives
     // A P + P Aᵀ + Q = 0 with P = U Y Uᵀ), and Aᵀ's eigenvalues are A's.
     let (u, t) = real_schur(&a.transpose())?;
@@ -298,6 +306,192 @@ fn covariance_by_blocks(
     let y21 = solve_quasi_triangular_sylvester(&f.s, &t, &(f.v.tr_mul(&c) * &u)).ok()?;
     let p21 = &f.v * y21 * u.transpose();
     let s = &p21 * c_acc.transpose();
+    let acceleration_variance = quadratic(&p, &c_acc, &c_acc);
+    let weighted_variance =
+        f.d * f.d * acceleration_variance + 2.0 * (f.d * f.c.dot(&s) + f.h.dot(&s));
+    Some((p, weighted_variance))
+}
+
+/// The states of A that no other state drives, directly or through others: the closed
+/// set U (every nonzero A(i, j) with i in U has j in U) of the states whose dependencies
+/// do not reach every state; empty when there is none, or when every state is in it
+/// (or A has more than 128 states). The preview law's delay chain is such a set: the road
+/// ahead drives it, and the car does not.
+fn upstream_states(a: &DMatrix<f64>) -> Vec<usize> {
+    let n = a.nrows();
+    if n > 128 {
+        return Vec::new();
+    }
+    let mut reach: Vec<u128> = (0..n)
+        .map(|i| {
+            (0..n)
+                .filter(|&j| a[(i, j)] != 0.0)
+                .fold(1u128 << i, |m, j| m | (1u128 << j))
+        })
+        .collect();
+    loop {
+        let mut changed = false;
+        for i in 0..n {
+            let mut r = reach[i];
+            let mut rest = r;
+            while rest != 0 {
+                let j = rest.trailing_zeros() as usize;
+                rest &= rest - 1;
+                r |= reach[j];
+            }
+            if r != reach[i] {
+                reach[i] = r;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let all = if n == 128 {
+        u128::MAX
+    } else {
+        (1u128 << n) - 1
+    };
+    let upstream: Vec<usize> = (0..n).filter(|&i| reach[i] != all).collect();
+    if upstream.len() == n {
+        Vec::new()
+    } else {
+        upstream
+    }
+}
+
+/// The factors of the upstream block A1 = A(U, U) with its input g1 at intensity q, the
+/// same for every plant of a robustness study (the car does not drive it): both real Schur
+/// forms, A1 = V1 S1 V1ᵀ and A1ᵀ = U1 T1 U1ᵀ, and its covariance P11.
+struct UpstreamFactors {
+    key: (Vec<usize>, Vec<f64>, Vec<f64>, u64),
+    v1: DMatrix<f64>,
+    s1: DMatrix<f64>,
+    u1: DMatrix<f64>,
+    t1: DMatrix<f64>,
+    p11: DMatrix<f64>,
+}
+
+thread_local! {
+    /// The last upstream block's factors on this thread: the plants of one law follow one
+    /// another, and a hit is the very matrices computed again (results never depend on it).
+    static LAST_UPSTREAM: std::cell::RefCell<Option<std::rc::Rc<UpstreamFactors>>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+fn upstream_factors(
+    a1: DMatrix<f64>,
+    g1: &DVector<f64>,
+    intensity: f64,
+    upstream: &[usize],
+) -> Option<std::rc::Rc<UpstreamFactors>> {
+    let key = (
+        upstream.to_vec(),
+        a1.as_slice().to_vec(),
+        g1.as_slice().to_vec(),
+        intensity.to_bits(),
+    );
+    if let Some(hit) = LAST_UPSTREAM.with(|c| c.borrow().as_ref().filter(|f| f.key == key).cloned())
+    {
+        return Some(hit);
+    }
+    let (v1, s1) = real_schur(&a1)?;
+    let (u1, t1) = real_schur(&a1.transpose())?;
+    let q11 = g1 * g1.transpose() * intensity;
+    let y = solve_quasi_triangular(&t1, &(u1.tr_mul(&q11) * &u1)).ok()?;
+    let p11 = symmetric_part(&(&u1 * y * u1.transpose()));
+    let f = std::rc::Rc::new(UpstreamFactors {
+        key,
+        v1,
+        s1,
+        u1,
+        t1,
+        p11,
+    });
+    LAST_UPSTREAM.with(|c| *c.borrow_mut() = Some(f.clone()));
+    Some(f)
+}
+
+/// [`covariance_by_blocks`] for a loop with upstream states U (the others R): with the
+/// states ordered (U, R), A = [A1 0; E A2] and g = [g1; g2], and
+///
+/// ```text
+///     A1 P11 + P11 A1ᵀ + q g1 g1ᵀ = 0                          (upstream, shared)
+///     A1 P12 + P12 A2ᵀ + P11 Eᵀ + q g1 g2ᵀ = 0                 (Sylvester)
+///     A2 P22 + P22 A2ᵀ + E P12 + P21 Eᵀ + q g2 g2ᵀ = 0         (Lyapunov)
+/// ```
+///
+/// and the filter's Sylvester equation A_w X + X Aᵀ + C = 0 by its column blocks,
+/// A_w X1 + X1 A1ᵀ + C1 = 0 then A_w X2 + X2 A2ᵀ + C2 + X1 Eᵀ = 0.
+fn covariance_with_upstream(
+    closed_loop: &LinearClosedLoop,
+    intensity: f64,
+    f: &FilterFactors,
+    scale: f64,
+    upstream: &[usize],
+) -> Option<(DMatrix<f64>, f64)> {
+    let a = &closed_loop.state_matrix;
+    let n = a.nrows();
+    let rest: Vec<usize> = (0..n).filter(|i| !upstream.contains(i)).collect();
+    let g = &closed_loop.road_velocity_input;
+    let pick = |rows: &[usize], cols: &[usize]| {
+        DMatrix::from_fn(rows.len(), cols.len(), |i, j| a[(rows[i], cols[j])])
+    };
+    let g1 = DVector::from_iterator(upstream.len(), upstream.iter().map(|&i| g[i]));
+    let g2 = DVector::from_iterator(rest.len(), rest.iter().map(|&i| g[i]));
+    let up = upstream_factors(pick(upstream, upstream), &g1, intensity, upstream)?;
+    let e = pick(&rest, upstream);
+    let a2 = pick(&rest, &rest);
+    let (u2, t2) = real_schur(&a2.transpose())?;
+    let clearly_stable = |t: &DMatrix<f64>| {
+        quasi_triangular_eigenvalues(t)
+            .iter()
+            .all(|l| l.re < -CLEARLY_STABLE * scale)
+    };
+    if !(clearly_stable(&up.t1) && clearly_stable(&t2)) {
+        return None;
+    }
+    // P12 = V1 Y U2ᵀ: S1 Y + Y T2 + V1ᵀ C12 U2 = 0.
+    let c12 = &up.p11 * e.transpose() + &g1 * g2.transpose() * intensity;
+    let y12 = solve_quasi_triangular_sylvester(&up.s1, &t2, &(up.v1.tr_mul(&c12) * &u2)).ok()?;
+    let p12 = &up.v1 * y12 * u2.transpose();
+    let ep12 = &e * &p12;
+    let r22 = &ep12 + ep12.transpose() + &g2 * g2.transpose() * intensity;
+    let y22 = solve_quasi_triangular(&t2, &(u2.tr_mul(&r22) * &u2)).ok()?;
+    let p22 = symmetric_part(&(&u2 * y22 * u2.transpose()));
+    let mut p = DMatrix::zeros(n, n);
+    for (i, &ri) in upstream.iter().enumerate() {
+        for (j, &cj) in upstream.iter().enumerate() {
+            p[(ri, cj)] = up.p11[(i, j)];
+        }
+        for (j, &cj) in rest.iter().enumerate() {
+            p[(ri, cj)] = p12[(i, j)];
+            p[(cj, ri)] = p12[(i, j)];
+        }
+    }
+    for (i, &ri) in rest.iter().enumerate() {
+        for (j, &cj) in rest.iter().enumerate() {
+            p[(ri, cj)] = p22[(i, j)];
+        }
+    }
+    let (c_acc, _) = closed_loop.output_map(Output::BodyAcceleration);
+    let r = &c_acc * &p;
+    let r1 = RowDVector::from_iterator(upstream.len(), upstream.iter().map(|&i| r[i]));
+    let r2 = RowDVector::from_iterator(rest.len(), rest.iter().map(|&i| r[i]));
+    let x1 = {
+        let c1 = &f.b * r1;
+        let y = solve_quasi_triangular_sylvester(&f.s, &up.t1, &(f.v.tr_mul(&c1) * &up.u1)).ok()?;
+        &f.v * y * up.u1.transpose()
+    };
+    let x2 = {
+        let c2 = &f.b * r2 + &x1 * e.transpose();
+        let y = solve_quasi_triangular_sylvester(&f.s, &t2, &(f.v.tr_mul(&c2) * &u2)).ok()?;
+        &f.v * y * u2.transpose()
+    };
+    let c1 = DVector::from_iterator(upstream.len(), upstream.iter().map(|&i| c_acc[i]));
+    let c2 = DVector::from_iterator(rest.len(), rest.iter().map(|&i| c_acc[i]));
+    let s = &x1 * c1 + &x2 * c2;
     let acceleration_variance = quadratic(&p, &c_acc, &c_acc);
     let weighted_variance =
         f.d * f.d * acceleration_variance + 2.0 * (f.d * f.c.dot(&s) + f.h.dot(&s));
@@ -523,4 +717,33 @@ pub fn metrics_from_signals(
         });
     }
     acc.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The upstream set of a block-triangular matrix with its states interleaved, of a
+    /// coupled one (none), and of a block-diagonal one whose every state is upstream (none:
+    /// the whole-loop route takes it).
+    #[test]
+    fn upstream_states_of_small_matrices() {
+        // States 1 and 3 drive each other and nothing else; 0 and 2 are driven by them.
+        let a = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                -1.0, 2.0, 0.5, 0.0, //
+                0.0, -3.0, 0.0, 1.0, //
+                0.3, 0.0, -2.0, 4.0, //
+                0.0, -1.0, 0.0, -5.0,
+            ],
+        );
+        assert_eq!(upstream_states(&a), vec![1, 3]);
+        let mut coupled = a.clone();
+        coupled[(1, 0)] = 0.1;
+        assert!(upstream_states(&coupled).is_empty());
+        let diagonal = DMatrix::from_diagonal(&DVector::from_vec(vec![-1.0, -2.0]));
+        assert!(upstream_states(&diagonal).is_empty());
+    }
 }
