@@ -192,7 +192,7 @@ pub fn gaussian_mean_abs_product(sx2: f64, sy2: f64, sxy: f64) -> f64 {
 /// needed the eigenvalues of A and the Schur form of the (n + 8) × (n + 8) augmented
 /// matrix. A loop with states that the others do not drive (the preview law's delay
 /// chain, 40 of its 44 states) is taken apart the same way once more
-/// ([`covariance_with_upstream`]): that block's Schur forms and covariance do not depend
+/// (`covariance_with_upstream`): that block's Schur forms and covariance do not depend
 /// on the car, and are reused from one plant of a robustness study to the next.
 /// A loop with an eigenvalue within 1e−8 max|A| of the imaginary axis, or one
 /// whose Schur form fails, takes the reference route
