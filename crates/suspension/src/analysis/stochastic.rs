@@ -297,8 +297,15 @@ fn covariance_by_blocks(
     }
     let g = &closed_loop.road_velocity_input;
     let q = g * g.transpose() * intensity;
-    let y = solve_quasi_triangular(&t, &(u.tr_mul(&q) * &u)).ok()?;
-    let p = symmetric_part(&(&u * y * u.transpose()));
+    // P11 as `stationary_covariance` finds it: up to 6 states the equilibrated Kronecker
+    // solve of `LyapunovSolver` (more accurate on the cross moments, e.g. the mean power,
+    // than the Schur route), above it from the Schur form at hand.
+    let p = if a.nrows() <= 6 {
+        solve_lyapunov(&a.transpose(), &q).ok()?
+    } else {
+        let y = solve_quasi_triangular(&t, &(u.tr_mul(&q) * &u)).ok()?;
+        symmetric_part(&(&u * y * u.transpose()))
+    };
     let (c_acc, _) = closed_loop.output_map(Output::BodyAcceleration);
     // A_w P21 + P21 Aᵀ + C = 0, C = b_w (c_acc P11): with A_w = V S Vᵀ and Aᵀ = U T Uᵀ,
     // P21 = V Y21 Uᵀ and S Y21 + Y21 T + Vᵀ C U = 0.
