@@ -1243,18 +1243,18 @@ where
                 );
             };
             step = d;
-        } else if {
-            careful = true;
-            !fresh
-        } {
+        } else if !fresh {
             // The Broyden matrix misled: back to the base, with its sensitivities.
+            careful = true;
             refresh = true;
             trial.clone_from(&base);
             base_closure = f64::INFINITY;
             continue;
         } else {
+            careful = true;
             lambda *= 0.5;
-            // The trials along the step need no sensitivities: its matrix is at hand.
+            // (While careful, the trials along the step integrate their sensitivities too:
+            // an accepted trial then has its own M.)
             refresh = false;
             if lambda < MIN_STEP_FRACTION {
                 return give_up(
