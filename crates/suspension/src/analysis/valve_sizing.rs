@@ -67,7 +67,9 @@
 
 use super::actuator::desired_force;
 use super::frequency::{frequency_response, magnitude_db, FrequencyGrid};
-use super::hydraulic_runs::{hydraulic_frequency_response, IntegratorKind, RunSettings};
+use super::hydraulic_runs::{
+    hydraulic_frequency_response, HydraulicPoint, IntegratorKind, RunSettings,
+};
 use super::periodic::PeriodicOptions;
 use super::{linear_closed_loop, AnalysisError, Controller, Output};
 use crate::hydraulic::{force_loop_diagnosis, ForceLoopDiagnosis};
@@ -675,6 +677,55 @@ pub fn check_valve(
         request.threads.max(1),
         |_, _| {},
     )?;
+    check_from_points(&valve, flow_coefficient, &ideal, &points)
+}
+
+/// [`check_valve`] from a sweep already run: `points` must be
+/// [`hydraulic_frequency_response`] of the study with Csp = `flow_coefficient`, the
+/// law [`desired_force`] of `controller`, at `request`'s frequencies, settings and
+/// periodic options (a caller that runs that sweep for another purpose shares it; each
+/// point depends on its own frequency only). The frequencies are checked: points at other
+/// frequencies, or another number of them, are an [`AnalysisError::Grid`].
+pub fn check_valve_from_points(
+    study: &Study,
+    report: &DesignReport,
+    controller: Controller,
+    flow_coefficient: f64,
+    request: &ValveCheckRequest,
+    points: &[HydraulicPoint],
+) -> Result<ValveCheck, AnalysisError> {
+    let same = points.len() == request.frequencies_hz.len()
+        && points
+            .iter()
+            .zip(&request.frequencies_hz)
+            .all(|(p, f)| p.frequency_hz.to_bits() == f.to_bits());
+    if !same {
+        return Err(AnalysisError::Grid(format!(
+            "the {} points given are not the check's {} frequencies",
+            points.len(),
+            request.frequencies_hz.len()
+        )));
+    }
+    let mut valve = *study;
+    valve.actuator.flow_coefficient = flow_coefficient;
+    valve.actuator.validate("hydraulic")?;
+    let closed_loop = linear_closed_loop(controller, &valve, report)?;
+    let ideal = frequency_response(
+        &closed_loop,
+        &request.frequencies_hz,
+        &[Output::BodyDisplacement, Output::AxleDisplacement],
+    )?;
+    check_from_points(&valve, flow_coefficient, &ideal, points)
+}
+
+/// The check's rows and summary from the nonlinear points and the ideal response at the
+/// same frequencies.
+fn check_from_points(
+    valve: &Study,
+    flow_coefficient: f64,
+    ideal: &crate::analysis::frequency::FrequencyResponse,
+    points: &[HydraulicPoint],
+) -> Result<ValveCheck, AnalysisError> {
     let ideal_db = |o: Output, i: usize| {
         ideal
             .of(o)

@@ -617,3 +617,64 @@ mod car {
         );
     }
 }
+
+#[test]
+fn a_check_from_a_shared_sweep_is_the_check() {
+    // check_valve_from_points with the sweep check_valve would run gives the same check,
+    // to the bit (the same points and the same ideal response); points at other
+    // frequencies, or too few, are a grid error naming the counts.
+    use suspension::analysis::actuator::desired_force;
+    use suspension::analysis::hydraulic_runs::hydraulic_frequency_response;
+    use suspension::analysis::valve_sizing::check_valve_from_points;
+    let (study, report) = rig();
+    let request = ValveCheckRequest::thesis(2);
+    let csp = study.actuator.flow_coefficient;
+    let direct = check_valve(&study, &report, Controller::SubOptimal, csp, &request).unwrap();
+    let law = desired_force(Controller::SubOptimal, &study, &report).unwrap();
+    let points = hydraulic_frequency_response(
+        &study,
+        law,
+        &request.frequencies_hz,
+        &request.settings,
+        &request.periodic,
+        2,
+        |_, _| {},
+    )
+    .unwrap();
+    let shared = check_valve_from_points(
+        &study,
+        &report,
+        Controller::SubOptimal,
+        csp,
+        &request,
+        &points,
+    )
+    .unwrap();
+    assert_eq!(shared, direct);
+    for wrong in [&points[1..], &points[..3]] {
+        let e = check_valve_from_points(
+            &study,
+            &report,
+            Controller::SubOptimal,
+            csp,
+            &request,
+            wrong,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(&e, AnalysisError::Grid(m) if m.contains(&format!("{} points", wrong.len()))),
+            "{e}"
+        );
+    }
+    let mut shifted = points.clone();
+    shifted[4].frequency_hz += 1e-9;
+    assert!(check_valve_from_points(
+        &study,
+        &report,
+        Controller::SubOptimal,
+        csp,
+        &request,
+        &shifted
+    )
+    .is_err());
+}

@@ -14,12 +14,13 @@ use suspension::analysis::compare::{
 use suspension::analysis::frequency::{
     frequency_response, magnitude_db, per_road_velocity, FrequencyGrid, FrequencyResponse, Spacing,
 };
-use suspension::analysis::hydraulic_runs::rest_stability;
+use suspension::analysis::hydraulic_runs::{rest_stability, RunSettings};
 use suspension::analysis::parallel::parallel_map;
+use suspension::analysis::periodic::PeriodicOptions;
 use suspension::analysis::valve_sizing::{
-    check_valve, rated_flow_m3_per_s, size_valve, SizingCriterion, ValveCheck, ValveCheckRequest,
-    ValveSizing, ValveSizingRequest, CATALOGUE_RATED_FLOW_LPM, LPM_PER_M3_PER_S,
-    TRACKING_TOLERANCE_DB,
+    check_valve, check_valve_from_points, rated_flow_m3_per_s, size_valve, SizingCriterion,
+    ValveCheck, ValveCheckRequest, ValveSizing, ValveSizingRequest, CATALOGUE_RATED_FLOW_LPM,
+    LPM_PER_M3_PER_S, TRACKING_TOLERANCE_DB,
 };
 use suspension::analysis::{linear_closed_loop, AnalysisError, Controller, Output};
 use suspension::comfort::{ComfortReaction, Weighting};
@@ -642,7 +643,30 @@ fn run_checks(ctx: &Context<'_>, s: &ValveSizing) -> Result<Checks, CliError> {
             .map_err(|e| sizing_error(config, &e))
     };
     let recommended = run(s.required_flow_coefficient)?;
-    let configured = run(s.current_flow_coefficient)?;
+    // The configured valve's sweep is Figure 5.8's (the same rig, law, grid and
+    // settings), run once before the sections.
+    let shared = ctx.rig_sweep.as_deref().filter(|points| {
+        s.current_flow_coefficient.to_bits() == study.actuator.flow_coefficient.to_bits()
+            && points.len() == request.frequencies_hz.len()
+            && points
+                .iter()
+                .zip(&request.frequencies_hz)
+                .all(|(p, f)| p.frequency_hz.to_bits() == f.to_bits())
+            && request.settings == RunSettings::DEFAULT
+            && request.periodic == PeriodicOptions::DEFAULT
+    });
+    let configured = match shared {
+        Some(points) => check_valve_from_points(
+            study,
+            ctx.design,
+            RIG_CONTROLLER,
+            s.current_flow_coefficient,
+            &request,
+            points,
+        )
+        .map_err(|e| sizing_error(config, &e))?,
+        None => run(s.current_flow_coefficient)?,
+    };
     let ideal = linear_closed_loop(RIG_CONTROLLER, study, ctx.design)
         .and_then(|l| {
             frequency_response(

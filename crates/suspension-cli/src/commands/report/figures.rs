@@ -562,6 +562,7 @@ fn hydraulic_figure(
     ctx: &Context<'_>,
     config: Config,
     controller: Controller,
+    shared: Option<&[HydraulicPoint]>,
 ) -> Result<HydraulicFigure, CliError> {
     // Only [hydraulic] keys differ from the report's configuration, so its designs hold.
     let law = desired_force(controller, config.study(), ctx.design)
@@ -575,17 +576,25 @@ fn hydraulic_figure(
     .map_err(|e| hydraulic_error(&config, &e))?;
     let fine = fine_grid().frequencies_hz();
     let (ideal_fine, invariants) = ideal_response(&config, ctx.design, controller, &fine)?;
-    let mut frequencies = hydraulic_grid(&config)?.frequencies_hz();
+    let grid = hydraulic_grid(&config)?.frequencies_hz();
+    // The sweep already run on this grid for the same rig and law (each point depends on
+    // its own frequency only), or this one's own.
+    let mut points = match shared.filter(|s| {
+        s.len() == grid.len()
+            && s.iter()
+                .zip(&grid)
+                .all(|(p, f)| p.frequency_hz.to_bits() == f.to_bits())
+    }) {
+        Some(s) => s.to_vec(),
+        None => sweep(&config, law, &grid, ctx.threads)?,
+    };
     if let Some(p) = invariant(&invariants, Output::BodyDisplacement) {
         if (1.0..=15.0).contains(&p.frequency_hz)
-            && frequencies
-                .iter()
-                .all(|f| (f - p.frequency_hz).abs() > 1e-9)
+            && grid.iter().all(|f| (f - p.frequency_hz).abs() > 1e-9)
         {
-            frequencies.push(p.frequency_hz);
+            points.extend(sweep(&config, law, &[p.frequency_hz], ctx.threads)?);
         }
     }
-    let mut points = sweep(&config, law, &frequencies, ctx.threads)?;
     if let Some(top) = points
         .iter()
         .filter(|p| p.body_db.is_finite())
@@ -743,7 +752,7 @@ fn hydraulic_figures(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
     let kf = base.study().actuator.spool_gain;
     let csp = base.study().actuator.flow_coefficient;
     let run = |config: Result<Config, CliError>, controller| {
-        or_note(config.and_then(|c| hydraulic_figure(ctx, c, controller)))
+        or_note(config.and_then(|c| hydraulic_figure(ctx, c, controller, None)))
     };
     let high = || with_key(base, "hydraulic.flow_coefficient", HIGH_GAIN_PRODUCT / kf);
     // The second reading of the rig's constants (docs/model.md section 2.5): the same
@@ -754,7 +763,13 @@ fn hydraulic_figures(ctx: &Context<'_>) -> Result<(String, usize), CliError> {
     };
     let f53 = run(high(), Controller::SubOptimal)?;
     let f54 = run(high(), Controller::FrequencyShaped)?;
-    let f58 = run(Ok(base.clone()), Controller::SubOptimal)?;
+    // The rig as configured: the sweep run once for this figure and the valve check.
+    let f58 = or_note(hydraulic_figure(
+        ctx,
+        base.clone(),
+        Controller::SubOptimal,
+        ctx.rig_sweep.as_deref(),
+    ))?;
     let f59 = run(
         with_key(base, "hydraulic.spool_gain", 2.0 * kf),
         Controller::SubOptimal,

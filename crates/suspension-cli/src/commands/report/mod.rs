@@ -36,7 +36,14 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use suspension::analysis::actuator::desired_force;
+use suspension::analysis::frequency::{FrequencyGrid, Spacing};
+use suspension::analysis::hydraulic_runs::{
+    hydraulic_frequency_response, HydraulicPoint, RunSettings,
+};
 use suspension::analysis::parallel::{parallel_map, with_pool};
+use suspension::analysis::periodic::PeriodicOptions;
+use suspension::analysis::Controller;
 use suspension::lqr::DesignReport;
 
 use crate::config::load;
@@ -61,6 +68,42 @@ pub struct Context<'a> {
     pub command: String,
     /// The figures' and tables' CSV, collected as the sections link them.
     pub data: DataSink,
+    /// The rig as configured, with the thesis's sub-optimal law, through the hydraulic
+    /// actuator on [`RIG_SWEEP_POINTS`] frequencies from 1 to 15 Hz (run settings and
+    /// periodic options at their defaults): run once, before the sections, for both
+    /// Figure 5.8 and the force-loop section's check of the configured valve. `None`
+    /// when it failed; each section then runs its own and reports its own error.
+    pub rig_sweep: Option<Vec<HydraulicPoint>>,
+}
+
+/// Points of [`Context::rig_sweep`]: 0.25 Hz steps from 1 to 15 Hz.
+pub const RIG_SWEEP_POINTS: usize = 57;
+
+/// The frequencies of [`Context::rig_sweep`] (Hz).
+pub fn rig_sweep_frequencies() -> Vec<f64> {
+    FrequencyGrid::new(1.0, 15.0, RIG_SWEEP_POINTS, Spacing::Linear)
+        .map(|g| g.frequencies_hz())
+        .unwrap_or_default()
+}
+
+/// [`Context::rig_sweep`] for `config`, or `None` if it cannot be run.
+fn rig_sweep(
+    config: &Config,
+    design: &DesignReport,
+    threads: usize,
+) -> Option<Vec<HydraulicPoint>> {
+    let study = config.study();
+    let law = desired_force(Controller::SubOptimal, study, design).ok()?;
+    hydraulic_frequency_response(
+        study,
+        law,
+        &rig_sweep_frequencies(),
+        &RunSettings::DEFAULT,
+        &PeriodicOptions::DEFAULT,
+        threads,
+        |_, _| {},
+    )
+    .ok()
 }
 
 /// One section of the page: an `<h2>` with `id` and its body (HTML, already escaped).
@@ -637,12 +680,13 @@ pub fn write_report(
 ) -> Result<Written, CliError> {
     check_out_dir(out)?;
     let design = design_report(config)?;
-    let context = Context {
+    let mut context = Context {
         config,
         design: &design,
         threads,
         command,
         data: DataSink::new(single_file || out.as_os_str() == "-"),
+        rig_sweep: None,
     };
     let terminal = progress;
     let sections_to_run = sections_for(config);
@@ -654,6 +698,8 @@ pub fn write_report(
     // many threads compute at once (the sections once ran on six threads of their own,
     // each sweeping on all the cores).
     let results: Vec<Result<Section, CliError>> = with_pool(context.threads, || {
+        context.rig_sweep = rig_sweep(config, &design, context.threads);
+        let context = &context;
         parallel_map(
             &sections_to_run,
             context.threads,
