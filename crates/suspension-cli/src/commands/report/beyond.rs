@@ -1335,6 +1335,7 @@ mod tests {
             threads: 2,
             command: "suspension report".into(),
             data: super::super::data::DataSink::new(false),
+            rig_sweep: None,
         };
         let a = force_loop_section(&ctx).expect("section 4");
         let b = comparison_section(&ctx).expect("section 5");
@@ -1385,6 +1386,7 @@ mod tests {
                 threads: 2,
                 command: "suspension report".into(),
                 data: super::super::data::DataSink::new(false),
+                rig_sweep: None,
             };
             force_loop_section(&ctx).expect("section 4").findings
         };

@@ -1458,6 +1458,7 @@ mod tests {
             threads: 2,
             command: "suspension report".into(),
             data: super::super::data::DataSink::new(false),
+            rig_sweep: None,
         };
         let started = std::time::Instant::now();
         let s = figures_section(&ctx).expect("section 3");

@@ -706,7 +706,7 @@ pub fn write_report(
             |_, (name, f)| {
                 // A section that panics is reported as an internal error instead of
                 // taking the page down with it.
-                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(&context)))
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(context)))
                     .unwrap_or_else(|_| Err(CliError::internal("a report section panicked")));
                 if let Ok(mut k) = done.lock() {
                     *k += 1;

@@ -870,6 +870,7 @@ mod tests {
             threads: 2,
             command: "suspension report".into(),
             data: super::super::data::DataSink::new(false),
+            rig_sweep: None,
         };
         let started = std::time::Instant::now();
         let s = vehicle_section(&ctx).expect("section 6");
