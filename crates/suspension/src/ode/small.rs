@@ -236,14 +236,68 @@ fn add_product_general(out: &mut [f64], f: f64, jacobian: &[f64], w: &[f64], n: 
 /// R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 in Horner form: W = Φ, then for c in 1/4, 1/3, 1/2,
 /// 1: W ← Φ + c h J W. `work` holds 2 n² values.
 pub(crate) fn rk4_tangent(jacobian: &[f64], h: f64, phi: &mut [f64], work: &mut [f64], n: usize) {
+    by_dimension!(
+        n,
+        rk4_tangent_fixed(jacobian, h, phi, work),
+        rk4_tangent_general(jacobian, h, phi, work, n)
+    )
+}
+
+fn rk4_tangent_general(jacobian: &[f64], h: f64, phi: &mut [f64], work: &mut [f64], n: usize) {
     let (w, next) = work.split_at_mut(n * n);
     w.copy_from_slice(phi);
     for c in [0.25, 1.0 / 3.0, 0.5, 1.0] {
         next[..n * n].copy_from_slice(phi);
-        add_product(&mut next[..n * n], c * h, jacobian, w, n);
+        add_product_general(&mut next[..n * n], c * h, jacobian, w, n);
         w.swap_with_slice(&mut next[..n * n]);
     }
     phi.copy_from_slice(w);
+}
+
+/// [`rk4_tangent`] for n = N: J's nonzero entries gathered once for the four passes,
+/// each row accumulated in a local array. The same operations in the same order as
+/// [`rk4_tangent_general`] (the zero entries skipped in both).
+fn rk4_tangent_fixed<const N: usize>(jacobian: &[f64], h: f64, phi: &mut [f64], work: &mut [f64]) {
+    let (j, _) = jacobian.as_chunks::<N>();
+    if j.len() < N {
+        return;
+    }
+    // Row i's nonzero entries are (columns[start[i]..start[i + 1]], values[…]).
+    let mut columns = [[0usize; N]; N];
+    let mut values = [[0.0f64; N]; N];
+    let mut counts = [0usize; N];
+    for i in 0..N {
+        for k in 0..N {
+            if j[i][k] != 0.0 {
+                columns[i][counts[i]] = k;
+                values[i][counts[i]] = j[i][k];
+                counts[i] += 1;
+            }
+        }
+    }
+    let (phi, _) = phi.as_chunks_mut::<N>();
+    let (work, _) = work.as_chunks_mut::<N>();
+    if phi.len() < N || work.len() < 2 * N {
+        return;
+    }
+    let (w, next) = work.split_at_mut(N);
+    w.copy_from_slice(&phi[..N]);
+    for c in [0.25, 1.0 / 3.0, 0.5, 1.0] {
+        let f = c * h;
+        for i in 0..N {
+            let mut acc = phi[i];
+            for m in 0..counts[i] {
+                let g = f * values[i][m];
+                let wk = &w[columns[i][m]];
+                for col in 0..N {
+                    acc[col] += g * wk[col];
+                }
+            }
+            next[i] = acc;
+        }
+        w.swap_with_slice(&mut next[..N]);
+    }
+    phi[..N].copy_from_slice(w);
 }
 
 #[cfg(test)]
@@ -289,6 +343,11 @@ mod tests {
             let (mut fixed, mut general) = (b.clone(), b.clone());
             add_product(&mut fixed, 0.3, &j, &b, n);
             add_product_general(&mut general, 0.3, &j, &b, n);
+            assert_eq!(fixed, general, "n = {n}");
+            let (mut fixed, mut general) = (b.clone(), b.clone());
+            let mut work = vec![0.0; 2 * n * n];
+            rk4_tangent(&j, 1e-3, &mut fixed, &mut work, n);
+            rk4_tangent_general(&j, 1e-3, &mut general, &mut work, n);
             assert_eq!(fixed, general, "n = {n}");
         }
     }
