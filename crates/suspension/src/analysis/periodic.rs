@@ -990,60 +990,37 @@ where
         // `run_propagator_to_periodic` (the start is the previous period's end).
         let mut forward = |_: usize, t: f64, xs: &[f64]| on_sample(k, t, xs);
         // Each period starts at t = 0: the excitation is T-periodic.
-        let pp = match &mut engine {
-            Engine::Rk4 { variational, .. } if sensitivities => {
-                variational.reset(&prev).map_err(ode_error)?;
-                let pp = one_period(
-                    variational,
-                    0,
-                    period,
-                    m,
-                    signals,
-                    n,
-                    &mut prev,
-                    Some(&mut magnitudes),
-                    &mut forward,
-                )?;
-                *evaluations += variational.evaluations;
-                pp
-            }
+        let mut plain_rk4;
+        let propagator: &mut dyn Propagator = match &mut engine {
+            Engine::Rk4 { variational, .. } if sensitivities => variational,
             Engine::Rk4 { variational, plain } => {
-                let mut prop = StepperPropagator {
+                plain_rk4 = StepperPropagator {
                     system: &mut *variational.system,
                     stepper: plain,
                 };
-                prop.reset(&prev).map_err(ode_error)?;
-                let pp = one_period(
-                    &mut prop,
-                    0,
-                    period,
-                    m,
-                    signals,
-                    n,
-                    &mut prev,
-                    Some(&mut magnitudes),
-                    &mut forward,
-                )?;
-                *evaluations += prop.stepper.statistics().function_evaluations;
-                pp
+                &mut plain_rk4
             }
             Engine::Stiff(stiff) => {
                 stiff.set_tangent(sensitivities);
-                stiff.reset(&prev).map_err(ode_error)?;
-                let pp = one_period(
-                    stiff,
-                    0,
-                    period,
-                    m,
-                    signals,
-                    n,
-                    &mut prev,
-                    Some(&mut magnitudes),
-                    &mut forward,
-                )?;
-                *evaluations += stiff.stepper.statistics().function_evaluations;
-                pp
+                stiff
             }
+        };
+        propagator.reset(&prev).map_err(ode_error)?;
+        let pp = one_period(
+            propagator,
+            0,
+            period,
+            m,
+            signals,
+            n,
+            &mut prev,
+            Some(&mut magnitudes),
+            &mut forward,
+        )?;
+        *evaluations += match &engine {
+            Engine::Rk4 { variational, .. } if sensitivities => variational.evaluations,
+            Engine::Rk4 { plain, .. } => plain.statistics().function_evaluations,
+            Engine::Stiff(stiff) => stiff.stepper.statistics().function_evaluations,
         };
         let end = prev[..n].to_vec();
         let monodromy = sensitivities.then(|| nalgebra::DMatrix::from_row_slice(n, n, &prev[n..]));

@@ -658,15 +658,10 @@ pub fn check_valve(
             "the check has no frequency: give at least one".into(),
         ));
     }
-    let mut valve = *study;
-    valve.actuator.flow_coefficient = flow_coefficient;
-    valve.actuator.validate("hydraulic")?;
-    let closed_loop = linear_closed_loop(controller, &valve, report)?;
-    let ideal = frequency_response(
-        &closed_loop,
-        &request.frequencies_hz,
-        &[Output::BodyDisplacement, Output::AxleDisplacement],
-    )?;
+    let valve = with_valve(study, flow_coefficient)?;
+    // The ideal response first: its checks of the loop and the grid come before any
+    // integration.
+    let ideal = ideal_response(&valve, report, controller, &request.frequencies_hz)?;
     let law = desired_force(controller, &valve, report)?;
     let points = hydraulic_frequency_response(
         &valve,
@@ -678,6 +673,29 @@ pub fn check_valve(
         |_, _| {},
     )?;
     check_from_points(&valve, flow_coefficient, &ideal, &points)
+}
+
+/// The study with Csp = `flow_coefficient` (checked).
+fn with_valve(study: &Study, flow_coefficient: f64) -> Result<Study, AnalysisError> {
+    let mut valve = *study;
+    valve.actuator.flow_coefficient = flow_coefficient;
+    valve.actuator.validate("hydraulic")?;
+    Ok(valve)
+}
+
+/// The ideal linear loop's body and axle response at `frequencies_hz`.
+fn ideal_response(
+    valve: &Study,
+    report: &DesignReport,
+    controller: Controller,
+    frequencies_hz: &[f64],
+) -> Result<crate::analysis::frequency::FrequencyResponse, AnalysisError> {
+    let closed_loop = linear_closed_loop(controller, valve, report)?;
+    frequency_response(
+        &closed_loop,
+        frequencies_hz,
+        &[Output::BodyDisplacement, Output::AxleDisplacement],
+    )
 }
 
 /// [`check_valve`] from a sweep already run: `points` must be
@@ -706,15 +724,8 @@ pub fn check_valve_from_points(
             request.frequencies_hz.len()
         )));
     }
-    let mut valve = *study;
-    valve.actuator.flow_coefficient = flow_coefficient;
-    valve.actuator.validate("hydraulic")?;
-    let closed_loop = linear_closed_loop(controller, &valve, report)?;
-    let ideal = frequency_response(
-        &closed_loop,
-        &request.frequencies_hz,
-        &[Output::BodyDisplacement, Output::AxleDisplacement],
-    )?;
+    let valve = with_valve(study, flow_coefficient)?;
+    let ideal = ideal_response(&valve, report, controller, &request.frequencies_hz)?;
     check_from_points(&valve, flow_coefficient, &ideal, points)
 }
 
