@@ -10,7 +10,7 @@
 
 use suspension::analysis::actuator::desired_force;
 use suspension::analysis::frequency::{
-    frequency_response, invariant_points, FrequencyGrid, FrequencyResponse, InvariantPoint, Spacing,
+    frequency_response, invariant_points, FrequencyGrid, FrequencyResponse, InvariantPoint,
 };
 use suspension::analysis::hydraulic_runs::{
     hydraulic_frequency_response, HydraulicPoint, RunSettings,
@@ -31,8 +31,9 @@ use crate::plots::{self, BodyAxleCurve, TimeCurve, TimePanel};
 use crate::responses::{ideal_db, ideal_response};
 use crate::runs::{hydraulic_run, ideal_run, InputForm, RunSpec, SimRun};
 
-/// Points of the hydraulic sweeps from 1 to 15 Hz: 0.25 Hz steps.
-const HYDRAULIC_POINTS: usize = 57;
+/// Points of the hydraulic sweeps from 1 to 15 Hz: 0.25 Hz steps (the grid of the shared
+/// rig sweep, [`super::Context::rig_sweep`]).
+const HYDRAULIC_POINTS: usize = super::RIG_SWEEP_POINTS;
 /// Step of the extra points around a hydraulic sweep's body peak (Hz), four each side.
 const REFINE_STEP_HZ: f64 = 0.05;
 /// Csp·Kf of the thesis's "high gain" runs, Figures 5.3 and 5.4 (m³/(s·V·√Pa)).
@@ -149,8 +150,7 @@ fn fine_grid() -> FrequencyGrid {
 
 /// The 1–15 Hz grid of the hydraulic sweeps (0.25 Hz).
 fn hydraulic_grid(config: &Config) -> Result<FrequencyGrid, CliError> {
-    FrequencyGrid::new(1.0, 15.0, HYDRAULIC_POINTS, Spacing::Linear)
-        .map_err(|e| analysis_error(config, &e))
+    super::rig_sweep_grid().map_err(|e| analysis_error(config, &e))
 }
 
 /// One linear loop's body and axle response with its invariant points.

@@ -79,11 +79,9 @@ pub struct Context<'a> {
 /// Points of [`Context::rig_sweep`]: 0.25 Hz steps from 1 to 15 Hz.
 pub const RIG_SWEEP_POINTS: usize = 57;
 
-/// The frequencies of [`Context::rig_sweep`] (Hz).
-pub fn rig_sweep_frequencies() -> Vec<f64> {
+/// The grid of [`Context::rig_sweep`] and of the thesis figures' hydraulic sweeps.
+pub fn rig_sweep_grid() -> Result<FrequencyGrid, suspension::analysis::AnalysisError> {
     FrequencyGrid::new(1.0, 15.0, RIG_SWEEP_POINTS, Spacing::Linear)
-        .map(|g| g.frequencies_hz())
-        .unwrap_or_default()
 }
 
 /// [`Context::rig_sweep`] for `config`, or `None` if it cannot be run.
@@ -97,7 +95,7 @@ fn rig_sweep(
     hydraulic_frequency_response(
         study,
         law,
-        &rig_sweep_frequencies(),
+        &rig_sweep_grid().ok()?.frequencies_hz(),
         &RunSettings::DEFAULT,
         &PeriodicOptions::DEFAULT,
         threads,
